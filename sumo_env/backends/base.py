@@ -1,0 +1,34 @@
+"""The protocol every simulator backend implements; the env talks to nothing else."""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+
+from sumo_env.action import Command
+from sumo_env.frame import Frame
+
+
+class Backend(Protocol):
+    """A simulator seen through frames.
+
+    ``reset`` starts an episode (re-seeding the simulator when ``seed`` is given, else
+    drawing what it needs from ``rng``) and ``step`` applies one control period's
+    command. Both return the resulting :class:`Frame`.
+    """
+
+    #: Origin of the ego's observed position (e.g. the roundabout centre), world metres.
+    reference_point: tuple[float, float]
+
+    def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
+        """Start an episode; ``route`` = (entry, exit) fixes the ego's route."""
+        ...
+
+    def step(self, command: Command) -> Frame: ...
+
+    def episode_info(self) -> dict[str, Any]:
+        """Backend facts about the current episode for ``info`` (route, entry, exit...)."""
+        ...
+
+    def close(self) -> None: ...

@@ -1,0 +1,141 @@
+"""Typed, frozen configuration of the driving environment.
+
+Every option has a docstring; unknown keys are an error (:func:`from_mapping`), never
+silently dropped. Variants are made with :func:`dataclasses.replace`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any, TypeVar
+
+from sumo_env.errors import ConfigError
+
+T = TypeVar("T")
+
+COORDINATES = ("ego", "relative", "absolute")
+SUMO_INTERFACES = ("libsumo", "traci")
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Weights and clips of the paper's integrated reward (equations 1-12)."""
+
+    safe: float = 0.6
+    """Weight of R_safe in R_total (eq. 12)."""
+    efficient: float = 0.25
+    """Weight of R_efficient in R_total (eq. 12)."""
+    comfort: float = 0.1
+    """Weight of R_comfort in R_total (eq. 12)."""
+    energy: float = 0.05
+    """Weight of R_energy in R_total (eq. 12)."""
+    arrive: float = 1.0
+    """Weight of R_arrive in R_total (eq. 12)."""
+    collision: float = 0.0
+    """Extra reward on the step of a collision (the paper has none: 0). Use a negative value to penalise."""
+    ttc_weight: float = 0.7
+    """Share of R_TTC in R_safe (eq. 3)."""
+    lane_centering_weight: float = 0.3
+    """Share of R_LC in R_safe (eq. 3)."""
+    ttc_threshold: float = 3.0
+    """The 3 s of eq. 2: R_TTC = 1 - ttc_threshold / TTC."""
+    ttc_floor: float = -5.0
+    """Lower clip of R_TTC (eq. 2 tends to minus infinity as TTC -> 0); -5 is reached at TTC = 0.5 s."""
+
+    def __post_init__(self) -> None:
+        if not self.ttc_threshold > 0:
+            raise ConfigError(f"reward.ttc_threshold must be > 0, got {self.ttc_threshold}")
+        if self.ttc_floor > 0:
+            raise ConfigError(f"reward.ttc_floor must be <= 0, got {self.ttc_floor}")
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Options of ``sumo_env/Roundabout-v0``, given as ``gym.make`` keyword arguments."""
+
+    backend: str = "sumo"
+    """Simulator: "sumo" (libsumo/traci) or "highway" (highway-env)."""
+    scenario: str = "roundabout"
+    """A scenario name under networks/, a scenario folder, a scenario .toml or a .net.xml path."""
+    neighbours: int = 8
+    """Number of nearest vehicles observed (rows after the ego row)."""
+    control_period: float = 0.5
+    """Seconds of simulated time per env step (a multiple of step_length)."""
+    step_length: float = 0.1
+    """Simulator integration step in seconds."""
+    sumo_safety: bool = False
+    """Let SUMO's own safe-speed and right-of-way checks override the ego (off: a bad policy can crash)."""
+    coordinates: str = "ego"
+    """Neighbour rows: "ego" (relative, rotated into the ego's heading), "relative" (world axes) or "absolute"."""
+    sensing_radius: float = 60.0
+    """Vehicles farther than this (m) from the ego are not observed."""
+    position_scale: float = 150.0
+    """Positions are divided by this (m) and clipped to [-1, 1]."""
+    speed_scale: float = 20.0
+    """Velocities are divided by this (m/s) and clipped to [-1, 1]."""
+    max_speed: float = 20.0
+    """The ego's maximum achievable speed v_max (m/s): the env clamps to it; used in eq. 5 and VSP_max."""
+    max_episode_time: float | None = None
+    """Simulated seconds before truncation; None takes the scenario's value."""
+    sumo_interface: str = "libsumo"
+    """SUMO backend only: "libsumo" (embedded, fast) or "traci" (socket; also serves sumo-gui)."""
+    sumo_gui: bool = False
+    """SUMO backend only: run sumo-gui (needs sumo_interface="traci" and a display)."""
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    """Reward weights and clips (a mapping of RewardConfig fields is accepted)."""
+
+    def __post_init__(self) -> None:
+        if self.backend not in ("sumo", "highway"):
+            raise ConfigError(f"unknown backend {self.backend!r}: choose 'sumo' or 'highway'")
+        if self.coordinates not in COORDINATES:
+            raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
+        if self.sumo_interface not in SUMO_INTERFACES:
+            raise ConfigError(f"sumo_interface must be one of {SUMO_INTERFACES}, got {self.sumo_interface!r}")
+        if self.sumo_gui and self.sumo_interface != "traci":
+            raise ConfigError("sumo_gui=True needs sumo_interface='traci' (sumo-gui is unreliable through libsumo)")
+        if not (isinstance(self.neighbours, int) and 0 <= self.neighbours <= 64):
+            raise ConfigError(f"neighbours must be an integer in [0, 64], got {self.neighbours!r}")
+        if not self.step_length > 0:
+            raise ConfigError(f"step_length must be > 0, got {self.step_length}")
+        ratio = self.control_period / self.step_length
+        if self.control_period <= 0 or not math.isclose(ratio, round(ratio), abs_tol=1e-6):
+            raise ConfigError(
+                f"control_period ({self.control_period}) must be a positive multiple of step_length ({self.step_length})"
+            )
+        for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
+        if isinstance(self.reward, Mapping):
+            object.__setattr__(self, "reward", from_mapping(RewardConfig, self.reward, where="reward"))
+
+    @property
+    def substeps(self) -> int:
+        """Simulator steps per env step."""
+        return round(self.control_period / self.step_length)
+
+
+def from_mapping(cls: type[T], values: Mapping[str, Any], where: str = "") -> T:
+    """Build dataclass ``cls`` from ``values``, refusing unknown keys with a one-line message."""
+    check_keys(cls, values, where)
+    return cls(**values)
+
+
+def replace(config: T, **changes: Any) -> T:
+    """:func:`dataclasses.replace` with the same unknown-key check as :func:`from_mapping`."""
+    check_keys(type(config), changes)
+    return dataclasses.replace(config, **changes)  # type: ignore[type-var]
+
+
+def check_keys(cls: type, values: Mapping[str, Any], where: str = "") -> None:
+    """Raise :class:`ConfigError` naming every key of ``values`` that ``cls`` has no field for."""
+    known = [f.name for f in fields(cls)]
+    unknown = sorted(set(values) - set(known))
+    if unknown:
+        prefix = f"{where}." if where else ""
+        raise ConfigError(
+            f"unknown option{'s' if len(unknown) > 1 else ''} {', '.join(prefix + k for k in unknown)} "
+            f"for {cls.__name__}; known: {', '.join(known)}"
+        )

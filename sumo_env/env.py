@@ -1,0 +1,138 @@
+"""The Gymnasium environment: one fixed ``step()`` over any backend."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from sumo_env import action as action_map
+from sumo_env import observation, reward
+from sumo_env.backends import make_backend
+from sumo_env.backends.base import Backend
+from sumo_env.config import EnvConfig, from_mapping
+from sumo_env.errors import ConfigError
+from sumo_env.frame import Frame
+from sumo_env.scenarios import Scenario, load_scenario
+
+RESET_OPTIONS = ("route",)
+
+
+class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Automated driving through a roundabout among human drivers (Yuan et al., the paper).
+
+    **Observation** ``Box(-1, 1, (1 + neighbours, 7), float32)``: Table I features
+    (presence, x, y, vx, vy, lane_heading_difference, lane_distance) of the ego, then of
+    the nearest vehicles; scaling and frames in :mod:`sumo_env.observation`.
+
+    **Action** ``Box(-1, 1, (2,), float32)`` = [throttle/brake, steering]; throttle maps to
+    an acceleration in [-6, 3] m/s^2, steering to a lateral speed relative to the lane
+    (+1 = 1.5 m/s to the right); see :mod:`sumo_env.action`. NaN or infinite actions raise
+    :class:`~sumo_env.errors.ActionError`.
+
+    **Reward** eq. 12 of the paper: ``0.6 R_safe + 0.25 R_efficient + 0.1 R_comfort
+    + 0.05 R_energy + R_arrive``; every term is in ``info["rewards"]``, weights in
+    ``reward=`` (:class:`~sumo_env.config.RewardConfig`), documented choices in
+    :mod:`sumo_env.reward`.
+
+    **Termination**: collision (reported on the step it happens), arrival at the target
+    exit, or running out of a lane that cannot continue the route. **Truncation**: the
+    scenario's ``max_time`` (or ``max_episode_time``), or SUMO teleporting the stuck ego.
+
+    **Arguments** (``gym.make`` keywords): every field of
+    :class:`~sumo_env.config.EnvConfig` (backend, scenario, neighbours, control_period,
+    sumo_safety, coordinates, ...). ``backend`` may also be a
+    :class:`~sumo_env.backends.base.Backend` object (tests use a fake one). Unknown
+    keywords raise :class:`~sumo_env.errors.ConfigError`.
+
+    **Reset options**: ``{"route": (entry_edge, exit_edge)}`` fixes the ego's route.
+
+    **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``speed``, ``speed_limit``,
+    ``acceleration``, ``vsp``, ``collided``, ``arrived``, ``wrong_lane``, ``teleported``,
+    ``time``, ``progress``, ``is_success`` (arrived without collision), and at reset the
+    backend's episode facts (``entry``, ``exit``, ``route``...).
+
+    **Version history**: v0 - first release.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, render_mode: str | None = None, backend: str | Backend = "sumo", **options: Any):
+        if render_mode is not None:
+            raise ConfigError(f"render_mode {render_mode!r} is not supported yet; use None")
+        self.render_mode = render_mode
+        if isinstance(backend, str):
+            self.config = from_mapping(EnvConfig, {"backend": backend, **options})
+        else:
+            self.config = from_mapping(EnvConfig, options)
+        self.scenario: Scenario = load_scenario(self.config.scenario)
+        self.backend: Backend = make_backend(self.config, self.scenario) if isinstance(backend, str) else backend
+        self.observation_space = observation.observation_space(self.config)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.max_time = self.config.max_episode_time or self.scenario.episode.max_time
+        self._previous_action: np.ndarray | None = None
+        self._frame: Frame | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ConfigError(f"unknown reset option(s) {', '.join(unknown)}; known: {', '.join(RESET_OPTIONS)}")
+        frame = self.backend.reset(seed, self.np_random, route=options.get("route"))
+        self._frame = frame
+        self._previous_action = None
+        info = self._step_info(frame, None, None)
+        info.update(self.backend.episode_info())
+        return self._observe(frame), info
+
+    def step(self, action: np.ndarray):
+        if self._frame is None:
+            raise RuntimeError("call reset() before step()")
+        applied = action_map.validate(action)
+        frame = self.backend.step(action_map.to_command(applied))
+        previous = applied if self._previous_action is None else self._previous_action
+        change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
+        self._previous_action = applied
+        vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
+        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed)
+        terminated = frame.collided or frame.arrived or frame.wrong_lane
+        truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
+        self._frame = frame
+        info = self._step_info(frame, terms, vsp)
+        info["action"] = applied
+        if terminated or truncated:
+            self._frame = None
+        return self._observe(frame), float(terms["total"]), terminated, truncated, info
+
+    def _observe(self, frame: Frame) -> np.ndarray:
+        return observation.observe(frame, self.config, self.backend.reference_point)
+
+    @staticmethod
+    def _step_info(frame: Frame, terms: dict[str, float] | None, vsp: float | None) -> dict[str, Any]:
+        ego = frame.ego
+        return {
+            "rewards": terms or {},
+            "ttc": frame.ttc,
+            "lane_offset": ego.lane_offset,
+            "lane_width": ego.lane_width,
+            "speed": ego.speed,
+            "speed_limit": ego.speed_limit,
+            "acceleration": ego.acceleration if math.isfinite(ego.acceleration) else 0.0,
+            "vsp": vsp if vsp is not None else 0.0,
+            "collided": frame.collided,
+            "arrived": frame.arrived,
+            "wrong_lane": frame.wrong_lane,
+            "teleported": frame.teleported,
+            "time": frame.time,
+            "progress": frame.progress,
+            "route_length": frame.route_length,
+            "is_success": bool(frame.arrived and not frame.collided),
+        }
+
+    def close(self) -> None:
+        self.backend.close()
+        super().close()

@@ -1,0 +1,49 @@
+import math
+
+import numpy as np
+import pytest
+
+from sumo_env import action
+from sumo_env.errors import ActionError
+
+
+def test_throttle_mapping_is_piecewise_linear():
+    assert action.to_command(np.array([1.0, 0.0])).acceleration == action.MAX_ACCEL
+    assert action.to_command(np.array([-1.0, 0.0])).acceleration == -action.MAX_BRAKE
+    assert action.to_command(np.array([0.5, 0.0])).acceleration == pytest.approx(0.5 * action.MAX_ACCEL)
+    assert action.to_command(np.array([-0.5, 0.0])).acceleration == pytest.approx(-0.5 * action.MAX_BRAKE)
+
+
+def test_positive_steering_moves_right():
+    assert action.to_command(np.array([0.0, 1.0])).lateral_speed == -action.MAX_LATERAL_SPEED
+    assert action.to_command(np.array([0.0, -0.5])).lateral_speed == pytest.approx(0.5 * action.MAX_LATERAL_SPEED)
+
+
+def test_inverse_mappings_round_trip():
+    for a in (-4.0, -1.0, 0.0, 2.0):
+        assert action.to_command(np.array([action.throttle_for(a), 0.0])).acceleration == pytest.approx(a)
+    for lat in (-1.0, 0.0, 0.7):
+        assert action.to_command(np.array([0.0, action.steering_for(lat)])).lateral_speed == pytest.approx(lat)
+
+
+@pytest.mark.parametrize("bad", [[math.nan, 0.0], [0.0, math.inf], np.array([np.nan, 0.0], dtype=np.float32)])
+def test_non_finite_action_is_refused(bad):
+    with pytest.raises(ActionError, match="finite"):
+        action.validate(bad)
+
+
+@pytest.mark.parametrize("bad", [[1.0], [1.0, 2.0, 3.0], "go", [[1.0, 2.0], [3.0, 4.0]]])
+def test_wrong_shape_is_refused(bad):
+    with pytest.raises(ActionError, match="shape|2 numbers"):
+        action.validate(bad)
+
+
+def test_out_of_range_is_clipped():
+    np.testing.assert_allclose(action.validate([3.0, -7.0]), [1.0, -1.0])
+    np.testing.assert_allclose(action.validate(np.array([3.0, -7.0], dtype=np.float32)), [1.0, -1.0])
+
+
+def test_speed_integration_clamps():
+    assert action.integrate_speed(1.0, -6.0, 0.5, 20.0) == 0.0
+    assert action.integrate_speed(19.0, 3.0, 1.0, 20.0) == 20.0
+    assert action.integrate_speed(5.0, 2.0, 0.5, 20.0) == pytest.approx(6.0)

@@ -1,0 +1,43 @@
+import pytest
+
+from sumo_env.config import EnvConfig, RewardConfig, from_mapping, replace
+from sumo_env.errors import ConfigError
+
+
+def test_unknown_key_is_one_line_error_naming_it():
+    with pytest.raises(ConfigError) as err:
+        from_mapping(EnvConfig, {"neighbors": 4})
+    message = str(err.value)
+    assert "neighbors" in message and "known:" in message and "\n" not in message
+
+
+def test_nested_reward_mapping_is_checked():
+    config = from_mapping(EnvConfig, {"reward": {"ttc_floor": -2.0}})
+    assert isinstance(config.reward, RewardConfig) and config.reward.ttc_floor == -2.0
+    with pytest.raises(ConfigError, match="reward.ttc_flor"):
+        from_mapping(EnvConfig, {"reward": {"ttc_flor": -2.0}})
+
+
+@pytest.mark.parametrize(
+    "options, match",
+    [
+        ({"backend": "carla"}, "unknown backend"),
+        ({"coordinates": "polar"}, "coordinates"),
+        ({"control_period": 0.25}, "multiple of step_length"),
+        ({"neighbours": -1}, "neighbours"),
+        ({"sumo_interface": "socket"}, "sumo_interface"),
+        ({"sumo_gui": True}, "sumo_gui"),
+        ({"max_speed": 0}, "max_speed"),
+        ({"reward": {"ttc_threshold": 0}}, "ttc_threshold"),
+    ],
+)
+def test_bad_values(options, match):
+    with pytest.raises(ConfigError, match=match):
+        from_mapping(EnvConfig, options)
+
+
+def test_replace_checks_keys_and_substeps():
+    config = replace(EnvConfig(), control_period=0.3)
+    assert config.substeps == 3
+    with pytest.raises(ConfigError, match="speed_limit"):
+        replace(config, speed_limit=3)

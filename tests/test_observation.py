@@ -1,0 +1,83 @@
+"""Table I features on hand-made frames."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sumo_env.config import EnvConfig
+from sumo_env.frame import EgoState, Frame
+from sumo_env.observation import FEATURES, observation_space, observe
+
+
+def _ego(**kw):
+    values = dict(
+        x=110.0,
+        y=10.0,
+        speed=10.0,
+        heading=math.pi / 2,
+        acceleration=0.0,
+        lane_offset=0.5,
+        lane_width=3.5,
+        lane_heading_difference=0.1,
+        route_lane_offset=0.5,
+        speed_limit=10.0,
+    )
+    values.update(kw)
+    return EgoState(**values)
+
+
+def test_shape_space_and_absent_rows():
+    config = EnvConfig(neighbours=3)
+    obs = observe(Frame(time=0.0, ego=_ego()), config, (100.0, 0.0))
+    assert obs.shape == (4, len(FEATURES)) and obs.dtype == np.float32
+    assert observation_space(config).contains(obs)
+    assert obs[0, 0] == 1.0
+    assert np.all(obs[1:] == 0.0)
+
+
+def test_ego_row_scaling():
+    config = EnvConfig(neighbours=0, position_scale=100.0, speed_scale=20.0, coordinates="relative")
+    obs = observe(Frame(time=0.0, ego=_ego()), config, (100.0, 0.0))
+    np.testing.assert_allclose(
+        obs[0], [1.0, 0.1, 0.1, 0.0, 0.5, 0.1 / math.pi, 0.5 / 3.5], atol=1e-6
+    )  # heading north: vx = 0, vy = 10 m/s
+
+
+def test_ego_coordinates_rotate_neighbours_into_heading():
+    # ego heading north at (110, 10); a car 20 m further north, same velocity -> dead ahead, no relative speed
+    neighbour = (110.0, 30.0, 0.0, 10.0, 0.0, -0.7, 20.0)
+    config = EnvConfig(neighbours=1, position_scale=100.0, speed_scale=20.0, coordinates="ego")
+    obs = observe(Frame(time=0.0, ego=_ego(), neighbours=(neighbour,)), config, (100.0, 0.0))
+    np.testing.assert_allclose(obs[1], [1.0, 0.2, 0.0, 0.0, 0.0, 0.0, -0.2], atol=1e-6)
+    # in ego coordinates the ego row's velocity is (along, across) the lane
+    np.testing.assert_allclose(obs[0, 3:5], [0.5, 10.0 * math.tan(0.1) / 20.0], atol=1e-6)
+
+
+def test_left_of_ego_is_positive_y_in_ego_coordinates():
+    neighbour = (100.0, 10.0, 0.0, 0.0, 0.0, 0.0, 10.0)  # 10 m west of a north-bound ego = its left
+    config = EnvConfig(neighbours=1, position_scale=100.0, coordinates="ego")
+    obs = observe(Frame(time=0.0, ego=_ego(), neighbours=(neighbour,)), config, (0.0, 0.0))
+    assert obs[1, 1] == pytest.approx(0.0, abs=1e-6) and obs[1, 2] == pytest.approx(0.1)
+
+
+def test_absolute_coordinates_use_reference_point():
+    neighbour = (150.0, -20.0, 3.0, 4.0, 0.0, 0.0, 50.0)
+    config = EnvConfig(neighbours=1, position_scale=100.0, speed_scale=20.0, coordinates="absolute")
+    obs = observe(Frame(time=0.0, ego=_ego(), neighbours=(neighbour,)), config, (100.0, 0.0))
+    np.testing.assert_allclose(obs[1, 1:5], [0.5, -0.2, 0.15, 0.2], atol=1e-6)
+
+
+def test_values_are_clipped_into_the_space():
+    config = EnvConfig(neighbours=1, position_scale=10.0, speed_scale=1.0)
+    far = (1000.0, 1000.0, 50.0, -50.0, 4.0, 9.0, 1400.0)
+    obs = observe(Frame(time=0.0, ego=_ego(route_lane_offset=20.0), neighbours=(far,)), config, (0.0, 0.0))
+    assert observation_space(config).contains(obs)
+    assert obs[0, 6] == 1.0
+
+
+def test_only_the_nearest_n_are_observed():
+    rows = tuple((110.0 + d, 10.0, 0.0, 0.0, 0.0, 0.0, d) for d in (5.0, 10.0, 15.0))
+    config = EnvConfig(neighbours=2, coordinates="relative", position_scale=100.0)
+    obs = observe(Frame(time=0.0, ego=_ego(), neighbours=rows), config, (0.0, 0.0))
+    np.testing.assert_allclose(obs[1:, 1], [0.05, 0.10], atol=1e-6)

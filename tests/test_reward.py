@@ -1,0 +1,119 @@
+"""Each reward term against values computed by hand from the paper's equations 1-12."""
+
+import math
+
+import pytest
+
+from sumo_env import reward
+from sumo_env.config import RewardConfig
+from sumo_env.frame import EgoState, Frame
+
+
+def test_lane_centering_eq1():
+    # 1 - (0.875 / 1.75)^2 = 1 - 0.25 = 0.75
+    assert reward.lane_centering_reward(0.875, 3.5) == pytest.approx(0.75)
+    assert reward.lane_centering_reward(0.0, 3.5) == 1.0
+    assert reward.lane_centering_reward(-1.75, 3.5) == pytest.approx(0.0)  # at the lane edge
+
+
+def test_lane_centering_is_clipped_at_minus_one():
+    assert reward.lane_centering_reward(3.5, 3.5) == -1.0  # eq. 1 gives -3 one lane width off
+
+
+def test_ttc_eq2():
+    assert reward.ttc_reward(6.0) == pytest.approx(0.5)  # 1 - 3/6
+    assert reward.ttc_reward(3.0) == pytest.approx(0.0)
+    assert reward.ttc_reward(1.5) == pytest.approx(-1.0)
+
+
+def test_ttc_choices_no_conflict_and_floor():
+    assert reward.ttc_reward(math.inf) == 1.0
+    assert reward.ttc_reward(0.5) == pytest.approx(-5.0)  # 1 - 3/0.5, exactly the default floor
+    assert reward.ttc_reward(0.1) == -5.0
+    assert reward.ttc_reward(0.0) == -5.0
+    assert reward.ttc_reward(0.1, floor=-2.0) == -2.0
+
+
+def test_safety_eq3():
+    assert reward.safety_reward(0.5, 0.75) == pytest.approx(0.7 * 0.5 + 0.3 * 0.75)
+
+
+def test_efficiency_eq4_eq5():
+    assert reward.efficiency_reward(5.0, 10.0, 20.0) == pytest.approx(0.5)  # eq. 4
+    assert reward.efficiency_reward(10.0, 10.0, 20.0) == pytest.approx(1.0)
+    assert reward.efficiency_reward(15.0, 10.0, 20.0) == pytest.approx(0.5)  # eq. 5: 1 - 5/10
+    assert reward.efficiency_reward(20.0, 10.0, 20.0) == pytest.approx(0.0)
+    assert reward.efficiency_reward(25.0, 10.0, 20.0) == 0.0  # clipped
+
+
+def test_comfort_eq8():
+    assert reward.comfort_reward(0.0, 0.0) == 1.0
+    assert reward.comfort_reward(1.0, 0.6) == pytest.approx(1 - 1.6 / 4)
+    assert reward.comfort_reward(2.0, 2.0) == pytest.approx(0.0)  # the largest change per step
+
+
+def test_vsp_eq9():
+    # v=10, a=1: 10 * (1.1 + 0.132) + 0.000302 * 1000 = 12.32 + 0.302
+    assert reward.vehicle_specific_power(10.0, 1.0) == pytest.approx(12.622)
+    assert reward.vehicle_specific_power(0.0, 2.0) == 0.0
+
+
+def test_energy_eq10_and_clip():
+    vsp_max = reward.max_vehicle_specific_power(20.0, 3.0)
+    assert vsp_max == pytest.approx(20 * (3.3 + 0.132) + 0.000302 * 8000)
+    assert reward.energy_reward(vsp_max / 4, vsp_max) == pytest.approx(0.75)
+    assert reward.energy_reward(-10.0, vsp_max) == 1.0  # braking costs nothing
+    assert reward.energy_reward(2 * vsp_max, vsp_max) == 0.0
+
+
+def test_arrive_eq11():
+    assert reward.arrive_reward(True) == 1.0
+    assert reward.arrive_reward(False) == 0.0
+
+
+def _frame(**kw):
+    ego = dict(
+        x=0.0,
+        y=0.0,
+        speed=5.0,
+        heading=0.0,
+        acceleration=1.0,
+        lane_offset=0.875,
+        lane_width=3.5,
+        lane_heading_difference=0.0,
+        route_lane_offset=0.875,
+        speed_limit=10.0,
+    )
+    ego.update(kw.pop("ego", {}))
+    return Frame(time=1.0, ego=EgoState(**ego), **kw)
+
+
+def test_total_eq12_by_hand():
+    frame = _frame(ttc=6.0, arrived=True)
+    vsp = reward.vehicle_specific_power(5.0, 1.0)
+    terms = reward.rewards(frame, (1.0, 0.6), vsp, RewardConfig(), max_speed=20.0)
+    r_safe = 0.7 * 0.5 + 0.3 * 0.75
+    r_eff = 0.5
+    r_comfort = 1 - 1.6 / 4
+    r_energy = 1 - vsp / (20 * (3.3 + 0.132) + 0.000302 * 8000)
+    expected = 0.6 * r_safe + 0.25 * r_eff + 0.1 * r_comfort + 0.05 * r_energy + 1.0
+    assert terms["safe"] == pytest.approx(r_safe)
+    assert terms["energy"] == pytest.approx(r_energy)
+    assert terms["total"] == pytest.approx(expected)
+    assert set(terms) == set(reward.TERMS)
+
+
+def test_collision_gets_ttc_floor_and_optional_penalty():
+    frame = _frame(ttc=10.0, collided=True, arrived=True)
+    terms = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(collision=-10.0), max_speed=20.0)
+    assert terms["ttc"] == -5.0
+    assert terms["arrive"] == 0.0  # a crash is no arrival
+    assert terms["collision"] == 1.0
+    no_penalty = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), max_speed=20.0)
+    assert terms["total"] == pytest.approx(no_penalty["total"] - 10.0)
+
+
+def test_weights_are_configurable():
+    frame = _frame(ttc=math.inf)
+    only_eff = RewardConfig(safe=0.0, efficient=1.0, comfort=0.0, energy=0.0, arrive=0.0)
+    assert reward.rewards(frame, (0.0, 0.0), 0.0, only_eff, 20.0)["total"] == pytest.approx(0.5)
