@@ -36,6 +36,9 @@ class RewardConfig:
     """Weight of R_arrive in R_total (eq. 12)."""
     collision: float = 0.0
     """Extra reward on the step of a collision (the paper has none: 0). Use a negative value to penalise."""
+    offset: float = 0.0
+    """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
+    paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""
     ttc_weight: float = 0.7
     """Share of R_TTC in R_safe (eq. 3)."""
     lane_centering_weight: float = 0.3

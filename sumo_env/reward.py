@@ -114,6 +114,7 @@ def rewards(
         + config.energy * r_energy
         + config.arrive * r_arrive
         + config.collision * r_collision
+        + config.offset
     )
     return {
         "lane_centering": r_lc,

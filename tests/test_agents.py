@@ -1,0 +1,135 @@
+"""Smoke tests of train / evaluate / compare with tiny step counts (the real runs are in tools/train_bench.py)."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from agents import compare, evaluate, train
+from agents.envs import EVAL_SEED_BASE, eval_seed
+from agents.runconfig import resolve
+from sumo_env.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _train(tmp_path, algo, *extra, steps=256):
+    out = tmp_path / algo
+    code = train.main(["--algo", algo, "--scenario", "tiny", "--total-timesteps", str(steps), "--out", str(out),
+                       "--no-progress", "--checkpoint-freq", "128", *extra])  # fmt: skip
+    assert code == 0
+    return out
+
+
+@pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
+def test_train_save_load_evaluate(tmp_path, algo):
+    run = _train(tmp_path, algo)
+    for name in ("config.yaml", "model.zip", "monitor.csv", "curve.png", "curve.json", "training.json"):
+        assert (run / name).is_file(), name
+    assert list((run / "checkpoints").glob("model_*_steps.zip"))
+    assert list((run / "tb").iterdir())
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["algo"] == algo and config["hyperparams"]["policy_kwargs"]["net_arch"] == [64, 64]
+    assert evaluate.main([str(run), "--episodes", "2", "--no-progress"]) == 0
+    result = json.loads((run / "eval" / "tiny-sumo" / "eval.json").read_text())
+    assert set(result["indicators"]) == {"collision", "lane_centering", "efficiency", "comfort", "energy"}
+    assert result["episodes"] == 2 and 0.0 <= result["total"] <= 1.0
+    assert all(r["seed"] >= EVAL_SEED_BASE for r in result["episode_records"])  # never a training seed
+    assert (run / "eval" / "tiny-sumo" / "eval.md").read_text().count("|") > 20
+
+
+def test_compare_table_and_chart(tmp_path):
+    runs = [_train(tmp_path / f"s{s}", "ppo", "--seed", str(s)) for s in (0, 1)]
+    for run in runs:
+        assert evaluate.main([str(run), "--episodes", "2", "--no-progress"]) == 0
+    base = tmp_path / "lf"
+    assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--episodes", "2", "--out", str(base),
+                          "--no-progress"]) == 0  # fmt: skip
+    out = tmp_path / "cmp"
+    assert compare.main([*(str(r / "eval") for r in runs), str(base / "eval.json"), "--out", str(out)]) == 0
+    text = (out / "compare.md").read_text()
+    assert "| ppo | 2 |" in text and "±" in text and "| lane-follower | 1 |" in text and "**" in text
+    assert (out / "compare.png").stat().st_size > 5000
+
+
+def test_resume_continues_the_step_count(tmp_path):
+    run = _train(tmp_path, "ppo", steps=256)
+    assert train.main(["--resume", str(run), "--total-timesteps", "512", "--no-progress"]) == 0
+    from stable_baselines3 import PPO
+
+    assert PPO.load(run / "model.zip").num_timesteps == 512
+    summary = json.loads((run / "training.json").read_text())
+    assert [s["timesteps"] for s in summary["sessions"]] == [256, 512]
+    assert (run / "part1.monitor.csv").is_file() and (run / "monitor.csv").is_file()
+
+
+def test_two_subprocess_workers(tmp_path):
+    run = _train(tmp_path, "ppo", "--n-envs", "2", steps=512)
+    assert yaml.safe_load((run / "config.yaml").read_text())["n_envs"] == 2
+
+
+def test_ctrl_c_saves_the_model(tmp_path):
+    out = tmp_path / "interrupted"
+    proc = subprocess.Popen([sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
+                             "--out", str(out), "--no-progress"], cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)  # fmt: skip
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(out.glob("checkpoints/*.zip")) and proc.poll() is None:
+        time.sleep(0.5)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    output = proc.communicate(timeout=60)[0].decode()
+    assert proc.returncode == 130, output
+    assert (out / "model.zip").is_file() and "interrupted: model saved" in output
+
+
+def test_model_from_another_observation_space_is_refused(tmp_path):
+    config = tmp_path / "small.yml"
+    config.write_text("env: {neighbours: 2}\n")
+    run = _train(tmp_path, "ppo", "--config", str(config))
+    lone = tmp_path / "lone"
+    lone.mkdir()
+    (run / "model.zip").rename(lone / "model.zip")  # no config.yaml beside it: the env takes its defaults
+    with pytest.raises(ConfigError, match=r"trained on observation space .*\(3, 7\).*\(9, 7\)"):
+        evaluate.evaluate(evaluate.build_parser().parse_args([str(lone / "model.zip"), "--algo", "ppo", "--scenario", "tiny"]))
+    assert evaluate.main([str(lone / "model.zip"), "--algo", "ppo", "--scenario", "tiny"]) == 2
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ("hyperparams: {learning_rat: 0.1}\n", "unknown hyperparameter.*learning_rat"),
+        ("env: {neighbors: 3}\n", "env.neighbors"),
+        ("env: {reward: {colision: -1}}\n", "env.reward.colision"),
+        ("env: {scenario: tiny}\n", "set by --backend/--scenario"),
+        ("algo: trpo\n", "for algo 'trpo'"),
+        ("optimiser: adam\n", "unknown key.*optimiser"),
+        ("[unclosed\n", "not valid YAML"),
+    ],
+)
+def test_bad_config_files(tmp_path, content, match):
+    path = tmp_path / "c.yml"
+    path.write_text(content)
+    with pytest.raises(ConfigError, match=match):
+        resolve("ppo", "tiny", path)
+
+
+def test_cli_errors_are_one_line(tmp_path, capsys):
+    assert train.main(["--scenario", "nowhere", "--out", str(tmp_path / "x"), "--total-timesteps", "10"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("train: error: unknown scenario 'nowhere'") and "\n" not in err
+    assert evaluate.main([str(tmp_path / "missing")]) == 2
+    assert "no model at" in capsys.readouterr().err
+
+
+def test_eval_seeds_are_disjoint_from_training_seeds():
+    assert eval_seed(0, 0) == EVAL_SEED_BASE
+    assert len({eval_seed(s, k) for s in range(5) for k in range(50)}) == 250
+    with pytest.raises(ConfigError, match="--seed must be"):
+        train.train(train.build_parser().parse_args(["--seed", str(EVAL_SEED_BASE), "--scenario", "tiny"]))

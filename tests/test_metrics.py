@@ -1,0 +1,48 @@
+import math
+
+import pytest
+
+from agents.ahp import PAPER_WEIGHTS
+from agents.compare import mean_ci, t_critical
+from agents.metrics import EpisodeRecorder, aggregate, collision_score, markdown_table
+
+
+def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0):
+    return {
+        "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
+        "collided": collided, "arrived": arrived, "speed": speed, "ttc": ttc, "time": time,
+    }  # fmt: skip
+
+
+def test_collision_score_eq13_reads_per_thousand_steps_and_is_clipped():
+    assert collision_score(0, 5000) == 1.0
+    assert collision_score(1, 5000) == pytest.approx(0.8)
+    assert collision_score(1.35, 5000) == pytest.approx(0.73)  # the paper's TRPO: ~1.4 collisions in its test
+    assert collision_score(10, 5000) == 0.0  # eq. 13 gives -1: clipped
+
+
+def test_recorder_and_aggregate():
+    a = EpisodeRecorder(1, {"entry": "in0", "exit": "out2"})
+    a.add(1.0, _info(lc=1.0, eff=0.4), False, False)
+    a.add(2.0, _info(lc=0.5, eff=0.6, arrived=True, time=2.0), True, False)
+    b = EpisodeRecorder(2, {})
+    b.add(0.5, _info(lc=0.0, eff=0.2, collided=True), True, False)
+    episodes = [a.finish(), b.finish()]
+    assert episodes[0].success and not episodes[1].success
+    result = aggregate(episodes, PAPER_WEIGHTS)
+    assert result["indicators"]["lane_centering"] == pytest.approx((0.75 + 0.0) / 2)  # mean of episode means
+    assert result["indicators"]["efficiency"] == pytest.approx((0.5 + 0.2) / 2)
+    assert result["indicators"]["collision"] == 0.0  # 1 collision in 3 steps
+    assert result["success_rate"] == 0.5 and result["collisions"] == 1 and result["total_steps"] == 3
+    assert result["mean_return"] == pytest.approx(1.75)
+    expected_total = sum(PAPER_WEIGHTS[k] * v for k, v in result["indicators"].items())
+    assert result["total"] == pytest.approx(expected_total)
+    table = markdown_table({**result, "weights": PAPER_WEIGHTS}, "t")
+    assert "collision score (eq. 13)" in table and "success rate" in table
+
+
+def test_confidence_interval():
+    mean, half = mean_ci([1.0, 2.0, 3.0])
+    assert mean == 2.0 and half == pytest.approx(4.303 * 1.0 / math.sqrt(3))
+    assert mean_ci([5.0]) == (5.0, 0.0)
+    assert t_critical(40) == 1.96 and t_critical(11) == t_critical(10)
