@@ -42,6 +42,8 @@ class Command:
     """Longitudinal acceleration (m/s^2), already clamped to [-MAX_BRAKE, MAX_ACCEL]."""
     lateral_speed: float
     """Lateral speed relative to the lane (m/s, + = left)."""
+    steering: float = 0.0
+    """The raw steering action in [-1, 1], for highway-env's native steering-angle mode only."""
 
 
 def validate(action: object) -> np.ndarray:
@@ -66,7 +68,7 @@ def to_command(action: np.ndarray) -> Command:
     """Map a validated, clipped action to a :class:`Command`."""
     throttle, steering = float(action[0]), float(action[1])
     acceleration = throttle * (MAX_ACCEL if throttle >= 0 else MAX_BRAKE)
-    return Command(acceleration=acceleration, lateral_speed=-steering * MAX_LATERAL_SPEED)
+    return Command(acceleration=acceleration, lateral_speed=-steering * MAX_LATERAL_SPEED, steering=steering)
 
 
 def throttle_for(acceleration: float) -> float:

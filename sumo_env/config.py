@@ -18,6 +18,7 @@ T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
 SUMO_INTERFACES = ("libsumo", "traci")
+STEERING_MODES = ("lateral", "angle")
 
 
 @dataclass(frozen=True)
@@ -81,12 +82,17 @@ class EnvConfig:
     """Velocities are divided by this (m/s) and clipped to [-1, 1]."""
     max_speed: float = 20.0
     """The ego's maximum achievable speed v_max (m/s): the env clamps to it; used in eq. 5 and VSP_max."""
+    demand_scale: float = 1.0
+    """Multiplies the scenario's human demand (veh/h per entry->exit pair), on both backends."""
     max_episode_time: float | None = None
     """Simulated seconds before truncation; None takes the scenario's value."""
     sumo_interface: str = "libsumo"
     """SUMO backend only: "libsumo" (embedded, fast) or "traci" (socket; also serves sumo-gui)."""
     sumo_gui: bool = False
     """SUMO backend only: run sumo-gui (needs sumo_interface="traci" and a display)."""
+    steering_mode: str = "lateral"
+    """"lateral": steering is a lateral speed relative to the lane (both backends, the default);
+    "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway backend only)."""
     reward: RewardConfig = field(default_factory=RewardConfig)
     """Reward weights and clips (a mapping of RewardConfig fields is accepted)."""
 
@@ -97,6 +103,7 @@ class EnvConfig:
             raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
         if self.sumo_interface not in SUMO_INTERFACES:
             raise ConfigError(f"sumo_interface must be one of {SUMO_INTERFACES}, got {self.sumo_interface!r}")
+        self._check_backend_options()
         if self.sumo_gui and self.sumo_interface != "traci":
             raise ConfigError("sumo_gui=True needs sumo_interface='traci' (sumo-gui is unreliable through libsumo)")
         if not (isinstance(self.neighbours, int) and 0 <= self.neighbours <= 64):
@@ -108,11 +115,26 @@ class EnvConfig:
             raise ConfigError(
                 f"control_period ({self.control_period}) must be a positive multiple of step_length ({self.step_length})"
             )
+        if not self.demand_scale >= 0:
+            raise ConfigError(f"demand_scale must be >= 0, got {self.demand_scale}")
         for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
         if isinstance(self.reward, Mapping):
             object.__setattr__(self, "reward", from_mapping(RewardConfig, self.reward, where="reward"))
+
+    def _check_backend_options(self) -> None:
+        """Options that only one backend understands are refused on the other, naming both."""
+        if self.steering_mode not in STEERING_MODES:
+            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
+        only = {"sumo": {"sumo_interface": "libsumo", "sumo_gui": False}, "highway": {"steering_mode": "lateral"}}
+        for owner, options in only.items():
+            for name, default in options.items():
+                if self.backend != owner and getattr(self, name) != default:
+                    raise ConfigError(
+                        f"option {name}={getattr(self, name)!r} is only supported by backend {owner!r}, "
+                        f"not by backend {self.backend!r}"
+                    )
 
     @property
     def substeps(self) -> int:

@@ -68,8 +68,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             self.config = from_mapping(EnvConfig, {"backend": backend, **options})
         else:
             self.config = from_mapping(EnvConfig, options)
-        self.scenario: Scenario = load_scenario(self.config.scenario)
-        self.backend: Backend = make_backend(self.config, self.scenario) if isinstance(backend, str) else backend
+        self.backend: Backend = make_backend(self.config) if isinstance(backend, str) else backend
+        self.scenario: Scenario = getattr(self.backend, "scenario", None) or load_scenario(self.config.scenario)
         self.observation_space = observation.observation_space(self.config)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.max_time = self.config.max_episode_time or self.scenario.episode.max_time

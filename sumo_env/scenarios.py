@@ -91,7 +91,8 @@ class Scenario:
     """A resolved scenario: files plus metadata."""
 
     name: str
-    network: Path
+    network: Path | None
+    """The SUMO network (None for a highway-env-only scenario)."""
     routes: Path | None = None
     description: str = ""
     traffic: TrafficConfig = field(default_factory=TrafficConfig)

@@ -133,3 +133,12 @@ def test_eval_seeds_are_disjoint_from_training_seeds():
     assert len({eval_seed(s, k) for s in range(5) for k in range(50)}) == 250
     with pytest.raises(ConfigError, match="--seed must be"):
         train.train(train.build_parser().parse_args(["--seed", str(EVAL_SEED_BASE), "--scenario", "tiny"]))
+
+
+def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
+    out = tmp_path / "cross"
+    assert train.main(["--algo", "ppo", "--scenario", "roundabout", "--total-timesteps", "128", "--out", str(out),
+                       "--no-progress"]) == 0  # fmt: skip
+    assert evaluate.main([str(out), "--backend", "highway", "--episodes", "1", "--no-progress"]) == 0
+    result = json.loads((out / "eval" / "roundabout-highway" / "eval.json").read_text())
+    assert result["backend"] == "highway" and result["train_backend"] == "sumo" and result["episodes"] == 1

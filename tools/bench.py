@@ -9,7 +9,11 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   step) and in the strict case of one simulation step per env step,
 * their ratios to the raw rate (target >= 0.8 at the default control period),
 * median ``reset()`` time without a seed (restore a saved traffic state, insert the ego;
-  target < 10 ms) and with a seed (restart SUMO and warm up).
+  target < 10 ms) and with a seed (restart SUMO and warm up),
+* the highway backend's env step rate and stock highway-env ``roundabout-v0`` (continuous
+  action, same simulation and policy frequencies) with their mean vehicle counts, and the
+  ratios: highway backend / stock (target >= 3) and SUMO env / stock in simulated seconds
+  per wall-clock second (target >= 25).
 
 Prints a table; ``--json PATH`` also writes the figures.
 
@@ -99,6 +103,71 @@ def bench_sumo(scenario: str, steps: int, repeats: int, resets: int) -> dict[str
     return results
 
 
+def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float = 1.0) -> dict[str, float]:
+    """Our highway backend vs stock highway-env roundabout-v0, same frequencies (10 Hz sim, 2 Hz policy).
+
+    Stock: highway-env's RoundaboutEnv with ContinuousAction, its Kinematics observation and
+    rewards, patched only where it crashes (``_rewards`` compares an array action with ints).
+    Both run the same fixed action; mean vehicle counts are reported beside the rates, since
+    the stock env spawns 5 vehicles once while ours keeps the SUMO scenario's inflow.
+    """
+    import numpy as np
+    from highway_env.envs.roundabout_env import RoundaboutEnv
+
+    class StockRoundabout(RoundaboutEnv):
+        def _rewards(self, action):  # the one fix: highway-env 1.12.1 crashes here with ContinuousAction
+            rewards = super()._rewards(0)
+            rewards["lane_change_reward"] = False
+            return rewards
+
+    ours = gym.make(sumo_env.ENV_ID, backend="highway", scenario=scenario, demand_scale=demand_scale, disable_env_checker=True)
+    controller = LaneFollower(ours.unwrapped.config)
+    period = ours.unwrapped.config.control_period
+    stock = StockRoundabout(config={
+        "action": {"type": "ContinuousAction"}, "simulation_frequency": round(1 / ours.unwrapped.config.step_length),
+        "policy_frequency": round(1 / period), "duration": 1e9,
+    })  # fmt: skip
+    ours_rates, stock_rates, ours_counts, stock_counts = [], [], [], []
+    action = np.array([0.1, 0.0], dtype=np.float32)
+    for seed in range(repeats):
+        obs, _ = ours.reset(seed=seed)
+        n, busy, counts = 0, 0.0, []
+        while n < steps:
+            act, _ = controller.predict(obs)
+            t0 = time.perf_counter()
+            obs, _, terminated, truncated, _ = ours.step(act)
+            busy += time.perf_counter() - t0
+            counts.append(len(ours.unwrapped.backend._road.vehicles))
+            n += 1
+            if terminated or truncated:
+                obs, _ = ours.reset()
+        ours_rates.append(n / busy)
+        ours_counts.append(statistics.fmean(counts))
+        stock.reset(seed=seed)
+        n, busy, counts = 0, 0.0, []
+        while n < steps:
+            t0 = time.perf_counter()
+            _, _, terminated, truncated, _ = stock.step(action)
+            busy += time.perf_counter() - t0
+            counts.append(len(stock.road.vehicles))
+            n += 1
+            if terminated or truncated:
+                stock.reset()
+        stock_rates.append(n / busy)
+        stock_counts.append(statistics.fmean(counts))
+    ours.close()
+    stock.close()
+    rate, stock_rate = statistics.median(ours_rates), statistics.median(stock_rates)
+    return {
+        "highway_env_steps_per_s": rate,
+        "highway_vehicles_mean": statistics.fmean(ours_counts),
+        "stock_highway_env_steps_per_s": stock_rate,
+        "stock_vehicles_mean": statistics.fmean(stock_counts),
+        "highway_to_stock_ratio": rate / stock_rate,
+        "stock_sim_s_per_s": stock_rate * period,
+    }
+
+
 ROWS = [
     ("raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
     ("env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
@@ -108,6 +177,15 @@ ROWS = [
     ("env / raw, 1 sim step per env step", "env_to_raw_ratio_strict", "ratio", ""),
     ("reset (restore state + insert ego)", "reset_ms_median", "ms", "< 10"),
     ("seeded reset (restart SUMO + warm-up)", "seeded_reset_ms_median", "ms", ""),
+    ("highway backend env step (10 Hz sim, 2 Hz policy)", "highway_env_steps_per_s", "steps/s", ""),
+    ("  its mean vehicle count", "highway_vehicles_mean", "vehicles", ""),
+    ("stock highway-env roundabout-v0, continuous, same Hz", "stock_highway_env_steps_per_s", "steps/s", ""),
+    ("  its mean vehicle count", "stock_vehicles_mean", "vehicles", ""),
+    ("highway backend / stock highway-env", "highway_to_stock_ratio", "ratio", ">= 3"),
+    ("highway backend, demand thinned to the stock count", "highway_env_steps_per_s_light", "steps/s", ""),
+    ("  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
+    ("  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
+    ("SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
 ]
 
 
@@ -127,9 +205,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=2000, help="steps per timed run")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--resets", type=int, default=50)
+    parser.add_argument("--highway-steps", type=int, default=200, help="env steps per timed highway run")
+    parser.add_argument("--no-highway", action="store_true", help="skip the highway-env figures")
+    parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
+    if not args.no_highway:
+        results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
+        # the same comparison with our inflow thinned to the stock env's vehicle count
+        light = bench_highway(args.scenario, args.highway_steps, args.repeats, demand_scale=args.light_demand)
+        results.update({f"{k}_light": v for k, v in light.items() if not k.startswith("stock")})
+        sumo_sim_s = results["env_sim_steps_per_s_default"] * 0.1  # step_length 0.1 s
+        results["sumo_to_stock_sim_time_ratio"] = sumo_sim_s / results["stock_sim_s_per_s"]
     print(f"scenario {args.scenario}, {args.steps} steps x {args.repeats} repeats, {platform.processor() or platform.machine()}")
     print(table(results))
     if args.json:

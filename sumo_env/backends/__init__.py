@@ -9,17 +9,21 @@ from sumo_env.errors import ConfigError
 if TYPE_CHECKING:
     from sumo_env.backends.base import Backend
     from sumo_env.config import EnvConfig
-    from sumo_env.scenarios import Scenario
 
 BACKENDS = ("sumo", "highway")
 
 
-def make_backend(config: EnvConfig, scenario: Scenario) -> Backend:
-    """Build the backend named by ``config.backend``."""
+def make_backend(config: EnvConfig) -> Backend:
+    """Build the backend named by ``config.backend`` for ``config.scenario``."""
     if config.backend == "sumo":
         from sumo_env.backends.sumo import SumoBackend
+        from sumo_env.scenarios import load_scenario
 
-        return SumoBackend(config, scenario)
+        return SumoBackend(config, load_scenario(config.scenario))
     if config.backend == "highway":
-        raise ConfigError("backend 'highway' is not available yet (issue #3); use backend='sumo'")
+        try:
+            from sumo_env.backends.highway import HighwayBackend
+        except ImportError as exc:  # highway-env is an optional extra
+            raise ConfigError(f"backend 'highway' needs highway-env: pip install 'sumo-env[highway]' ({exc})") from exc
+        return HighwayBackend(config)
     raise ConfigError(f"unknown backend {config.backend!r}; known: {', '.join(BACKENDS)}")

@@ -8,6 +8,7 @@ import numpy as np
 
 from sumo_env.action import Command
 from sumo_env.frame import Frame
+from sumo_env.scenarios import Scenario
 
 
 class Backend(Protocol):
@@ -20,6 +21,8 @@ class Backend(Protocol):
 
     #: Origin of the ego's observed position (e.g. the roundabout centre), world metres.
     reference_point: tuple[float, float]
+    #: The scenario's metadata (episode length, demand) as this backend runs it.
+    scenario: Scenario
 
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
         """Start an episode; ``route`` = (entry, exit) fixes the ego's route."""

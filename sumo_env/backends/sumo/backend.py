@@ -19,6 +19,7 @@ Episode life cycle:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import tempfile
 import weakref
@@ -92,7 +93,10 @@ class SumoBackend:
         self._tmp = tempfile.TemporaryDirectory(prefix="sumo_env_")
         tmp = Path(self._tmp.name)
         if scenario.routes is None:
-            self._route_files = [demand.write_routes(tmp / "demand.rou.xml", self.network.od_pairs, scenario.traffic)]
+            traffic = dataclasses.replace(
+                scenario.traffic, vehicles_per_hour=scenario.traffic.vehicles_per_hour * config.demand_scale
+            )
+            self._route_files = [demand.write_routes(tmp / "demand.rou.xml", self.network.od_pairs, traffic)]
         else:
             ego_file = tmp / "ego.rou.xml"
             ego_file.write_text(demand.ego_type_xml())
@@ -249,7 +253,7 @@ class SumoBackend:
         self._ego_min_gap = sim.vehicle.getMinGap(EGO)
         self._ego_gone = False
         self._route_length = sum(self.network.edge_length(e) for e in route)
-        self._episode = {"entry": entry, "exit": exit_, "route": route, "sumo_seed": self._seed}
+        self._episode = {"entry": entry, "exit": exit_, "route": route, "simulator_seed": self._seed}
         self._last = None
         self._last = self._frame(collided=False, arrived=False, teleported=False, acceleration=0.0)
         return self._last

@@ -1,0 +1,125 @@
+"""One contract over both backends: same spaces, info keys, API checks, determinism, errors."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import sumo_env
+from sumo_env.controllers import LaneFollower
+from sumo_env.errors import ConfigError, ScenarioError
+
+BACKENDS = ["sumo", "highway"]
+
+
+@pytest.fixture(params=BACKENDS)
+def env(request):
+    env = gym.make(sumo_env.ENV_ID, backend=request.param, scenario="roundabout")
+    yield env
+    env.close()
+
+
+def _episode(env, seed, steps=40):
+    policy = LaneFollower(env.unwrapped.config)
+    obs, info = env.reset(seed=seed)
+    out, infos = [obs], [info]
+    for _ in range(steps):
+        action, _ = policy.predict(obs)
+        obs, reward, terminated, truncated, info = env.step(action)
+        out.append(np.append(obs.ravel(), reward))
+        infos.append(info)
+        if terminated or truncated:
+            break
+    return out, infos
+
+
+def test_spaces_are_identical_across_backends():
+    spaces = []
+    for backend in BACKENDS:
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout")
+        spaces.append((env.observation_space, env.action_space))
+        env.close()
+    assert spaces[0] == spaces[1]
+
+
+def test_check_env(env):
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(env.unwrapped, warn=True)
+
+
+def test_info_keys_are_the_same_on_both_backends():
+    keys = []
+    for backend in BACKENDS:
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout")
+        _, infos = _episode(env, seed=1, steps=3)
+        env.close()
+        keys.append((set(infos[0]), set(infos[-1]), set(infos[-1]["rewards"])))
+    assert keys[0] == keys[1]
+
+
+def test_same_seed_same_episode_different_seed_differs(env):
+    first, _ = _episode(env, seed=21)
+    again, _ = _episode(env, seed=21)
+    other, _ = _episode(env, seed=22)
+    assert len(first) == len(again)
+    for a, b in zip(first, again, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert len(first) != len(other) or any(not np.array_equal(a, b) for a, b in zip(first, other, strict=False))
+
+
+def test_lane_follower_drives_and_reports_progress(env):
+    _, infos = _episode(env, seed=3, steps=30)
+    assert infos[-1]["progress"] > 30.0 and not infos[-1]["collided"]
+    # within the lane (highway-env's entry lanes meet its ring up to ~1.5 m off the ring lane's centre)
+    assert all(abs(i["lane_offset"]) < i["lane_width"] / 2 for i in infos[1:])
+
+
+def test_unknown_scenario_on_highway_names_the_backend():
+    with pytest.raises(ScenarioError, match="not available on backend 'highway'.*roundabout, roundabout2, highway, merge"):
+        gym.make(sumo_env.ENV_ID, backend="highway", scenario="tiny")
+
+
+@pytest.mark.parametrize(
+    "backend, option, match",
+    [
+        ("highway", {"sumo_interface": "traci"}, "sumo_interface='traci' is only supported by backend 'sumo'"),
+        ("highway", {"sumo_gui": True}, "only supported by backend 'sumo'"),
+        ("sumo", {"steering_mode": "angle"}, "steering_mode='angle' is only supported by backend 'highway'"),
+    ],
+)
+def test_option_of_the_other_backend_is_refused(backend, option, match):
+    with pytest.raises(ConfigError, match=match):
+        gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", **option)
+
+
+def test_highway_native_steering_angle_mode():
+    env = gym.make(sumo_env.ENV_ID, backend="highway", scenario="roundabout", steering_mode="angle")
+    try:
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(np.array([0.0, 1.0], dtype=np.float32))  # full right wheel angle
+        _, _, _, _, info = env.step(np.array([0.0, 1.0], dtype=np.float32))
+        assert info["lane_offset"] < -0.5  # the car turned right off the lane centre
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("scenario", ["highway", "merge", "roundabout2"])
+def test_other_highway_scenarios_run(scenario):
+    env = gym.make(sumo_env.ENV_ID, backend="highway", scenario=scenario)
+    try:
+        _, infos = _episode(env, seed=0, steps=10)
+        assert infos[-1]["progress"] > 10.0 and infos[0]["route"]
+    finally:
+        env.close()
+
+
+def test_demand_scale_changes_traffic_on_both_backends():
+    for backend in BACKENDS:
+        counts = []
+        for scale in (0.0, 2.0):
+            env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", demand_scale=scale, sensing_radius=500.0)
+            obs, _ = env.reset(seed=5)
+            counts.append(int(obs[1:, 0].sum()))
+            env.close()
+        assert counts[0] == 0 and counts[1] > 0, (backend, counts)

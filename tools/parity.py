@@ -1,0 +1,63 @@
+"""Parity: the same scripted controller through the same roundabout on both simulators.
+
+Runs the lane follower on ``--episodes`` test episodes per backend (same seeds, the
+paper's evaluation) and prints a side-by-side table of its metrics; ``--out`` keeps
+both eval.json files and ``parity.md``.
+
+Usage::
+
+    python tools/parity.py --scenario roundabout --episodes 50
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from agents import evaluate  # noqa: E402
+
+ROWS = [
+    ("collision score (eq. 13)", lambda r: r["indicators"]["collision"], "{:.4f}"),
+    ("lane-centering", lambda r: r["indicators"]["lane_centering"], "{:.4f}"),
+    ("efficiency", lambda r: r["indicators"]["efficiency"], "{:.4f}"),
+    ("comfort", lambda r: r["indicators"]["comfort"], "{:.4f}"),
+    ("energy", lambda r: r["indicators"]["energy"], "{:.4f}"),
+    ("total (Table II weights)", lambda r: r["total"], "{:.4f}"),
+    ("success rate", lambda r: r["success_rate"], "{:.0%}"),
+    ("collisions per episode", lambda r: r["collisions_per_episode"], "{:.3f}"),
+    ("mean speed (m/s)", lambda r: r["mean_speed"], "{:.2f}"),
+    ("mean episode time (s)", lambda r: r["mean_episode_time"], "{:.1f}"),
+]
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scenario", default="roundabout")
+    p.add_argument("--episodes", type=int, default=50)
+    p.add_argument("--controller", default="lane-follower")
+    p.add_argument("--out", type=Path, default=Path("runs/parity"))
+    args = p.parse_args(argv)
+    results = {}
+    for backend in ("sumo", "highway"):
+        out = args.out / backend
+        code = evaluate.main(["--controller", args.controller, "--backend", backend, "--scenario", args.scenario,
+                              "--episodes", str(args.episodes), "--seed", "0", "--out", str(out)])  # fmt: skip
+        if code:
+            return code
+        results[backend] = json.loads((out / "eval.json").read_text())
+    lines = [f"| {args.controller} on {args.scenario}, {args.episodes} test episodes | SUMO | highway-env |", "|---|---|---|"]
+    for label, get, fmt in ROWS:
+        lines.append(f"| {label} | {fmt.format(get(results['sumo']))} | {fmt.format(get(results['highway']))} |")
+    table = "\n".join(lines) + "\n"
+    (args.out / "parity.md").write_text(table)
+    print(table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
