@@ -44,7 +44,8 @@ def stabilisation_episode(rewards: np.ndarray, window: int | None = None, tolera
 
     The final level is the mean of the last ``window`` episodes; the band is
     ``tolerance * max(|final|, spread)`` where spread is the rolling mean's range, so a curve
-    that ends near zero still gets a band. None if there are fewer than 2 windows of episodes.
+    that ends near zero still gets a band. None with fewer than 2 windows of episodes, or when
+    the reward has not stayed in the band for at least one window.
     """
     n = len(rewards)
     window = window or max(10, n // 20)
@@ -55,7 +56,7 @@ def stabilisation_episode(rewards: np.ndarray, window: int | None = None, tolera
     band = tolerance * max(abs(final), float(smooth.max() - smooth.min()), 1e-9)
     outside = np.nonzero(np.abs(smooth - final) > band)[0]
     first = 0 if len(outside) == 0 else int(outside[-1]) + 1
-    return first if first < n else None
+    return first if first <= n - window else None  # stable for at least one window, or not (yet) stable
 
 
 def plot_training_curve(run_dir: Path, out: Path | None = None, title: str = "") -> dict[str, Any]:

@@ -13,9 +13,9 @@ import sumo_env
 EVAL_SEED_BASE = 1_000_000
 
 
-def make_env(backend: str, scenario: str, env_options: dict[str, Any] | None = None) -> gym.Env:
+def make_env(backend: str, scenario: str, env_options: dict[str, Any] | None = None, render_mode: str | None = None) -> gym.Env:
     """One driving env (the env checker is Gymnasium's default: on)."""
-    return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, **(env_options or {}))
+    return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
 
 
 def env_factory(backend: str, scenario: str, env_options: dict[str, Any] | None = None) -> Callable[[], gym.Env]:

@@ -43,6 +43,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
     p.add_argument("--stochastic", action="store_true", help="sample actions instead of the deterministic policy")
     p.add_argument("--out", type=Path, help="output folder (default: <run>/eval/<scenario>-<backend>)")
+    p.add_argument("--video", type=int, default=0, metavar="N", help="record the first N test episodes as GIFs")
+    p.add_argument("--plots", type=int, default=1, metavar="N", help="trajectory and time-series plots of the first N episodes")
     p.add_argument("--no-progress", action="store_true")
     return p
 
@@ -94,7 +96,10 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         backend, scenario, env_options = args.backend or "sumo", args.scenario or "roundabout", {}
         seed = args.seed or 0
         label = args.controller
-    env = make_env(backend, scenario, env_options)
+    if args.video < 0 or args.plots < 0:
+        raise ConfigError("--video and --plots take a number of episodes >= 0")
+    out = args.out or _default_out(args, scenario, backend)
+    env = make_env(backend, scenario, env_options, render_mode="rgb_array" if args.video else None)
     try:
         if args.model is not None:
             import torch
@@ -104,9 +109,10 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
             check_spaces(model, env, model_path)
         else:
             model = make_controller(args.controller, env.unwrapped.config)
-        episodes = _run_episodes(
-            env, model, seed, args.episodes, deterministic=not args.stochastic, progress=not args.no_progress
-        )
+        episodes, media = _run_episodes(
+            env, model, seed, args.episodes, deterministic=not args.stochastic, progress=not args.no_progress,
+            out=out, video=args.video, plots=args.plots, title=f"{label} on {scenario} ({backend})",
+        )  # fmt: skip
     finally:
         env.close()
     result = aggregate(episodes, weights)
@@ -124,10 +130,10 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
             "weights": weights,
             "weights_source": weights_source,
             "deterministic": not args.stochastic,
+            "media": [str(p.relative_to(out)) for p in media],
             "episode_records": records_as_dicts(episodes),
         }
     )
-    out = args.out or _default_out(args, scenario, backend)
     out.mkdir(parents=True, exist_ok=True)
     (out / "eval.json").write_text(json.dumps(result, indent=2) + "\n")
     title = f"{label} on {scenario} ({backend}), {result['episodes']} test episodes"
@@ -146,25 +152,42 @@ def _default_out(args: argparse.Namespace, scenario: str, backend: str) -> Path:
     return Path("runs") / f"controller-{args.controller}" / "eval" / name
 
 
-def _run_episodes(env: Any, policy: Any, seed: int, n: int, deterministic: bool, progress: bool) -> list:
+def _run_episodes(
+    env: Any, policy: Any, seed: int, n: int, deterministic: bool, progress: bool,
+    out: Path, video: int = 0, plots: int = 0, title: str = "",
+) -> tuple[list, list[Path]]:  # fmt: skip
     from tqdm.auto import tqdm
 
-    episodes = []
+    from agents import plots as plotting
+
+    episodes, media = [], []
     bar = tqdm(range(n), unit="episode", disable=not progress, mininterval=0.5 if sys.stderr.isatty() else 10.0)
     for k in bar:
         episode_seed = eval_seed(seed, k)
         obs, info = env.reset(seed=episode_seed)
-        recorder = EpisodeRecorder(episode_seed, info)
+        recorder = EpisodeRecorder(episode_seed, info, trace=k < plots)
+        frames = [env.render()] if k < video else None
         done = False
         while not done:
             action, _ = policy.predict(obs, deterministic=deterministic)
             obs, reward, terminated, truncated, info = env.step(action)
             recorder.add(reward, info, terminated, truncated)
+            if frames is not None:
+                frames.append(env.render())
             done = terminated or truncated
         episodes.append(recorder.finish())
+        if frames is not None or recorder.trace is not None:
+            (out / "media").mkdir(parents=True, exist_ok=True)
+        if frames is not None:
+            media.append(plotting.write_gif(frames, out / "media" / f"episode{k}.gif", fps=env.metadata["render_fps"]))
+        if recorder.trace is not None:
+            name = f"{title}, test episode {k} ({info.get('time', 0):.0f} s)"
+            road = env.unwrapped.backend.road_geometry()
+            media.append(plotting.plot_trajectory(recorder.trace, road, out / "media" / f"episode{k}-trajectory.png", name))
+            media.append(plotting.plot_series(recorder.trace, out / "media" / f"episode{k}-series.png", name))
         successes = sum(e.success for e in episodes)
         bar.set_postfix(success=f"{successes}/{len(episodes)}", collisions=sum(e.collided for e in episodes), refresh=False)
-    return episodes
+    return episodes, media
 
 
 def main(argv: list[str] | None = None) -> int:

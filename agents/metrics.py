@@ -42,13 +42,20 @@ class EpisodeRecord:
     min_ttc: float = math.inf
 
 
-class EpisodeRecorder:
-    """Accumulates one episode's steps."""
+TRACE_KEYS = ("time", "x", "y", "speed", "speed_limit", "acceleration", "lane_offset", "ttc")
 
-    def __init__(self, seed: int, reset_info: dict[str, Any]):
+
+class EpisodeRecorder:
+    """Accumulates one episode's steps (and, with ``trace=True``, keeps every step for plots)."""
+
+    def __init__(self, seed: int, reset_info: dict[str, Any], trace: bool = False):
         self.record = EpisodeRecord(seed=seed, entry=str(reset_info.get("entry", "")), exit=str(reset_info.get("exit", "")))
         self._sums = dict.fromkeys(STEP_TERMS.values(), 0.0)
         self._speed = 0.0
+        self.trace: dict[str, Any] | None = None
+        if trace:
+            self.trace = {k: [float(reset_info.get(k, 0.0))] for k in TRACE_KEYS}
+            self.trace["rewards"] = {}
 
     def add(self, reward: float, info: dict[str, Any], terminated: bool, truncated: bool) -> None:
         r = self.record
@@ -61,6 +68,11 @@ class EpisodeRecorder:
         r.collided |= bool(info["collided"])
         r.arrived |= bool(info["arrived"])
         r.time = float(info["time"])
+        if self.trace is not None:
+            for k in TRACE_KEYS:
+                self.trace[k].append(float(info[k]))
+            for term, value in info["rewards"].items():
+                self.trace["rewards"].setdefault(term, [float("nan")]).append(float(value))
         if terminated or truncated:
             r.truncated = bool(truncated)
             r.success = r.arrived and not r.collided

@@ -15,7 +15,9 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import signal
 import sys
+import threading
 import time
 from collections import deque
 from pathlib import Path
@@ -237,8 +239,17 @@ def _latest_model(run_dir: Path) -> Path:
     return max(existing, key=lambda p: p.stat().st_mtime)
 
 
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    # Ctrl-C (and a polite kill) must reach us as KeyboardInterrupt, so the model is saved, even when
+    # we were started from a shell that ignores SIGINT for background jobs (nohup, CI)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, _interrupt)
+        signal.signal(signal.SIGTERM, _interrupt)
     try:
         train(args)
     except SumoEnvError as exc:

@@ -93,6 +93,10 @@ class EnvConfig:
     steering_mode: str = "lateral"
     """"lateral": steering is a lateral speed relative to the lane (both backends, the default);
     "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway backend only)."""
+    render_size: int = 600
+    """Width and height (pixels) of render_mode="rgb_array" frames."""
+    render_view_radius: float = 60.0
+    """Half the width (m) of the area an rgb_array frame shows around the ego."""
     reward: RewardConfig = field(default_factory=RewardConfig)
     """Reward weights and clips (a mapping of RewardConfig fields is accepted)."""
 
@@ -117,7 +121,9 @@ class EnvConfig:
             )
         if not self.demand_scale >= 0:
             raise ConfigError(f"demand_scale must be >= 0, got {self.demand_scale}")
-        for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed"):
+        if not (isinstance(self.render_size, int) and 32 <= self.render_size <= 4096):
+            raise ConfigError(f"render_size must be an integer in [32, 4096], got {self.render_size!r}")
+        for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed", "render_view_radius"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
         if isinstance(self.reward, Mapping):

@@ -13,7 +13,7 @@ from sumo_env import action as action_map
 from sumo_env import observation, reward
 from sumo_env.backends import make_backend
 from sumo_env.backends.base import Backend
-from sumo_env.config import EnvConfig, from_mapping
+from sumo_env.config import EnvConfig, from_mapping, replace
 from sumo_env.errors import ConfigError
 from sumo_env.frame import Frame
 from sumo_env.scenarios import Scenario, load_scenario
@@ -52,29 +52,41 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``speed``, ``speed_limit``,
     ``acceleration``, ``vsp``, ``collided``, ``arrived``, ``wrong_lane``, ``teleported``,
-    ``time``, ``progress``, ``is_success`` (arrived without collision), and at reset the
+    ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
     backend's episode facts (``entry``, ``exit``, ``route``...).
+
+    **Rendering**: ``render_mode="rgb_array"`` returns top-down frames (``render_size``
+    pixels square, ``render_view_radius`` metres around the ego) on both backends, with no
+    display; ``"human"`` opens sumo-gui following the ego (SUMO backend, through traci).
+    ``None`` (the default) creates nothing and costs nothing.
 
     **Version history**: v0 - first release.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 2}
 
     def __init__(self, render_mode: str | None = None, backend: str | Backend = "sumo", **options: Any):
-        if render_mode is not None:
-            raise ConfigError(f"render_mode {render_mode!r} is not supported yet; use None")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(f"render_mode {render_mode!r} is not supported; use None, 'rgb_array' or 'human'")
         self.render_mode = render_mode
         if isinstance(backend, str):
             self.config = from_mapping(EnvConfig, {"backend": backend, **options})
         else:
             self.config = from_mapping(EnvConfig, options)
+        if render_mode == "human":
+            if self.config.backend != "sumo" or not isinstance(backend, str):
+                raise ConfigError("render_mode='human' is only supported by backend 'sumo' (sumo-gui); use 'rgb_array'")
+            self.config = replace(self.config, sumo_interface="traci", sumo_gui=True)
         self.backend: Backend = make_backend(self.config) if isinstance(backend, str) else backend
         self.scenario: Scenario = getattr(self.backend, "scenario", None) or load_scenario(self.config.scenario)
         self.observation_space = observation.observation_space(self.config)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.max_time = self.config.max_episode_time or self.scenario.episode.max_time
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_period}
+        self._renderer: Any = None
         self._previous_action: np.ndarray | None = None
         self._frame: Frame | None = None
+        self._last_frame: Frame | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
@@ -83,7 +95,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         if unknown:
             raise ConfigError(f"unknown reset option(s) {', '.join(unknown)}; known: {', '.join(RESET_OPTIONS)}")
         frame = self.backend.reset(seed, self.np_random, route=options.get("route"))
-        self._frame = frame
+        self._frame = self._last_frame = frame
         self._previous_action = None
         info = self._step_info(frame, None, None)
         info.update(self.backend.episode_info())
@@ -101,7 +113,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed)
         terminated = frame.collided or frame.arrived or frame.wrong_lane
         truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
-        self._frame = frame
+        self._frame = self._last_frame = frame
         info = self._step_info(frame, terms, vsp)
         info["action"] = applied
         if terminated or truncated:
@@ -130,8 +142,32 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             "time": frame.time,
             "progress": frame.progress,
             "route_length": frame.route_length,
+            "x": ego.x,
+            "y": ego.y,
             "is_success": bool(frame.arrived and not frame.collided),
         }
+
+    def render(self) -> np.ndarray | None:
+        """rgb_array: a top-down frame around the ego (:mod:`sumo_env.render`); human: sumo-gui follows itself."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._last_frame is None:
+            raise RuntimeError("call reset() before render()")
+        from sumo_env.render import TopDownRenderer, info_text
+
+        if self._renderer is None:
+            self._renderer = TopDownRenderer(
+                self.backend.road_geometry(), self.config.render_size, self.config.render_view_radius
+            )
+        frame = self._last_frame
+        boxes = self.backend.vehicle_boxes()
+        ego = next((b for b in boxes if b.ego), None)  # the ego's box centre (SUMO reports its front bumper)
+        return self._renderer.draw(
+            boxes,
+            centre=(ego.x, ego.y) if ego is not None else (frame.ego.x, frame.ego.y),
+            target=self.backend.target_shape(),
+            text=info_text(frame.ego.speed, frame.ttc, frame.time),
+        )
 
     def close(self) -> None:
         self.backend.close()

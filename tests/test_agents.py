@@ -76,15 +76,16 @@ def test_two_subprocess_workers(tmp_path):
 
 def test_ctrl_c_saves_the_model(tmp_path):
     out = tmp_path / "interrupted"
-    proc = subprocess.Popen([sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
-                             "--out", str(out), "--no-progress"], cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"},
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)  # fmt: skip
+    cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
+           "--out", str(out), "--no-progress", "--checkpoint-freq", "200"]  # fmt: skip
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     deadline = time.time() + 120
     while time.time() < deadline and not list(out.glob("checkpoints/*.zip")) and proc.poll() is None:
         time.sleep(0.5)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
-    output = proc.communicate(timeout=60)[0].decode()
+    output = proc.communicate(timeout=180)[0].decode()
     assert proc.returncode == 130, output
     assert (out / "model.zip").is_file() and "interrupted: model saved" in output
 

@@ -46,3 +46,16 @@ def test_confidence_interval():
     assert mean == 2.0 and half == pytest.approx(4.303 * 1.0 / math.sqrt(3))
     assert mean_ci([5.0]) == (5.0, 0.0)
     assert t_critical(40) == 1.96 and t_critical(11) == t_critical(10)
+
+
+def test_stabilisation_episode():
+    import numpy as np
+
+    from agents.curves import stabilisation_episode
+
+    rising_then_flat = np.concatenate([np.linspace(-20, 10, 100), np.full(200, 10.0)])
+    stable = stabilisation_episode(rising_then_flat, window=20)
+    assert stable is not None and 90 <= stable <= 110
+    jump_at_the_end = np.concatenate([np.zeros(280), np.full(20, 50.0)])
+    assert stabilisation_episode(jump_at_the_end, window=20) is None  # not yet stable for a window
+    assert stabilisation_episode(np.ones(10), window=10) is None  # too short to tell

@@ -13,7 +13,9 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
 * the highway backend's env step rate and stock highway-env ``roundabout-v0`` (continuous
   action, same simulation and policy frequencies) with their mean vehicle counts, and the
   ratios: highway backend / stock (target >= 3) and SUMO env / stock in simulated seconds
-  per wall-clock second (target >= 25).
+  per wall-clock second (target >= 25),
+* the env's step rate with ``render_mode=None``, with ``"rgb_array"`` but ``render()``
+  never called (rendering off must cost nothing), and rendering every step.
 
 Prints a table; ``--json PATH`` also writes the figures.
 
@@ -168,6 +170,36 @@ def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float =
     }
 
 
+def bench_render(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """Env step rate with render_mode None, with "rgb_array" but never rendered, and rendering every step."""
+    rates: dict[str, list[float]] = {"none": [], "rgb_idle": [], "rgb_every_step": []}
+    for label, mode, draw in (("none", None, False), ("rgb_idle", "rgb_array", False), ("rgb_every_step", "rgb_array", True)):
+        env = gym.make(sumo_env.ENV_ID, scenario=scenario, render_mode=mode, disable_env_checker=True)
+        controller = LaneFollower(env.unwrapped.config)
+        for seed in range(repeats):
+            obs, _ = env.reset(seed=seed)
+            n, busy = 0, 0.0
+            while n < steps:
+                action, _ = controller.predict(obs)
+                t0 = time.perf_counter()
+                obs, _, terminated, truncated, _ = env.step(action)
+                if draw:
+                    env.render()
+                busy += time.perf_counter() - t0
+                n += 1
+                if terminated or truncated:
+                    obs, _ = env.reset()
+            rates[label].append(n / busy)
+        env.close()
+    none, idle, every = (statistics.median(rates[k]) for k in ("none", "rgb_idle", "rgb_every_step"))
+    return {
+        "render_none_steps_per_s": none,
+        "render_idle_steps_per_s": idle,
+        "render_idle_to_none_ratio": idle / none,
+        "render_every_step_steps_per_s": every,
+    }
+
+
 ROWS = [
     ("raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
     ("env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
@@ -186,6 +218,10 @@ ROWS = [
     ("  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
     ("  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
     ("SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
+    ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
+    ("SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
+    ("  / render_mode None", "render_idle_to_none_ratio", "ratio", "~1"),
+    ("SUMO env step + render() every step", "render_every_step_steps_per_s", "steps/s", ""),
 ]
 
 
@@ -207,10 +243,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resets", type=int, default=50)
     parser.add_argument("--highway-steps", type=int, default=200, help="env steps per timed highway run")
     parser.add_argument("--no-highway", action="store_true", help="skip the highway-env figures")
+    parser.add_argument("--render-steps", type=int, default=300, help="env steps per timed rendering run")
     parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
+    results.update(bench_render(args.scenario, args.render_steps, args.repeats))
     if not args.no_highway:
         results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
         # the same comparison with our inflow thinned to the stock env's vehicle count

@@ -8,6 +8,7 @@ import numpy as np
 
 from sumo_env.action import Command
 from sumo_env.frame import Frame
+from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import Scenario
 
 
@@ -32,6 +33,18 @@ class Backend(Protocol):
 
     def episode_info(self) -> dict[str, Any]:
         """Backend facts about the current episode for ``info`` (route, entry, exit...)."""
+        ...
+
+    def road_geometry(self) -> RoadGeometry:
+        """The network to draw (world metres), for rgb_array rendering."""
+        ...
+
+    def vehicle_boxes(self) -> list[VehicleBox]:
+        """Every vehicle now, the ego flagged, for rgb_array rendering."""
+        ...
+
+    def target_shape(self) -> np.ndarray | None:
+        """A polyline of the ego's target exit, for rendering."""
         ...
 
     def close(self) -> None: ...

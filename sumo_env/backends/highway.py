@@ -61,6 +61,7 @@ from sumo_env.action import Command, integrate_speed
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError
 from sumo_env.frame import EgoState, Frame, Neighbour
+from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import EpisodeConfig, Scenario, TrafficConfig, known_scenarios, load_scenario
 
 #: Steering-angle limit of highway-env's ContinuousAction (rad).
@@ -208,6 +209,15 @@ class _IndexedRoadNetwork(RoadNetwork):
         return min(candidates, key=lambda idx: self.get_lane(idx).distance_with_heading(position, heading))
 
 
+def _polyline(lane: Any, step: float = 2.0) -> np.ndarray:
+    length = min(float(lane.length), 3000.0)
+    return np.array([lane.position(s, 0.0) for s in np.linspace(0.0, length, max(2, int(length / step) + 1))])
+
+
+def _mirrored(points: np.ndarray) -> np.ndarray:
+    return points * np.array([1.0, -1.0])
+
+
 def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
@@ -264,6 +274,7 @@ class HighwayBackend:
         self._pool: list[Road] = []
         self._road: Road | None = None
         self._ego: Vehicle | None = None
+        self._done = True
         self._routes = self._ego_routes()
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
@@ -403,7 +414,7 @@ class HighwayBackend:
         road.vehicles[:] = [v for v in road.vehicles if np.linalg.norm(v.position - spot) > SPAWN_CLEARANCE]
         ego = Vehicle(road, spot, heading=lane.heading_at(start), speed=self.scenario.ego.depart_speed)
         road.vehicles.append(ego)
-        self._road, self._ego = road, ego
+        self._road, self._ego, self._done = road, ego, False
         self._edges, self._lane_ids, self._edge_index = edges, lane_ids, 0
         lengths = [road.network.graph[e[0]][e[1]][0].length for e in edges]
         self._offsets = np.concatenate([[0.0], np.cumsum(lengths)])
@@ -445,7 +456,7 @@ class HighwayBackend:
         return lanes[here], float(s), float(lat), here in continuing, lanes[target], coords[target]
 
     def step(self, command: Command) -> Frame:
-        if self._ego is None or self._last is None:
+        if self._done or self._last is None:
             raise RuntimeError("step() after the episode ended: call reset()")
         road, ego = self._road, self._ego
         speed0 = float(ego.speed)
@@ -469,8 +480,7 @@ class HighwayBackend:
         arrived = not collided and self._progress() >= self._route_length
         frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period)
         self._last = frame
-        if collided or arrived or frame.wrong_lane:
-            self._ego = None
+        self._done = collided or arrived or frame.wrong_lane
         return frame
 
     def _progress(self) -> float:
@@ -570,6 +580,30 @@ class HighwayBackend:
 
     def episode_info(self) -> dict[str, Any]:
         return dict(self._episode)
+
+    # ---------------------------------------------------------------- rendering
+    def road_geometry(self) -> RoadGeometry:
+        road = self._road if self._road is not None else self._pool[0]
+        lanes = []
+        for tos in road.network.graph.values():
+            for lane_list in tos.values():
+                for lane in lane_list:
+                    lanes.append((_mirrored(_polyline(lane)), float(lane.width_at(0.0))))
+        return RoadGeometry(lanes=lanes)
+
+    def vehicle_boxes(self) -> list[VehicleBox]:
+        if self._road is None:
+            return []
+        return [
+            VehicleBox(float(v.position[0]), -float(v.position[1]), -float(v.heading), v.LENGTH, v.WIDTH, ego=v is self._ego)
+            for v in self._road.vehicles
+        ]
+
+    def target_shape(self) -> np.ndarray | None:
+        if self._road is None:
+            return None
+        last = self._edges[-1]
+        return _mirrored(_polyline(self._road.network.graph[last[0]][last[1]][0]))
 
     def close(self) -> None:
         self._road = self._ego = None

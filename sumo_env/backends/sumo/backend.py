@@ -34,6 +34,7 @@ from sumo_env.backends.sumo.network import RoundaboutNetwork
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError
 from sumo_env.frame import EgoState, Frame, Neighbour
+from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import Scenario
 
 EGO = "ego"
@@ -109,6 +110,7 @@ class SumoBackend:
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
         self._ego_gone = True
+        self._type_sizes: dict[str, tuple[float, float]] = {}
 
     # ------------------------------------------------------------------ set-up
     def _ego_pairs(self) -> list[tuple[str, str]]:
@@ -247,6 +249,9 @@ class SumoBackend:
         safety = self.config.sumo_safety
         sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
         sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+        if self.config.sumo_gui:
+            sim.gui.trackVehicle("View #0", EGO)
+            sim.gui.setZoom("View #0", 800)
         sim.vehicle.subscribe(EGO, EGO_VARIABLES)
         sim.vehicle.subscribeContext(EGO, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
         self._best_lane_cache.clear()
@@ -424,6 +429,34 @@ class SumoBackend:
 
     def episode_info(self) -> dict[str, Any]:
         return dict(self._episode)
+
+    # ---------------------------------------------------------------- rendering
+    def road_geometry(self) -> RoadGeometry:
+        net = self.network.net
+        lanes = [(np.array(lane.getShape()), float(lane.getWidth())) for edge in net.getEdges() for lane in edge.getLanes()]
+        areas = [np.array(node.getShape()) for node in net.getNodes() if len(node.getShape()) >= 3]
+        return RoadGeometry(lanes=lanes, areas=areas)
+
+    def vehicle_boxes(self) -> list[VehicleBox]:
+        vehicle = self._sim.vehicle
+        boxes = []
+        for vid in vehicle.getIDList():
+            x, y = vehicle.getPosition(vid)  # SUMO's position is the front bumper's centre
+            heading = math.radians(90.0 - vehicle.getAngle(vid))
+            type_id = vehicle.getTypeID(vid)
+            size = self._type_sizes.get(type_id)
+            if size is None:
+                size = self._type_sizes[type_id] = (vehicle.getLength(vid), vehicle.getWidth(vid))
+            length, width = size
+            cx, cy = x - 0.5 * length * math.cos(heading), y - 0.5 * length * math.sin(heading)
+            boxes.append(VehicleBox(cx, cy, heading, length, width, ego=vid == EGO))
+        return boxes
+
+    def target_shape(self) -> np.ndarray | None:
+        exit_edge = self._episode.get("exit")
+        if not exit_edge:
+            return None
+        return np.array(self.network.net.getEdge(exit_edge).getLanes()[0].getShape())
 
     def close(self) -> None:
         global _LIBSUMO_OWNER
