@@ -178,3 +178,22 @@ def test_nan_action_on_sumo_is_refused_and_episode_continues():
         env.step(np.array([0.0, 0.0], dtype=np.float32))
     finally:
         env.close()
+
+
+def test_unseeded_resets_move_the_traffic_pool_on():
+    """Training meets ever newer traffic, not the same few warm-up states again and again."""
+    env = _make(scenario="tiny")
+    try:
+        env.reset(seed=0)
+        backend = env.unwrapped.backend
+        first_pool_end = backend._t0
+        starts = []
+        for _ in range(16):
+            env.reset()
+            starts.append(backend._t0)
+    finally:
+        env.close()
+    warmup = env.unwrapped.scenario.episode.warmup
+    initial_latest = warmup + 3 * 5.0  # the last of the 4 states saved after the warm-up
+    assert first_pool_end <= initial_latest + 0.2
+    assert max(starts) > initial_latest + 5.0

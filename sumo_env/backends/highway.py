@@ -34,7 +34,8 @@ restores highway-env's native semantics (steering = wheel angle, +1 = pi/4 to th
 Human traffic: IDM/MOBIL vehicles enter at every entry with exponential headways at the
 SUMO scenario's volume (veh/h per entry->exit pair), are removed at their exit, and a
 warm-up fills the road before the ego enters. Resets restore a deep copy of a warmed-up
-road (the counterpart of SUMO's saveState/loadState); a seeded reset re-warms.
+road (the counterpart of SUMO's saveState/loadState), and every few resets the newest
+one is simulated on in place of the oldest; a seeded reset re-warms.
 
 **TTC**: the leader on the ego's route lane (gap over closing speed) and, for the other
 vehicles nearby, the time of closest approach at constant velocities when the predicted
@@ -75,6 +76,7 @@ CONFLICT_DISTANCE = 2.5
 #: Traffic states kept after the warm-up, and seconds between them.
 STATE_POOL_SIZE = 4
 STATE_POOL_SPACING = 5.0
+POOL_REFRESH_EVERY = 4
 #: A lane that cannot continue the route ends the episode this many seconds before its end.
 WRONG_LANE_HORIZON = 1.0
 
@@ -384,6 +386,15 @@ class HighwayBackend:
             if i:
                 self._simulate(road, self._rng, STATE_POOL_SPACING)
             self._pool.append(self._copy(road))
+        self._newest = len(self._pool) - 1
+        self._unseeded_resets = 0
+
+    def _advance_pool(self) -> None:
+        """Simulate the newest pooled road on and keep it in place of the oldest (as on SUMO)."""
+        road = self._copy(self._pool[self._newest])
+        self._simulate(road, self._rng, STATE_POOL_SPACING)
+        self._newest = (self._newest + 1) % len(self._pool)
+        self._pool[self._newest] = road
 
     def _copy(self, road: Road) -> Road:
         memo: dict[int, Any] = {id(road.network): road.network}
@@ -394,6 +405,10 @@ class HighwayBackend:
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
         if not self._pool or seed is not None:
             self._warm_up(int(seed) if seed is not None else int(rng.integers(2**31 - 1)))
+        else:
+            self._unseeded_resets += 1
+            if self._unseeded_resets % POOL_REFRESH_EVERY == 0:
+                self._advance_pool()
         road = self._copy(self._pool[int(rng.integers(len(self._pool)))])
         road.np_random = np.random.default_rng(int(rng.integers(2**31 - 1)))
         self._rng = np.random.default_rng(int(rng.integers(2**31 - 1)))

@@ -7,7 +7,8 @@ Episode life cycle:
 2. Every ``reset`` loads one pool state (``loadState``, a few ms, no restart) chosen
    by the env's seeded generator. SUMO's random generator is *not* restored with the
    state, so human drivers behave differently each episode while a given seed still
-   replays the same sequence of episodes.
+   replays the same sequence of episodes; and every few resets the newest state is
+   simulated on and saved over the oldest, so the traffic keeps evolving over training.
 3. The ego is inserted on a random entry with a random exit, its route planned by SUMO.
    Its speed is set each simulation step from the commanded acceleration
    (``setSpeed``), its lateral motion is a sublane move (``changeSublane``) relative to
@@ -66,6 +67,8 @@ LANE_CHANGE_MODE_SAFE = 512
 #: Traffic states saved after the warm-up, and seconds between them.
 STATE_POOL_SIZE = 4
 STATE_POOL_SPACING = 5.0
+#: Every this many unseeded resets the pool moves on (see SumoBackend._advance_pool).
+POOL_REFRESH_EVERY = 4
 #: Give up inserting the ego after this many simulated seconds of a blocked entry.
 MAX_INSERTION_WAIT = 30.0
 #: Look-ahead (m) for the leader and junction foes used in the TTC.
@@ -205,11 +208,31 @@ class SumoBackend:
                 for _ in range(spacing):
                     sim.simulationStep()
             sim.simulation.saveState(str(path))
+        self._newest = len(self._state_files) - 1
+        self._unseeded_resets = 0
+
+    def _advance_pool(self) -> None:
+        """Simulate the newest pool state on by the pool spacing and save it over the oldest one.
+
+        The traffic the ego meets keeps evolving over training instead of cycling through the
+        few states of the last warm-up (which a policy can memorise and then fail on fresh
+        traffic); it costs one spacing of simulation every POOL_REFRESH_EVERY resets.
+        """
+        sim = self._sim
+        sim.simulation.loadState(str(self._state_files[self._newest]))
+        for _ in range(round(STATE_POOL_SPACING / self.config.step_length)):
+            sim.simulationStep()
+        self._newest = (self._newest + 1) % len(self._state_files)
+        sim.simulation.saveState(str(self._state_files[self._newest]))
 
     # ---------------------------------------------------------------- episode
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
         if self._sim is None or seed is not None:
             self._start(int(seed) % (2**31 - 1) if seed is not None else int(rng.integers(2**31 - 1)))
+        else:
+            self._unseeded_resets += 1
+            if self._unseeded_resets % POOL_REFRESH_EVERY == 0:
+                self._advance_pool()
         sim = self._sim
         state = self._state_files[int(rng.integers(len(self._state_files)))]
         sim.simulation.loadState(str(state))
