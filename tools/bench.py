@@ -15,7 +15,10 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   ratios: highway backend / stock (target >= 3) and SUMO env / stock in simulated seconds
   per wall-clock second (target >= 25),
 * the env's step rate with ``render_mode=None``, with ``"rgb_array"`` but ``render()``
-  never called (rendering off must cost nothing), and rendering every step.
+  never called (rendering off must cost nothing), and rendering every step,
+* SubprocVecEnv throughput with 1..N workers (one libsumo each; target 2 workers >= 1.7x
+  one on 2 cores) and each worker's peak memory,
+* PPO training throughput (env steps per second, updates included) on both backends.
 
 Prints a table; ``--json PATH`` also writes the figures.
 
@@ -200,6 +203,60 @@ def bench_render(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     }
 
 
+def _peak_rss_mib(pid: int) -> float:
+    """Peak resident memory of a process (VmHWM), MiB."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> dict[str, float]:
+    """SubprocVecEnv throughput with 1..N workers (one libsumo each), random actions, auto-reset."""
+    import numpy as np
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    from agents.envs import env_factory
+
+    results: dict[str, float] = {}
+    for n in workers:
+        venv = SubprocVecEnv([env_factory("sumo", scenario, {})] * n)
+        venv.seed(0)
+        venv.reset()
+        rng = np.random.default_rng(0)
+        rates = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                venv.step(rng.uniform(-1, 1, size=(n, 2)).astype(np.float32))
+            rates.append(n * steps / (time.perf_counter() - t0))
+        results[f"vec_{n}_workers_steps_per_s"] = statistics.median(rates)
+        results[f"vec_{n}_workers_peak_mib_per_worker"] = statistics.fmean(_peak_rss_mib(p.pid) for p in venv.processes)
+        venv.close()
+    if 1 in workers:
+        for n in workers:
+            if n > 1:
+                results[f"vec_{n}_to_1_ratio"] = results[f"vec_{n}_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
+    return results
+
+
+def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
+    """PPO training throughput (env steps per second, updates included) on each backend, one env in-process."""
+    import torch
+    from stable_baselines3 import PPO
+
+    torch.set_num_threads(1)
+    results = {}
+    for backend, name in (("sumo", scenario), ("highway", "roundabout")):
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=name, disable_env_checker=True)
+        model = PPO("MlpPolicy", env, n_steps=512, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu")
+        t0 = time.perf_counter()
+        model.learn(steps)
+        results[f"ppo_{backend}_steps_per_s"] = steps / (time.perf_counter() - t0)
+        env.close()
+    return results
+
+
 ROWS = [
     ("raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
     ("env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
@@ -218,6 +275,12 @@ ROWS = [
     ("  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
     ("  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
     ("SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
+    ("SubprocVecEnv, 1 worker (random actions)", "vec_1_workers_steps_per_s", "steps/s", ""),
+    ("SubprocVecEnv, 2 workers", "vec_2_workers_steps_per_s", "steps/s", ""),
+    ("  2 workers / 1 worker", "vec_2_to_1_ratio", "ratio", ">= 1.7"),
+    ("  peak memory per worker (2 workers)", "vec_2_workers_peak_mib_per_worker", "MiB", ""),
+    ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
+    ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
     ("  / render_mode None", "render_idle_to_none_ratio", "ratio", "~1"),
@@ -244,11 +307,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--highway-steps", type=int, default=200, help="env steps per timed highway run")
     parser.add_argument("--no-highway", action="store_true", help="skip the highway-env figures")
     parser.add_argument("--render-steps", type=int, default=300, help="env steps per timed rendering run")
+    parser.add_argument("--workers", type=int, nargs="*", default=[1, 2], help="vector-env worker counts (none: skip)")
+    parser.add_argument("--vec-steps", type=int, default=1000, help="vector steps per timed run")
+    parser.add_argument("--ppo-steps", type=int, default=4096, help="PPO training steps per backend (0: skip)")
     parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
     results.update(bench_render(args.scenario, args.render_steps, args.repeats))
+    if args.workers:
+        results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))
+    if args.ppo_steps:
+        results.update(bench_ppo(args.scenario, args.ppo_steps))
     if not args.no_highway:
         results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
         # the same comparison with our inflow thinned to the stock env's vehicle count

@@ -1,0 +1,46 @@
+"""A tiny sweep on a local Ray instance: results table, best config, a failing trial."""
+
+import pytest
+import yaml
+
+from agents import sweep
+from agents.runconfig import resolve
+from sumo_env.errors import ConfigError
+
+ray = pytest.importorskip("ray")
+
+
+def test_grid_expansion_and_bad_grids(tmp_path):
+    grid_file = tmp_path / "g.yml"
+    grid_file.write_text("algo: ppo\ngrid:\n  hyperparams.learning_rate: [0.001, 0.01]\n  env.reward.collision: [-5, -10]\n")
+    configs = sweep.configurations(sweep.load_grid(grid_file))
+    assert len(configs) == 4
+    assert configs[1]["hyperparams"]["learning_rate"] == 0.001 and configs[1]["env"]["reward"]["collision"] == -10
+    grid_file.write_text("grid:\n  learning_rate: [1]\n")
+    with pytest.raises(ConfigError, match="'learning_rate' must be"):
+        sweep.load_grid(grid_file)
+    grid_file.write_text("seeds: 3\n")
+    with pytest.raises(ConfigError, match="seeds must be a list"):
+        sweep.load_grid(grid_file)
+    grid_file.write_text("trials: 3\n")
+    with pytest.raises(ConfigError, match="unknown key.*trials"):
+        sweep.load_grid(grid_file)
+
+
+@pytest.mark.slow
+def test_tiny_sweep_on_local_ray(tmp_path):
+    grid_file = tmp_path / "tiny.yml"
+    grid_file.write_text(
+        "backend: sumo\nscenario: tiny\ntotal_timesteps: 256\nepisodes: 2\nseeds: [0]\nalgo: ppo\n"
+        "grid:\n  env.neighbours: [2, 4, -1]\n"  # -1 neighbours: that trial raises
+    )
+    out = tmp_path / "out"
+    assert sweep.main([str(grid_file), "--out", str(out), "--num-cpus", "2"]) == 0
+    text = (out / "results.md").read_text().replace("**", "")  # the best row is in bold
+    assert "| env.neighbours=2 | 1 | 0 |" in text and "| env.neighbours=4 | 1 | 0 |" in text
+    assert "env.neighbours=-1" in text and "Failed trials:" in text and "neighbours must be an integer" in text
+    best = yaml.safe_load((out / "best.yml").read_text())
+    assert best["algo"] == "ppo" and best["env"]["neighbours"] in (2, 4)
+    best_file = out / "best.yml"
+    algo, hyperparams, env = resolve("ppo", "tiny", best_file)  # usable by train --config
+    assert env["neighbours"] == best["env"]["neighbours"]
