@@ -57,7 +57,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     **Rendering**: ``render_mode="rgb_array"`` returns top-down frames (``render_size``
     pixels square, ``render_view_radius`` metres around the ego) on both backends, with no
-    display; ``"human"`` opens sumo-gui following the ego (SUMO backend, through traci).
+    display: this project's renderer on SUMO, highway-env's own on highway-env;
+    ``"human"`` opens sumo-gui following the ego (SUMO backend, through traci).
     ``None`` (the default) creates nothing and costs nothing.
 
     **Version history**: v0 - first release.
@@ -153,13 +154,18 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             return None
         if self._last_frame is None:
             raise RuntimeError("call reset() before render()")
-        from sumo_env.render import TopDownRenderer, info_text
+        from sumo_env.render import TopDownRenderer, info_text, overlay_text
 
+        frame = self._last_frame
+        native = getattr(self.backend, "render_frame", None)  # a backend's own renderer (highway-env's)
+        if native is not None:
+            image = native(self.config.render_size, self.config.render_view_radius)
+            if image is not None:
+                return overlay_text(image, info_text(frame.ego.speed, frame.ttc, frame.time))
         if self._renderer is None:
             self._renderer = TopDownRenderer(
                 self.backend.road_geometry(), self.config.render_size, self.config.render_view_radius
             )
-        frame = self._last_frame
         boxes = self.backend.vehicle_boxes()
         ego = next((b for b in boxes if b.ego), None)  # the ego's box centre (SUMO reports its front bumper)
         return self._renderer.draw(

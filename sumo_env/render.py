@@ -102,6 +102,16 @@ def _corners(box: VehicleBox) -> np.ndarray:
     return np.column_stack((box.x + local[:, 0] * c - local[:, 1] * s, box.y + local[:, 0] * s + local[:, 1] * c))
 
 
+def overlay_text(image: np.ndarray, lines: list[str]) -> np.ndarray:
+    """``lines`` written in the top-left corner of an RGB frame (on a light box, readable on any road)."""
+    picture = Image.fromarray(image)
+    draw = ImageDraw.Draw(picture)
+    box = draw.multiline_textbbox((8, 8), "\n".join(lines), spacing=2)
+    draw.rectangle((box[0] - 3, box[1] - 3, box[2] + 3, box[3] + 3), fill=BACKGROUND)
+    draw.multiline_text((8, 8), "\n".join(lines), fill=TEXT, spacing=2)
+    return np.asarray(picture, dtype=np.uint8)
+
+
 def info_text(speed: float, ttc: float, time: float) -> list[str]:
     """The corner text: time, speed and TTC."""
     ttc_text = "inf" if math.isinf(ttc) else f"{ttc:.1f} s"

@@ -19,17 +19,21 @@ from sumo_env.errors import ConfigError
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _train(tmp_path, algo, *extra, steps=256):
-    out = tmp_path / algo
-    code = train.main(["--algo", algo, "--scenario", "tiny", "--total-timesteps", str(steps), "--out", str(out),
+def _train(tmp_path, algo, *extra, steps=256, backend="sumo", scenario="tiny"):
+    out = tmp_path / f"{algo}-{backend}"
+    code = train.main(["--backend", backend, "--algo", algo, "--scenario", scenario, "--total-timesteps", str(steps), "--out", str(out),
                        "--no-progress", "--checkpoint-freq", "128", *extra])  # fmt: skip
     assert code == 0
     return out
 
 
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
 @pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
-def test_train_save_load_evaluate(tmp_path, algo):
-    run = _train(tmp_path, algo)
+def test_train_save_load_evaluate(tmp_path, algo, backend):
+    scenario = "tiny" if backend == "sumo" else "roundabout"
+    small = tmp_path / "small.yml"  # short rollouts: the highway backend steps ~10x slower than SUMO
+    small.write_text("hyperparams: {learning_starts: 100}\n" if algo == "ddpg" else "hyperparams: {n_steps: 128}\n")
+    run = _train(tmp_path, algo, "--config", str(small), backend=backend, scenario=scenario)
     for name in ("config.yaml", "model.zip", "monitor.csv", "curve.png", "curve.json", "training.json"):
         assert (run / name).is_file(), name
     assert list((run / "checkpoints").glob("model_*_steps.zip"))
@@ -37,11 +41,11 @@ def test_train_save_load_evaluate(tmp_path, algo):
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["algo"] == algo and config["hyperparams"]["policy_kwargs"]["net_arch"] == [64, 64]
     assert evaluate.main([str(run), "--episodes", "2", "--no-progress"]) == 0
-    result = json.loads((run / "eval" / "tiny-sumo" / "eval.json").read_text())
+    result = json.loads((run / "eval" / f"{scenario}-{backend}" / "eval.json").read_text())
     assert set(result["indicators"]) == {"collision", "lane_centering", "efficiency", "comfort", "energy"}
     assert result["episodes"] == 2 and 0.0 <= result["total"] <= 1.0
     assert all(r["seed"] >= EVAL_SEED_BASE for r in result["episode_records"])  # never a training seed
-    assert (run / "eval" / "tiny-sumo" / "eval.md").read_text().count("|") > 20
+    assert (run / "eval" / f"{scenario}-{backend}" / "eval.md").read_text().count("|") > 20
 
 
 def test_compare_table_and_chart(tmp_path):

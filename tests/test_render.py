@@ -30,11 +30,17 @@ def test_rgb_array_frame_size_content_and_ego_position(backend):
         env.close()
     assert frame.shape == (320, 320, 3) and frame.dtype == np.uint8
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 4  # not blank: background, road, markings, cars
+    if backend == "highway":  # highway-env's own renderer: its default vehicle colour marks our (plain Vehicle) ego
+        from highway_env.vehicle.graphics import VehicleGraphics
+
+        ego_colour = VehicleGraphics.DEFAULT_COLOR
+    else:
+        ego_colour = EGO
     # the view is centred on the ego, which is drawn in the ego colour
     centre = frame[155:165, 155:165].reshape(-1, 3)
-    assert np.any(np.all(centre == EGO, axis=1))
-    red = np.argwhere(np.all(frame == EGO, axis=2))
-    assert np.abs(red.mean(axis=0) - 160).max() < 8
+    assert np.any(np.all(centre == ego_colour, axis=1))
+    pixels = np.argwhere(np.all(frame == ego_colour, axis=2))
+    assert np.abs(pixels.mean(axis=0) - 160).max() < 8
 
 
 def test_render_mode_none_renders_nothing_and_bad_modes_are_refused():

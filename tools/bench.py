@@ -4,6 +4,7 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
 
 * raw libsumo ``simulationStep`` rate (SUMO stepping the same traffic, ego under SUMO's
   own control, nothing read),
+* the env's rate through traci instead of libsumo,
 * the env's rate in simulation steps per second, driven by the scripted lane follower,
   resets excluded: at the default control period (0.5 s = 5 simulation steps per env
   step) and in the strict case of one simulation step per env step,
@@ -90,6 +91,7 @@ def bench_sumo(scenario: str, steps: int, repeats: int, resets: int) -> dict[str
         results[f"raw_libsumo_steps_per_s_{label}"] = raw
         results[f"env_sim_steps_per_s_{label}"] = stepped
         results[f"env_to_raw_ratio_{label}"] = stepped / raw
+        results[f"env_steps_per_s_{label}"] = stepped / env.unwrapped.config.substeps
         if label == "default":
             results["control_period_default_s"] = env.unwrapped.config.control_period
             reset_times = []
@@ -106,6 +108,27 @@ def bench_sumo(scenario: str, steps: int, repeats: int, resets: int) -> dict[str
             results["seeded_reset_ms_median"] = 1000 * statistics.median(seeded)
         env.close()
     return results
+
+
+def bench_traci(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """The env's step rate through traci (socket) instead of libsumo, same scenario and driver."""
+    env = gym.make(sumo_env.ENV_ID, scenario=scenario, sumo_interface="traci", disable_env_checker=True)
+    controller = LaneFollower(env.unwrapped.config)
+    rates = []
+    for seed in range(repeats):
+        obs, _ = env.reset(seed=seed)
+        n, busy = 0, 0.0
+        while n < steps:
+            action, _ = controller.predict(obs)
+            t0 = time.perf_counter()
+            obs, _, terminated, truncated, _ = env.step(action)
+            busy += time.perf_counter() - t0
+            n += 1
+            if terminated or truncated:
+                obs, _ = env.reset()
+        rates.append(n / busy)
+    env.close()
+    return {"env_traci_steps_per_s": statistics.median(rates)}
 
 
 def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float = 1.0) -> dict[str, float]:
@@ -264,6 +287,8 @@ ROWS = [
     ("raw libsumo simulationStep (same, 2nd run)", "raw_libsumo_steps_per_s_strict", "steps/s", ""),
     ("env, control period 0.1 s (1 sim step per env step)", "env_sim_steps_per_s_strict", "sim steps/s", ""),
     ("env / raw, 1 sim step per env step", "env_to_raw_ratio_strict", "ratio", ""),
+    ("env step via traci, default control period", "env_traci_steps_per_s", "env steps/s", ""),
+    ("env step via libsumo, default control period", "env_steps_per_s_default", "env steps/s", ""),
     ("reset (restore state + insert ego)", "reset_ms_median", "ms", "< 10"),
     ("seeded reset (restart SUMO + warm-up)", "seeded_reset_ms_median", "ms", ""),
     ("highway backend env step (10 Hz sim, 2 Hz policy)", "highway_env_steps_per_s", "steps/s", ""),
@@ -314,6 +339,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
+    results.update(bench_traci(args.scenario, args.render_steps, args.repeats))
     results.update(bench_render(args.scenario, args.render_steps, args.repeats))
     if args.workers:
         results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))

@@ -277,6 +277,7 @@ class HighwayBackend:
         self._road: Road | None = None
         self._ego: Vehicle | None = None
         self._done = True
+        self._viewer: Any = None
         self._routes = self._ego_routes()
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
@@ -597,6 +598,30 @@ class HighwayBackend:
         return dict(self._episode)
 
     # ---------------------------------------------------------------- rendering
+    def render_frame(self, size: int, view_radius: float) -> np.ndarray | None:
+        """An rgb_array frame drawn by highway-env's own renderer (offscreen pygame), centred on the ego.
+
+        Shows highway-env's screen frame (its y axis down), as highway-env itself does.
+        """
+        if self._road is None:
+            return None
+        if self._viewer is None:
+            import os
+
+            os.environ.setdefault("SDL_VIDEODRIVER", "offscreen")  # no display needed; "dummy" would disable drawing
+            from highway_env.envs.common.graphics import EnvViewer
+
+            config = {
+                "offscreen_rendering": True, "screen_width": size, "screen_height": size,
+                "scaling": size / (2.0 * view_radius), "centering_position": [0.5, 0.5], "render_agent": False,
+                "simulation_frequency": round(1.0 / self.dt), "real_time_rendering": False,
+            }  # fmt: skip
+            self._viewer_env = types.SimpleNamespace(road=None, vehicle=None, config=config, observation_type=None)
+            self._viewer = EnvViewer(self._viewer_env, config)
+        self._viewer_env.road, self._viewer_env.vehicle = self._road, self._ego
+        self._viewer.display()
+        return self._viewer.get_image()
+
     def road_geometry(self) -> RoadGeometry:
         road = self._road if self._road is not None else self._pool[0]
         lanes = []
@@ -621,5 +646,8 @@ class HighwayBackend:
         return _mirrored(_polyline(self._road.network.graph[last[0]][last[1]][0]))
 
     def close(self) -> None:
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
         self._road = self._ego = None
         self._pool = []
