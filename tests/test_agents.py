@@ -21,8 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _train(tmp_path, algo, *extra, steps=256, backend="sumo", scenario="tiny"):
     out = tmp_path / f"{algo}-{backend}"
-    code = train.main(["--backend", backend, "--algo", algo, "--scenario", scenario, "--total-timesteps", str(steps), "--out", str(out),
-                       "--no-progress", "--checkpoint-freq", "128", *extra])  # fmt: skip
+    code = train.main(["--backend", backend, "--algo", algo, "--scenario", scenario, "--total-timesteps", str(steps),
+                       "--out", str(out), "--no-progress", "--checkpoint-freq", "128", *extra])  # fmt: skip
     assert code == 0
     return out
 
