@@ -31,7 +31,7 @@ import numpy as np
 
 from sumo_env.action import Command, integrate_speed
 from sumo_env.backends.sumo import demand
-from sumo_env.backends.sumo.network import RoundaboutNetwork
+from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError
 from sumo_env.frame import EgoState, Frame, Neighbour
@@ -102,6 +102,7 @@ class SumoBackend:
             )
             self._route_files = [demand.write_routes(tmp / "demand.rou.xml", self.network.od_pairs, traffic)]
         else:
+            check_routes_file(scenario.routes)
             ego_file = tmp / "ego.rou.xml"
             ego_file.write_text(demand.ego_type_xml())
             self._route_files = [ego_file, scenario.routes]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import xml.sax
+from xml.etree import ElementTree
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -120,3 +121,30 @@ def _drivable(edge: sumolib.net.edge.Edge) -> bool:
 
 def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
+
+
+#: Lane-change models SUMO accepts when the sublane model is on (--lateral-resolution).
+SUBLANE_LANE_CHANGE_MODELS = ("SL2015",)
+
+
+def check_routes_file(path: str | Path) -> list[str]:
+    """The vType ids of a route file, or :class:`ScenarioError` for one the sublane model refuses.
+
+    SUMO refuses an explicit ``laneChangeModel`` other than SL2015 once ``--lateral-resolution``
+    is set, which the ego's lateral control needs; a vType without one gets SL2015.
+    """
+    path = Path(path)
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError) as exc:
+        raise ScenarioError(f"routes file {path} does not parse: {_one_line(exc)}") from exc
+    types = []
+    for vtype in root.iter("vType"):
+        model = vtype.get("laneChangeModel")
+        if model is not None and model not in SUBLANE_LANE_CHANGE_MODELS:
+            raise ScenarioError(
+                f"routes file {path}: vType {vtype.get('id')!r} uses laneChangeModel={model!r}, which SUMO's sublane "
+                'model refuses; use laneChangeModel="SL2015" or leave it out'
+            )
+        types.append(str(vtype.get("id")))
+    return types
