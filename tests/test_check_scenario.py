@@ -70,8 +70,9 @@ def test_entry_without_route_to_any_exit(tmp_path):
             shutil.copy(f, tmp_path)
     (tmp_path / "cut.con.xml").write_text('<connections>\n    <delete from="in0" to="ring0"/>\n</connections>\n')
     netconvert = shutil.which("netconvert") or str(Path(sys.executable).parent / "netconvert")
-    subprocess.run([netconvert, "-n", "tiny.nod.xml", "-e", "tiny.edg.xml", "-x", "cut.con.xml", "-o", "cut.net.xml",
-                    "--no-turnarounds", "true", "--no-warnings", "true"], cwd=tmp_path, check=True, capture_output=True)  # fmt: skip
+    cmd = [netconvert, "-n", "tiny.nod.xml", "-e", "tiny.edg.xml", "-x", "cut.con.xml", "-o", "cut.net.xml",
+           "--no-turnarounds", "true", "--no-warnings", "true"]  # fmt: skip
+    subprocess.run(cmd, cwd=tmp_path, check=True, capture_output=True)
     proc = _check(tmp_path / "cut.net.xml")
     assert proc.returncode == 2 and "entry 'in0' has no route to any exit" in proc.stderr
 

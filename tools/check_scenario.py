@@ -42,9 +42,8 @@ def report(spec: str) -> str:
         )
         for kind, edges in (("entry", ring.entries), ("exit ", ring.exits)):
             for e in edges:
-                lines.append(
-                    f"  {kind}   {e}: {edge(e).getLength():.1f} m, {edge(e).getLaneNumber()} lane(s), {edge(e).getSpeed():.2f} m/s"
-                )
+                lanes, speed = edge(e).getLaneNumber(), edge(e).getSpeed()
+                lines.append(f"  {kind}   {e}: {edge(e).getLength():.1f} m, {lanes} lane(s), {speed:.2f} m/s")
     pairs = net.od_pairs
     if not pairs:
         raise ScenarioError(f"network {scenario.network.name}: no entry has a route to any exit")

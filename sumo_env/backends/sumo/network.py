@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import math
 import xml.sax
-from xml.etree import ElementTree
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from xml.etree import ElementTree
 
 import sumolib
 
