@@ -197,12 +197,17 @@ def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float =
 
 
 def bench_render(scenario: str, steps: int, repeats: int) -> dict[str, float]:
-    """Env step rate with render_mode None, with "rgb_array" but never rendered, and rendering every step."""
-    rates: dict[str, list[float]] = {"none": [], "rgb_idle": [], "rgb_every_step": []}
-    for label, mode, draw in (("none", None, False), ("rgb_idle", "rgb_array", False), ("rgb_every_step", "rgb_array", True)):
-        env = gym.make(sumo_env.ENV_ID, scenario=scenario, render_mode=mode, disable_env_checker=True)
-        controller = LaneFollower(env.unwrapped.config)
-        for seed in range(repeats):
+    """Env step rate with render_mode None, with "rgb_array" but never rendered, and rendering every step.
+
+    The three modes alternate within each repeat, on the same seed, so they meet the same
+    traffic and the same machine load.
+    """
+    modes = (("none", None, False), ("rgb_idle", "rgb_array", False), ("rgb_every_step", "rgb_array", True))
+    rates: dict[str, list[float]] = {label: [] for label, _, _ in modes}
+    for seed in range(repeats):
+        for label, mode, draw in modes:
+            env = gym.make(sumo_env.ENV_ID, scenario=scenario, render_mode=mode, disable_env_checker=True)
+            controller = LaneFollower(env.unwrapped.config)
             obs, _ = env.reset(seed=seed)
             n, busy = 0, 0.0
             while n < steps:
@@ -216,7 +221,7 @@ def bench_render(scenario: str, steps: int, repeats: int) -> dict[str, float]:
                 if terminated or truncated:
                     obs, _ = env.reset()
             rates[label].append(n / busy)
-        env.close()
+            env.close()
     none, idle, every = (statistics.median(rates[k]) for k in ("none", "rgb_idle", "rgb_every_step"))
     return {
         "render_none_steps_per_s": none,
@@ -331,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resets", type=int, default=50)
     parser.add_argument("--highway-steps", type=int, default=200, help="env steps per timed highway run")
     parser.add_argument("--no-highway", action="store_true", help="skip the highway-env figures")
-    parser.add_argument("--render-steps", type=int, default=300, help="env steps per timed rendering run")
+    parser.add_argument("--render-steps", type=int, default=600, help="env steps per timed rendering run")
     parser.add_argument("--workers", type=int, nargs="*", default=[1, 2], help="vector-env worker counts (none: skip)")
     parser.add_argument("--vec-steps", type=int, default=1000, help="vector steps per timed run")
     parser.add_argument("--ppo-steps", type=int, default=4096, help="PPO training steps per backend (0: skip)")

@@ -5,8 +5,8 @@
 # Why training does not default to the paper's reward: its step rewards are all positive and an
 # episode ends on arrival, so an agent collects more by idling until the time limit than by
 # reaching its exit. Measured here (PPO, 40k steps, SUMO roundabout): with the paper's reward the
-# mean episode length grew to the 180-step time limit and the success rate fell to 0-10%. With the
-# shaping below, idling costs (-0.05 a step), a crash (-20) costs more than a time-out, arriving
+# mean episode length grew to the 180-step time limit and the success rate of training episodes
+# fell to 5-10%. With the shaping below, idling costs (-0.05 a step), a crash (-20) costs more than a time-out, arriving
 # (+20) pays most, and driving faster shortens the penalty, so the orderings the paper intends hold.
 # Train on the paper's reward itself with: --config agents/configs/paper-reward.yml
 default:
