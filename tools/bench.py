@@ -46,6 +46,32 @@ import sumo_env  # noqa: E402
 from sumo_env.controllers import LaneFollower  # noqa: E402
 
 
+def _timed_steps(
+    env: gym.Env, seed: int, steps: int, policy: Any = None, render: bool = False, probe: Any = None
+) -> tuple[float, list[float]]:
+    """(env steps per second inside ``env.step`` (and ``render``), probe readings), after ``reset(seed)``.
+
+    ``policy`` (default: the lane follower) picks the actions outside the timed part;
+    episodes that end are reset (untimed); ``probe(env)`` is read after every step.
+    """
+    policy = policy or LaneFollower(env.unwrapped.config)
+    obs, _ = env.reset(seed=seed)
+    n, busy, readings = 0, 0.0, []
+    while n < steps:
+        action, _ = policy.predict(obs)
+        t0 = time.perf_counter()
+        obs, _, terminated, truncated, _ = env.step(action)
+        if render:
+            env.render()
+        busy += time.perf_counter() - t0
+        n += 1
+        if probe is not None:
+            readings.append(probe(env))
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return n / busy, readings
+
+
 def _episode_rates(env: gym.Env, controller: LaneFollower, seeds: list[int], steps: int) -> tuple[float, float]:
     """(raw simulationStep rate, env simulated-step rate), alternating on the same seeds.
 
@@ -65,17 +91,8 @@ def _episode_rates(env: gym.Env, controller: LaneFollower, seeds: list[int], ste
             sim.simulationStep()
             n += 1
         raw_rates.append(n / (time.perf_counter() - t0))
-        obs, _ = env.reset(seed=seed)
-        n, busy = 0, 0.0
-        while n * substeps < steps:
-            action, _ = controller.predict(obs)
-            t0 = time.perf_counter()
-            obs, _, terminated, truncated, _ = env.step(action)
-            busy += time.perf_counter() - t0
-            n += 1
-            if terminated or truncated:
-                obs, _ = env.reset()
-        env_rates.append(n * substeps / busy)
+        rate, _ = _timed_steps(env, seed, -(-steps // substeps), controller)
+        env_rates.append(rate * substeps)
     return statistics.median(raw_rates), statistics.median(env_rates)
 
 
@@ -113,20 +130,7 @@ def bench_sumo(scenario: str, steps: int, repeats: int, resets: int) -> dict[str
 def bench_traci(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     """The env's step rate through traci (socket) instead of libsumo, same scenario and driver."""
     env = gym.make(sumo_env.ENV_ID, scenario=scenario, sumo_interface="traci", disable_env_checker=True)
-    controller = LaneFollower(env.unwrapped.config)
-    rates = []
-    for seed in range(repeats):
-        obs, _ = env.reset(seed=seed)
-        n, busy = 0, 0.0
-        while n < steps:
-            action, _ = controller.predict(obs)
-            t0 = time.perf_counter()
-            obs, _, terminated, truncated, _ = env.step(action)
-            busy += time.perf_counter() - t0
-            n += 1
-            if terminated or truncated:
-                obs, _ = env.reset()
-        rates.append(n / busy)
+    rates = [_timed_steps(env, seed, steps)[0] for seed in range(repeats)]
     env.close()
     return {"env_traci_steps_per_s": statistics.median(rates)}
 
@@ -158,18 +162,8 @@ def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float =
     ours_rates, stock_rates, ours_counts, stock_counts = [], [], [], []
     action = np.array([0.1, 0.0], dtype=np.float32)
     for seed in range(repeats):
-        obs, _ = ours.reset(seed=seed)
-        n, busy, counts = 0, 0.0, []
-        while n < steps:
-            act, _ = controller.predict(obs)
-            t0 = time.perf_counter()
-            obs, _, terminated, truncated, _ = ours.step(act)
-            busy += time.perf_counter() - t0
-            counts.append(len(ours.unwrapped.backend._road.vehicles))
-            n += 1
-            if terminated or truncated:
-                obs, _ = ours.reset()
-        ours_rates.append(n / busy)
+        rate, counts = _timed_steps(ours, seed, steps, controller, probe=lambda e: len(e.unwrapped.backend._road.vehicles))
+        ours_rates.append(rate)
         ours_counts.append(statistics.fmean(counts))
         stock.reset(seed=seed)
         n, busy, counts = 0, 0.0, []
@@ -207,20 +201,7 @@ def bench_render(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     for seed in range(repeats):
         for label, mode, draw in modes:
             env = gym.make(sumo_env.ENV_ID, scenario=scenario, render_mode=mode, disable_env_checker=True)
-            controller = LaneFollower(env.unwrapped.config)
-            obs, _ = env.reset(seed=seed)
-            n, busy = 0, 0.0
-            while n < steps:
-                action, _ = controller.predict(obs)
-                t0 = time.perf_counter()
-                obs, _, terminated, truncated, _ = env.step(action)
-                if draw:
-                    env.render()
-                busy += time.perf_counter() - t0
-                n += 1
-                if terminated or truncated:
-                    obs, _ = env.reset()
-            rates[label].append(n / busy)
+            rates[label].append(_timed_steps(env, seed, steps, render=draw)[0])
             env.close()
     none, idle, every = (statistics.median(rates[k]) for k in ("none", "rgb_idle", "rgb_every_step"))
     return {
