@@ -18,14 +18,19 @@ def make_env(backend: str, scenario: str, env_options: dict[str, Any] | None = N
     return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
 
 
-def env_factory(backend: str, scenario: str, env_options: dict[str, Any] | None = None) -> Callable[[], gym.Env]:
-    """A picklable factory for vector-env workers (each worker process owns one simulation)."""
-    return _Factory(backend, scenario, dict(env_options or {}))
+def env_factory(backend: str, scenario: str, env_options: dict[str, Any] | None = None, rank: int = 0) -> Callable[[], gym.Env]:
+    """A picklable factory for vector-env workers (each worker process owns one simulation).
+
+    In a worker process it pins the worker to CPU ``rank`` (modulo the CPUs this process may
+    use): measured on this 2-core machine, two unpinned SubprocVecEnv workers gave 1.4-1.5x
+    one worker, the scheduler often waking a worker on the core of the other; pinned, 1.8x.
+    """
+    return _Factory(backend, scenario, dict(env_options or {}), rank)
 
 
 class _Factory:
-    def __init__(self, backend: str, scenario: str, env_options: dict[str, Any]):
-        self.backend, self.scenario, self.env_options = backend, scenario, env_options
+    def __init__(self, backend: str, scenario: str, env_options: dict[str, Any], rank: int = 0):
+        self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
 
     def __call__(self) -> gym.Env:
         import multiprocessing
@@ -35,7 +40,16 @@ class _Factory:
             # a worker: Ctrl-C is the parent's to handle (it saves the model, then closes us)
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             _limit_threads()
+            _pin(self.rank)
         return make_env(self.backend, self.scenario, self.env_options)
+
+
+def _pin(rank: int) -> None:
+    import os
+
+    if hasattr(os, "sched_setaffinity"):
+        cpus = sorted(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpus[rank % len(cpus)]})
 
 
 def _limit_threads() -> None:

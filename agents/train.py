@@ -93,9 +93,9 @@ def _config_from_args(args: argparse.Namespace) -> dict[str, Any]:
 def _make_vec_env(config: dict[str, Any], run_dir: Path, seed: int) -> Any:
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
 
-    factory = env_factory(config["backend"], config["scenario"], config["env"])
     n = config["n_envs"]
-    venv = DummyVecEnv([factory]) if n == 1 else SubprocVecEnv([factory] * n)
+    factories = [env_factory(config["backend"], config["scenario"], config["env"], rank=i) for i in range(n)]
+    venv = DummyVecEnv(factories) if n == 1 else SubprocVecEnv(factories)
     venv.seed(seed)
     return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
 

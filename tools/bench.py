@@ -221,7 +221,7 @@ def _peak_rss_mib(pid: int) -> float:
 
 
 def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> dict[str, float]:
-    """SubprocVecEnv throughput with 1..N workers (one libsumo each), random actions, auto-reset."""
+    """SubprocVecEnv throughput with 1..N workers (one libsumo each, pinned to a CPU each), random actions."""
     import numpy as np
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
@@ -229,7 +229,7 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
 
     results: dict[str, float] = {}
     for n in workers:
-        venv = SubprocVecEnv([env_factory("sumo", scenario, {})] * n)
+        venv = SubprocVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(n)])
         venv.seed(0)
         venv.reset()
         rng = np.random.default_rng(0)
