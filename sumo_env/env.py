@@ -58,7 +58,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     **Rendering**: ``render_mode="rgb_array"`` returns top-down frames (``render_size``
     pixels square, ``render_view_radius`` metres around the ego) on both backends, with no
     display: this project's renderer on SUMO, highway-env's own on highway-env;
-    ``"human"`` opens sumo-gui following the ego (SUMO backend, through traci).
+    ``"human"`` opens sumo-gui following the ego (SUMO, through traci) or highway-env's
+    pygame window (highway); both need a display.
     ``None`` (the default) creates nothing and costs nothing.
 
     **Version history**: v0 - first release.
@@ -75,9 +76,10 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             self.config = from_mapping(EnvConfig, options)
         if render_mode == "human":
-            if self.config.backend != "sumo" or not isinstance(backend, str):
-                raise ConfigError("render_mode='human' is only supported by backend 'sumo' (sumo-gui); use 'rgb_array'")
-            self.config = replace(self.config, sumo_interface="traci", sumo_gui=True)
+            if not isinstance(backend, str):
+                raise ConfigError("render_mode='human' needs backend 'sumo' (sumo-gui) or 'highway' (highway-env's window)")
+            if self.config.backend == "sumo":
+                self.config = replace(self.config, sumo_interface="traci", sumo_gui=True)
         self.backend: Backend = make_backend(self.config) if isinstance(backend, str) else backend
         self.scenario: Scenario = getattr(self.backend, "scenario", None) or load_scenario(self.config.scenario)
         self.observation_space = observation.observation_space(self.config)
@@ -100,6 +102,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._previous_action = None
         info = self._step_info(frame, None, None)
         info.update(self.backend.episode_info())
+        self._show()
         return self._observe(frame), info
 
     def step(self, action: np.ndarray):
@@ -119,7 +122,13 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         info["action"] = applied
         if terminated or truncated:
             self._frame = None
+        self._show()
         return self._observe(frame), float(terms["total"]), terminated, truncated, info
+
+    def _show(self) -> None:
+        """Human mode: sumo-gui follows by itself; highway-env's window is redrawn every step."""
+        if self.render_mode == "human" and self.config.backend == "highway":
+            self.backend.render_frame(self.config.render_size, self.config.render_view_radius, window=True)
 
     def _observe(self, frame: Frame) -> np.ndarray:
         return observation.observe(frame, self.config, self.backend.reference_point)

@@ -1,6 +1,7 @@
 """Rendering: rgb_array frames on both backends, sumo-gui in human mode, videos and plots."""
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -52,8 +53,12 @@ def test_render_mode_none_renders_nothing_and_bad_modes_are_refused():
         env.close()
     with pytest.raises(ConfigError, match="render_mode 'ascii'"):
         gym.make(sumo_env.ENV_ID, scenario="tiny", render_mode="ascii")
-    with pytest.raises(ConfigError, match="human.*only supported by backend 'sumo'"):
-        gym.make(sumo_env.ENV_ID, backend="highway", scenario="roundabout", render_mode="human")
+    from fakes import FakeBackend
+
+    from sumo_env.env import DrivingEnv
+
+    with pytest.raises(ConfigError, match="human.*needs backend 'sumo'"):
+        DrivingEnv(backend=FakeBackend(), render_mode="human")
 
 
 @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs Xvfb (.ci/run installs it)")
@@ -75,6 +80,25 @@ def test_human_mode_opens_sumo_gui_following_the_ego(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "tracked: ego" in proc.stdout
     assert (tmp_path / "gui.png").stat().st_size > 500
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs Xvfb (.ci/run installs it)")
+def test_human_mode_on_highway_opens_highway_envs_window():
+    script = textwrap.dedent("""
+        import numpy as np, gymnasium as gym, pygame, sumo_env
+        env = gym.make(sumo_env.ENV_ID, backend="highway", scenario="roundabout", render_mode="human", render_size=300)
+        env.reset(seed=0)
+        for _ in range(3):
+            env.step(np.array([0.3, 0.0], dtype=np.float32))
+        surface = pygame.display.get_surface()
+        print("window:", surface.get_size(), pygame.display.get_driver())
+        env.close()
+    """)
+    env = {k: v for k, v in os.environ.items() if k != "SDL_VIDEODRIVER"}  # rgb_array tests here set "offscreen"
+    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c", script],
+                          capture_output=True, text=True, timeout=180, env=env)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "window: (300, 300) x11" in proc.stdout
 
 
 def test_evaluate_writes_video_with_one_frame_per_step_and_plots(tmp_path):

@@ -598,8 +598,9 @@ class HighwayBackend:
         return dict(self._episode)
 
     # ---------------------------------------------------------------- rendering
-    def render_frame(self, size: int, view_radius: float) -> np.ndarray | None:
-        """An rgb_array frame drawn by highway-env's own renderer (offscreen pygame), centred on the ego.
+    def render_frame(self, size: int, view_radius: float, window: bool = False) -> np.ndarray | None:
+        """A frame drawn by highway-env's own renderer, centred on the ego: offscreen (rgb_array) or,
+        with ``window=True``, also shown in highway-env's pygame window (human mode; needs a display).
 
         Shows highway-env's screen frame (its y axis down), as highway-env itself does.
         """
@@ -608,11 +609,12 @@ class HighwayBackend:
         if self._viewer is None:
             import os
 
-            os.environ.setdefault("SDL_VIDEODRIVER", "offscreen")  # no display needed; "dummy" would disable drawing
+            if not window:
+                os.environ.setdefault("SDL_VIDEODRIVER", "offscreen")  # no display needed; "dummy" disables drawing
             from highway_env.envs.common.graphics import EnvViewer
 
             config = {
-                "offscreen_rendering": True, "screen_width": size, "screen_height": size,
+                "offscreen_rendering": not window, "screen_width": size, "screen_height": size,
                 "scaling": size / (2.0 * view_radius), "centering_position": [0.5, 0.5], "render_agent": False,
                 "simulation_frequency": round(1.0 / self.dt), "real_time_rendering": False,
             }  # fmt: skip
