@@ -43,6 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=50)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, default=Path("runs/train_bench"))
+    p.add_argument("--config", type=Path, help="a train --config file for every run (hyperparams/env overrides)")
     p.add_argument("--skip-training", action="store_true", help="only evaluate and report existing runs")
     args = p.parse_args(argv)
     runs = {a: args.out / f"{args.scenario}-sumo-{a}-s{args.seed}" for a in args.algos}
@@ -51,6 +52,8 @@ def main(argv: list[str] | None = None) -> int:
         for algo, run in runs.items():
             cmd = [sys.executable, "-m", "agents.train", "--backend", "sumo", "--algo", algo, "--scenario", args.scenario,
                    "--total-timesteps", str(args.timesteps), "--seed", str(args.seed), "--out", str(run)]  # fmt: skip
+            if args.config is not None:
+                cmd += ["--config", str(args.config.resolve())]
             args.out.mkdir(parents=True, exist_ok=True)
             log = (args.out / f"{algo}.log").open("w")
             procs.append((algo, subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)))
