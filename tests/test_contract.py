@@ -123,3 +123,14 @@ def test_demand_scale_changes_traffic_on_both_backends():
             counts.append(int(obs[1:, 0].sum()))
             env.close()
         assert counts[0] == 0 and counts[1] > 0, (backend, counts)
+
+
+def test_fixed_route_on_highway_takes_the_entry_as_info_reports_it():
+    env = gym.make(sumo_env.ENV_ID, backend="highway", scenario="roundabout")
+    try:
+        _, info = env.reset(seed=0, options={"route": ("ser-ses", "nxr")})
+        assert info["entry"] == "ser-ses" and info["exit"] == "nxr"
+        with pytest.raises(ScenarioError, match="unknown entry 'nowhere'"):
+            env.reset(seed=0, options={"route": ("nowhere", "nxr")})
+    finally:
+        env.close()

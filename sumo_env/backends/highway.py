@@ -416,7 +416,8 @@ class HighwayBackend:
         if route is None:
             entry, exit_node = self._routes[int(rng.integers(len(self._routes)))]
         else:
-            entry = next((e for e in self.task.entries if e[0] == route[0]), None)
+            # an entry as info["entry"] reports it ("ser-ses") or by its start node ("ser")
+            entry = next((e for e in self.task.entries if route[0] in (e[0], f"{e[0]}-{e[1]}")), None)
             if entry is None:
                 raise ScenarioError(f"scenario {self.task.name} (highway): unknown entry {route[0]!r}")
             exit_node = route[1]
