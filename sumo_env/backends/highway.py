@@ -45,6 +45,7 @@ miss distance is under a vehicle width (the counterpart of SUMO's junction foes)
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import types
 from dataclasses import dataclass, field
@@ -111,30 +112,24 @@ class HighwayScenario:
     """Vehicles placed at random on a straight road before the warm-up (highway)."""
 
 
-_ROUND_ENTRIES = (("ser", "ses"), ("eer", "ees"), ("ner", "nes"), ("wer", "wes"))
-_ROUND_EXITS = ("sxr", "exr", "nxr", "wxr")
-_ROUND_U = (("ser", "sxr"), ("eer", "exr"), ("ner", "nxr"), ("wer", "wxr"))
+_ROUNDABOUT = HighwayScenario(
+    "roundabout",
+    "highway-env roundabout, ring reduced to one lane (r = 24 m)",
+    "roundabout",
+    entries=(("ser", "ses"), ("eer", "ees"), ("ner", "nes"), ("wer", "wes")),
+    exits=("sxr", "exr", "nxr", "wxr"),
+    ego_start=44.5,  # 100 m before the ring, as on SUMO's roundabout
+    u_turns=(("ser", "sxr"), ("eer", "exr"), ("ner", "nxr"), ("wer", "wxr")),
+    speed_limits={"ring": 8.33, "arm": 13.89},
+)
 SCENARIOS = {
-    "roundabout": HighwayScenario(
-        "roundabout",
-        "highway-env roundabout, ring reduced to one lane (r = 24 m)",
-        "roundabout",
-        _ROUND_ENTRIES,
-        _ROUND_EXITS,
-        ego_start=44.5,
-        u_turns=_ROUND_U,
-        speed_limits={"ring": 8.33, "arm": 13.89},
-    ),  # fmt: skip
-    "roundabout2": HighwayScenario(
-        "roundabout2",
-        "highway-env's stock two-lane roundabout (r = 20 and 24 m)",
-        "roundabout2",
-        _ROUND_ENTRIES,
-        _ROUND_EXITS,
-        ego_start=44.5,
-        u_turns=_ROUND_U,
-        speed_limits={"ring": 8.33, "arm": 13.89},
-    ),  # fmt: skip
+    "roundabout": _ROUNDABOUT,
+    "roundabout2": dataclasses.replace(
+        _ROUNDABOUT,
+        name="roundabout2",
+        description="highway-env's stock two-lane roundabout (r = 20 and 24 m)",
+        road="roundabout2",
+    ),
     "highway": HighwayScenario(
         "highway",
         "highway-env straight road, 3 lanes at 20 m/s: drive 400 m",
