@@ -20,6 +20,14 @@ NEIGHBOUR_COLUMNS = ("x", "y", "vx", "vy", "lane_heading_difference", "lane_offs
 Neighbour = tuple[float, float, float, float, float, float, float]
 
 
+def nearest_first(row: Neighbour) -> tuple[float, float, float]:
+    """Sort key of neighbour rows: distance, ties broken by position.
+
+    Cars side by side at the same distance from the ego happen on multi-lane roads; the
+    position makes their order independent of the order a simulator hands vehicles over."""
+    return (row[6], row[0], row[1])
+
+
 # Immutable records built on every step: NamedTuples, several times cheaper to create
 # than frozen dataclasses on this hot path.
 class EgoState(NamedTuple):

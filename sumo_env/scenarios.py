@@ -11,6 +11,7 @@ A scenario is one of
 
     description = "one-lane roundabout"
     network = "roundabout.net.xml"      # relative to the toml file
+    roundabout = true                   # false: a corridor (highway, merge); entries/exits = fringe edges
     routes = "my.rou.xml"               # optional: your own demand instead of the generated one
 
     [traffic]
@@ -18,6 +19,7 @@ A scenario is one of
     idm_share = 0.5                     # share of IDM drivers; the rest are Krauss
     sigma = 0.5                         # Krauss driver imperfection
     speed_factor = "normc(1,0.1,0.8,1.2)"
+    depart_lane = "best"                # SUMO departLane of the human flows
 
     [episode]
     max_time = 60.0                     # simulated seconds before truncation
@@ -56,6 +58,8 @@ class TrafficConfig:
     """Krauss driver imperfection."""
     speed_factor: str = "normc(1,0.1,0.8,1.2)"
     """SUMO distribution of drivers' speed factor (chosen speed / limit)."""
+    depart_lane: str = "best"
+    """SUMO departLane of the human flows ("best", "random", "free", ...)."""
 
     def __post_init__(self) -> None:
         if self.vehicles_per_hour < 0:
@@ -94,6 +98,8 @@ class Scenario:
     network: Path | None
     """The SUMO network (None for a highway-env-only scenario)."""
     routes: Path | None = None
+    roundabout: bool = True
+    """The network must have a roundabout (False: a corridor such as a highway or a merge)."""
     description: str = ""
     traffic: TrafficConfig = field(default_factory=TrafficConfig)
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
@@ -139,7 +145,7 @@ def _from_toml(path: Path) -> Scenario:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from exc
     sections = {"traffic": TrafficConfig, "episode": EpisodeConfig, "ego": EgoConfig}
-    known = {"description", "network", "routes", *sections}
+    known = {"description", "network", "routes", "roundabout", *sections}
     unknown = sorted(set(data) - known)
     if unknown:
         raise ScenarioError(f"{path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}")
@@ -163,5 +169,6 @@ def _from_toml(path: Path) -> Scenario:
         network=network,
         routes=routes,
         description=str(data.get("description", "")),
+        roundabout=bool(data.get("roundabout", True)),
         **parsed,
     )

@@ -101,3 +101,22 @@ def test_user_route_file_is_used(tmp_path):
     finally:
         env.close()
     assert obs[1:, 0].sum() >= 1  # the user's flow is on the road
+
+
+@pytest.mark.parametrize("scenario, entry", [("highway", "road0"), ("merge", "ramp")])
+def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry):
+    proc = _check(scenario)
+    assert proc.returncode == 0, proc.stderr
+    assert f"corridor entry {entry}:" in proc.stdout
+    env = gym.make(sumo_env.ENV_ID, scenario=scenario)
+    try:
+        policy = LaneFollower(env.unwrapped.config)
+        obs, info = env.reset(seed=0)
+        assert info["entry"] == entry
+        done = False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+            done = terminated or truncated
+    finally:
+        env.close()
+    assert info["arrived"], info

@@ -29,7 +29,7 @@ def report(spec: str) -> str:
     scenario = load_scenario(spec)
     if scenario.network is None:
         raise ScenarioError(f"scenario {spec!r} has no SUMO network")
-    net = RoundaboutNetwork(scenario.network)
+    net = RoundaboutNetwork(scenario.network, require_roundabout=scenario.roundabout)
     edge = net.net.getEdge
     lines = [f"scenario   {scenario.name}: {scenario.description or '(no description)'}", f"network    {scenario.network}"]
     for i, ring in enumerate(net.rings):
@@ -44,6 +44,11 @@ def report(spec: str) -> str:
             for e in edges:
                 lanes, speed = edge(e).getLaneNumber(), edge(e).getSpeed()
                 lines.append(f"  {kind}   {e}: {edge(e).getLength():.1f} m, {lanes} lane(s), {speed:.2f} m/s")
+    if not net.rings:
+        for kind, edges in (("entry", net.entries), ("exit ", net.exits)):
+            for e in edges:
+                lanes, speed = edge(e).getLaneNumber(), edge(e).getSpeed()
+                lines.append(f"corridor {kind} {e}: {edge(e).getLength():.1f} m, {lanes} lane(s), {speed:.2f} m/s")
     pairs = net.od_pairs
     if not pairs:
         raise ScenarioError(f"network {scenario.network.name}: no entry has a route to any exit")

@@ -62,7 +62,7 @@ from highway_env.vehicle.kinematics import Vehicle
 from sumo_env.action import Command, integrate_speed
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError
-from sumo_env.frame import EgoState, Frame, Neighbour
+from sumo_env.frame import EgoState, Frame, Neighbour, nearest_first
 from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import EpisodeConfig, Scenario, TrafficConfig, known_scenarios, load_scenario
 
@@ -110,6 +110,8 @@ class HighwayScenario:
     """'ring' / 'arm' / 'road' -> speed limit (m/s) set on the network's lanes."""
     initial_density: int = 0
     """Vehicles placed at random on a straight road before the warm-up (highway)."""
+    warmup: float | None = None
+    """Warm-up (s) in place of the scenario's: a road filled by ``initial_density`` needs little."""
 
 
 _ROUNDABOUT = HighwayScenario(
@@ -140,6 +142,7 @@ SCENARIOS = {
         goal_distance=400.0,
         speed_limits={"road": 20.0},
         initial_density=30,
+        warmup=5.0,
     ),  # fmt: skip
     "merge": HighwayScenario(
         "merge",
@@ -376,7 +379,8 @@ class HighwayBackend:
         road = _build_road(self.task, np.random.default_rng(seed))
         self._lanes = [lane for tos in road.network.graph.values() for lanes in tos.values() for lane in lanes]
         self._place_initial(road, self._rng)
-        self._simulate(road, self._rng, self.scenario.episode.warmup)
+        warmup = self.task.warmup if self.task.warmup is not None else self.scenario.episode.warmup
+        self._simulate(road, self._rng, warmup)
         self._pool = []
         for i in range(STATE_POOL_SIZE):
             if i:
@@ -582,7 +586,7 @@ class HighwayBackend:
             if miss < CONFLICT_DISTANCE:
                 # time until the bodies touch along the closing line, not until the centres meet
                 ttc = min(ttc, max(0.0, t_star - ego.LENGTH / 2 / math.sqrt(w2)))
-        rows.sort(key=lambda r: r[6])
+        rows.sort(key=nearest_first)
         return tuple(rows), ttc
 
     def _current_lane_index(self, route_lane: Any) -> tuple:

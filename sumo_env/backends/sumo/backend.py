@@ -34,7 +34,7 @@ from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError
-from sumo_env.frame import EgoState, Frame, Neighbour
+from sumo_env.frame import EgoState, Frame, Neighbour, nearest_first
 from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import Scenario
 
@@ -80,17 +80,13 @@ WRONG_LANE_HORIZON = 1.0
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
 
 
-def _distance(row: Neighbour) -> float:
-    return row[6]
-
-
 class SumoBackend:
     """A :class:`~sumo_env.backends.base.Backend` on SUMO (see module docstring)."""
 
     def __init__(self, config: EnvConfig, scenario: Scenario):
         self.config = config
         self.scenario = scenario
-        self.network = RoundaboutNetwork(scenario.network)
+        self.network = RoundaboutNetwork(scenario.network, require_roundabout=scenario.roundabout)
         self.reference_point = self.network.reference_point
         self.ego_pairs = self._ego_pairs()
         self._routes: dict[tuple[str, str], tuple[str, ...]] = {}
@@ -161,6 +157,8 @@ class SumoBackend:
             str(seed),
             "--save-state.rng",
             "false",
+            "--save-state.precision",
+            "8",
             "--no-step-log",
             "true",
             "--no-warnings",
@@ -417,7 +415,7 @@ class SumoBackend:
                     math.hypot(px - x, py - y),
                 )
             )
-        rows.sort(key=_distance)
+        rows.sort(key=nearest_first)
         return tuple(rows)
 
     def _speed_of(self, context: dict[str, dict[int, Any]], vid: str) -> float:

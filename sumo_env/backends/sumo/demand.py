@@ -46,7 +46,7 @@ def routes_xml(pairs: Iterable[tuple[str, str]], traffic: TrafficConfig) -> str:
         for i, (entry, exit_) in enumerate(pairs):
             lines.append(
                 f'    <flow id="h{i}_{entry}_{exit_}" type="{HUMAN_TYPE}" from={quoteattr(entry)} to={quoteattr(exit_)} '
-                f'begin="0" end="1e9" period="exp({rate:.6g})" departLane="best" departSpeed="max"/>'
+                f'begin="0" end="1e9" period="exp({rate:.6g})" departLane={quoteattr(traffic.depart_lane)} departSpeed="max"/>'
             )
     lines.append("</routes>")
     return "\n".join(lines) + "\n"

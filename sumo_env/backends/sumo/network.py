@@ -36,9 +36,10 @@ class Ring:
 
 
 class RoundaboutNetwork:
-    """A parsed SUMO network with at least one roundabout."""
+    """A parsed SUMO network with at least one roundabout (or, with ``require_roundabout=False``,
+    a corridor such as a highway or a merge, whose entries and exits are its fringe edges)."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, require_roundabout: bool = True):
         self.path = Path(path)
         if not self.path.is_file():
             raise ScenarioError(f"network file {self.path} does not exist")
@@ -49,8 +50,11 @@ class RoundaboutNetwork:
         if not self.net.getEdges():
             raise ScenarioError(f"network file {self.path} has no edges (is it a SUMO .net.xml?)")
         self.rings = tuple(self._ring(r) for r in self.net.getRoundabouts())
-        if not self.rings:
+        if not self.rings and require_roundabout:
             raise ScenarioError(f"network {self.path} has no roundabout (no <roundabout> element, and netconvert found none)")
+        drivable = [e for e in self.net.getEdges() if _drivable(e)]
+        self._fringe_in = tuple(e.getID() for e in drivable if not any(_drivable(i) for i in e.getFromNode().getIncoming()))
+        self._fringe_out = tuple(e.getID() for e in drivable if not any(_drivable(o) for o in e.getToNode().getOutgoing()))
 
     def _ring(self, roundabout: sumolib.net.roundabout.Roundabout) -> Ring:
         ring_edges = set(roundabout.getEdges())
@@ -70,18 +74,21 @@ class RoundaboutNetwork:
 
     @property
     def entries(self) -> tuple[str, ...]:
-        """Every edge that enters a roundabout."""
-        return tuple(e for r in self.rings for e in r.entries)
+        """Every edge that enters a roundabout (on a corridor: every edge where traffic comes in)."""
+        return tuple(e for r in self.rings for e in r.entries) if self.rings else self._fringe_in
 
     @property
     def exits(self) -> tuple[str, ...]:
-        """Every edge that leaves a roundabout."""
-        return tuple(e for r in self.rings for e in r.exits)
+        """Every edge that leaves a roundabout (on a corridor: every edge where traffic leaves)."""
+        return tuple(e for r in self.rings for e in r.exits) if self.rings else self._fringe_out
 
     @property
     def reference_point(self) -> tuple[float, float]:
-        """The first roundabout's centre: the origin of the ego's observed position."""
-        return self.rings[0].centre
+        """The origin of the ego's observed position: the first roundabout's centre, else the network's."""
+        if self.rings:
+            return self.rings[0].centre
+        (xmin, ymin), (xmax, ymax) = self.net.getBBoxXY()
+        return ((xmin + xmax) / 2, (ymin + ymax) / 2)
 
     def route(self, entry: str, exit_: str) -> tuple[str, ...]:
         """Edges from ``entry`` to ``exit_`` (shortest path), or :class:`ScenarioError`."""
