@@ -26,7 +26,7 @@ from typing import Any
 import yaml
 
 from agents.envs import EVAL_SEED_BASE, env_factory
-from agents.runconfig import ALGOS, EXTRA_KEYS, algorithm_class, resolve
+from agents.runconfig import ALGOS, algorithm_class, resolve
 from sumo_env.backends import BACKENDS
 from sumo_env.errors import ConfigError, SumoEnvError
 
@@ -104,9 +104,7 @@ def _new_model(config: dict[str, Any], venv: Any, run_dir: Path) -> Any:
     cls = algorithm_class(config["algo"])
     params = dict(config["hyperparams"])
     policy = params.pop("policy", "MlpPolicy")
-    sigma = params.pop("action_noise_sigma", None)
-    for key in EXTRA_KEYS:
-        params.pop(key, None)
+    sigma = params.pop("action_noise_sigma", None)  # our one key beside SB3's (runconfig.EXTRA_KEYS)
     if sigma is not None:
         import numpy as np
         from stable_baselines3.common.noise import NormalActionNoise

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import gymnasium as gym
@@ -143,7 +142,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             "lane_width": ego.lane_width,
             "speed": ego.speed,
             "speed_limit": ego.speed_limit,
-            "acceleration": ego.acceleration if math.isfinite(ego.acceleration) else 0.0,
+            "acceleration": ego.acceleration,
             "vsp": vsp if vsp is not None else 0.0,
             "collided": frame.collided,
             "arrived": frame.arrived,

@@ -438,7 +438,6 @@ class HighwayBackend:
         self._route_length = float(goal if goal is not None else self._offsets[-1] - start)
         self._start = start
         self._t = 0.0
-        self._lateral_command = 0.0
         self._episode = {
             "entry": f"{entry[0]}-{entry[1]}",
             "exit": exit_node,
@@ -476,8 +475,7 @@ class HighwayBackend:
             raise RuntimeError("step() after the episode ended: call reset()")
         road, ego = self._road, self._ego
         speed0 = float(ego.speed)
-        self._lateral_command = command.lateral_speed
-        collided = False
+        collided = reached = False
         for _ in range(self.config.substeps):
             target_speed = integrate_speed(float(ego.speed), command.acceleration, self.dt, self.config.max_speed)
             ego.action = {
@@ -491,9 +489,10 @@ class HighwayBackend:
             collided = bool(ego.crashed)
             self._no_reversing(road)
             self._retire(road)
-            if collided or self._progress() >= self._route_length:
+            reached = self._progress() >= self._route_length
+            if collided or reached:
                 break
-        arrived = not collided and self._progress() >= self._route_length
+        arrived = reached and not collided
         frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period)
         self._last = frame
         self._done = collided or arrived or frame.wrong_lane

@@ -282,7 +282,7 @@ class SumoBackend:
         self._route_length = sum(self.network.edge_length(e) for e in route)
         self._episode = {"entry": entry, "exit": exit_, "route": route, "simulator_seed": self._seed}
         self._last = None
-        self._last = self._frame(collided=False, arrived=False, teleported=False, acceleration=0.0)
+        self._last = self._frame(collided=False)
         return self._last
 
     def step(self, command: Command) -> Frame:
@@ -322,11 +322,12 @@ class SumoBackend:
                 route_length=self._route_length,
             )
             return self._last
-        frame = self._frame(collided, arrived, teleported, acceleration=math.nan, speed0=speed0)
+        frame = self._frame(collided, speed0=speed0)
         self._last = frame
         return frame
 
-    def _frame(self, collided: bool, arrived: bool, teleported: bool, acceleration: float, speed0: float | None = None) -> Frame:
+    def _frame(self, collided: bool, speed0: float | None = None) -> Frame:
+        """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
         sim = self._sim
         ego = sim.vehicle.getSubscriptionResults(EGO)
         context = sim.vehicle.getContextSubscriptionResults(EGO)
@@ -338,8 +339,7 @@ class SumoBackend:
         lane_offset = ego[VAR_LANEPOSITION_LAT]
         shift, continues = self._best_lane(lane)
         heading = math.radians(90.0 - ego[VAR_ANGLE])
-        if speed0 is not None:
-            acceleration = (speed - speed0) / self.config.control_period
+        acceleration = 0.0 if speed0 is None else (speed - speed0) / self.config.control_period
         ego_state = EgoState(
             x=x,
             y=y,
@@ -362,9 +362,7 @@ class SumoBackend:
             neighbours=self._neighbours(context, x, y),
             ttc=self._ttc(context, speed),
             collided=collided,
-            arrived=arrived,
             wrong_lane=wrong_lane,
-            teleported=teleported,
             progress=ego[VAR_DISTANCE],
             route_length=self._route_length,
         )
