@@ -110,7 +110,12 @@ def known_scenarios() -> list[str]:
     """Names of the scenarios shipped under ``networks/``."""
     if not NETWORKS_DIR.is_dir():
         return []
-    return sorted(p.name for p in NETWORKS_DIR.iterdir() if (p / METADATA_FILE).is_file())
+    return sorted(p.name for p in NETWORKS_DIR.iterdir() if _is_scenario_folder(p))
+
+
+def _is_scenario_folder(path: Path) -> bool:
+    """A ``scenario.toml``, or a single ``.net.xml`` (a network saved from netedit, default metadata)."""
+    return (path / METADATA_FILE).is_file() or len(list(path.glob("*.net.xml"))) == 1
 
 
 def load_scenario(spec: str | Path) -> Scenario:
@@ -118,7 +123,7 @@ def load_scenario(spec: str | Path) -> Scenario:
     path = Path(spec)
     if not path.exists():
         shipped = NETWORKS_DIR / str(spec)
-        if isinstance(spec, str) and "/" not in spec and (shipped / METADATA_FILE).is_file():
+        if isinstance(spec, str) and "/" not in spec and shipped.is_dir() and _is_scenario_folder(shipped):
             path = shipped
         else:
             raise ScenarioError(

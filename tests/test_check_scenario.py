@@ -30,10 +30,21 @@ def test_reports_ring_entries_exits_and_routes_of_a_five_arm_two_lane_ring_far_f
     assert "20 entry->exit pairs" in out
 
 
-def test_five_arm_network_passes_check_env_and_is_driven_through():
+def test_netedit_saved_network_is_found_from_its_structure():
+    net_file = ROOT / "networks" / "netedit" / "netedit.net.xml"
+    assert "by Eclipse SUMO netedit" in net_file.read_text()[:300]  # saved by netedit (tools/netedit_save.py)
+    proc = _check("netedit")  # a folder with the .net.xml alone: no scenario.toml, no routes
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert "4 nodes, 4 edges, 1 lane(s), radius 22.0 m" in out
+    assert out.count("  entry   ") == 4 and "12 entry->exit pairs" in out
+
+
+@pytest.mark.parametrize("scenario", ["roundabout", "netedit", "fivearm"])  # plain XML, netedit, 5 arms far from the origin
+def test_networks_made_differently_pass_check_env_and_are_driven_through(scenario):
     from gymnasium.utils.env_checker import check_env
 
-    env = gym.make(sumo_env.ENV_ID, scenario="fivearm")
+    env = gym.make(sumo_env.ENV_ID, scenario=scenario)
     try:
         check_env(env.unwrapped, skip_render_check=True)
         policy = LaneFollower(env.unwrapped.config)
