@@ -6,6 +6,7 @@ scenario name; training env options (the reward shaping) in ``agents/hyperparams
     algo: ppo                  # optional, must agree with --algo when both are given
     hyperparams: {learning_rate: 1.0e-4}
     env: {neighbours: 6, reward: {collision: -5.0}}
+    pretrain: {controller: lane-follower, steps: 30000}   # behaviour-cloning warm start (agents.pretrain)
 
 Unknown keys, unknown hyperparameters and unknown env options are one-line errors.
 """
@@ -24,7 +25,7 @@ from sumo_env.errors import ConfigError
 
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
@@ -93,10 +94,13 @@ def check_hyperparams(algo: str, params: dict[str, Any]) -> None:
         raise ConfigError(f"unknown hyperparameter(s) {', '.join(unknown)} for {cls.__name__}")
 
 
-def resolve(algo: str, scenario: str, config_file: str | Path | None) -> tuple[str, dict[str, Any], dict[str, Any]]:
-    """(algo, hyperparams, env options) for a run."""
+def resolve(
+    algo: str, scenario: str, config_file: str | Path | None
+) -> tuple[str, dict[str, Any], dict[str, Any], dict[str, Any] | None]:
+    """(algo, hyperparams, env options, pretrain options or None) for a run."""
     env_options: dict[str, Any] = {}
     overrides: dict[str, Any] = {}
+    pretrain: dict[str, Any] | None = None
     if config_file is not None:
         data = read_yaml(config_file, "config file")
         unknown = sorted(set(data) - set(CONFIG_FILE_KEYS))
@@ -108,6 +112,11 @@ def resolve(algo: str, scenario: str, config_file: str | Path | None) -> tuple[s
             raise ConfigError(f"config file {config_file} is for algo {data['algo']!r} but --algo is {algo!r}")
         overrides = dict(data.get("hyperparams") or {})
         env_options = dict(data.get("env") or {})
+        if data.get("pretrain") is not None:
+            from agents.pretrain import PretrainConfig
+
+            pretrain = dict(data["pretrain"])
+            PretrainConfig.from_mapping(pretrain)  # unknown keys: a one-line error now, not after the workers start
     if algo not in ALGOS:
         raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
     params = default_hyperparams(algo, scenario)
@@ -120,4 +129,4 @@ def resolve(algo: str, scenario: str, config_file: str | Path | None) -> tuple[s
     check_keys(EnvConfig, env_options, where="env")
     if isinstance(env_options.get("reward"), dict):
         check_keys(RewardConfig, env_options["reward"], where="env.reward")
-    return algo, params, env_options
+    return algo, params, env_options, pretrain

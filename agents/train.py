@@ -76,8 +76,8 @@ def _versions() -> dict[str, str]:
 
 
 def _config_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    algo, hyperparams, env_options = resolve(args.algo, args.scenario, args.config)
-    return {
+    algo, hyperparams, env_options, pretrain = resolve(args.algo, args.scenario, args.config)
+    config = {
         "algo": algo,
         "backend": args.backend,
         "scenario": str(args.scenario),
@@ -88,6 +88,9 @@ def _config_from_args(args: argparse.Namespace) -> dict[str, Any]:
         "hyperparams": hyperparams,
         "env": env_options,
     }
+    if pretrain is not None:
+        config["pretrain"] = pretrain
+    return config
 
 
 def _make_vec_env(config: dict[str, Any], run_dir: Path, seed: int) -> Any:
@@ -187,6 +190,12 @@ def train(args: argparse.Namespace) -> Path:
         model = cls.load(model_path, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"))
     else:
         model = _new_model(config, venv, run_dir)
+    started = time.time()  # wall time includes the pretraining, as the monitor's episode times do
+    pretrained = None
+    if args.resume is None and config.get("pretrain") is not None:
+        from agents.pretrain import pretrain
+
+        pretrained = pretrain(model, config, seed, progress=not args.no_progress)
     remaining = config["total_timesteps"] - model.num_timesteps
     callbacks = CallbackList(
         [
@@ -194,7 +203,6 @@ def train(args: argparse.Namespace) -> Path:
             _progress_callback(config["total_timesteps"], enabled=not args.no_progress),
         ]
     )
-    started = time.time()
     interrupted = False
     try:
         if remaining > 0:
@@ -216,6 +224,8 @@ def train(args: argparse.Namespace) -> Path:
         "interrupted": interrupted,
         **curve,
     }
+    if pretrained is not None:
+        summary["pretrain"] = pretrained
     history = []
     if (run_dir / "training.json").exists():
         history = json.loads((run_dir / "training.json").read_text()).get("sessions", [])

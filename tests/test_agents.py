@@ -116,6 +116,8 @@ def test_model_from_another_observation_space_is_refused(tmp_path):
         ("algo: trpo\n", "for algo 'trpo'"),
         ("optimiser: adam\n", "unknown key.*optimiser"),
         ("[unclosed\n", "not valid YAML"),
+        ("pretrain: {controler: lane-follower}\n", "pretrain.controler"),
+        ("pretrain: {dagger_rounds: -1}\n", "dagger_rounds >= 0"),
     ],
 )
 def test_bad_config_files(tmp_path, content, match):
@@ -147,3 +149,50 @@ def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
     assert evaluate.main([str(out), "--backend", "highway", "--episodes", "1", "--no-progress"]) == 0
     result = json.loads((out / "eval" / "roundabout-highway" / "eval.json").read_text())
     assert result["backend"] == "highway" and result["train_backend"] == "sumo" and result["episodes"] == 1
+
+
+def test_pretraining_runs_dagger_rounds_and_resets_exploration(tmp_path):
+    config = tmp_path / "bc.yml"
+    config.write_text("pretrain: {steps: 200, epochs: 5, dagger_rounds: 1, log_std: -2.0}\nhyperparams: {n_steps: 64}\n")
+    run = _train(tmp_path, "ppo", "--config", str(config), steps=64)
+    summary = json.loads((run / "training.json").read_text())["pretrain"]
+    assert [r["driver"] for r in summary["rounds"]] == ["lane-follower", "clone"]
+    assert all(r["steps"] >= 200 for r in summary["rounds"])
+    assert yaml.safe_load((run / "config.yaml").read_text())["pretrain"]["dagger_rounds"] == 1
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run / "model.zip", device="cpu")
+    assert float(model.policy.log_std.detach().max()) < -1.5  # exploration std reset to exp(-2), moved little by one update
+
+
+@pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
+def test_fit_clones_actions_and_returns(algo):
+    import gymnasium as gym
+    import numpy as np
+    import torch
+
+    from agents.pretrain import PretrainConfig, fit
+    from agents.runconfig import algorithm_class
+
+    space = gym.spaces.Box(-1.0, 1.0, (9, 7), np.float32)
+    env = gym.make("Pendulum-v1")  # any env: the spaces are overridden below
+    env.observation_space, env.action_space = space, gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+    model = algorithm_class(algo)("MlpPolicy", env, device="cpu", seed=0, policy_kwargs={"net_arch": [64, 64]})
+    rng = np.random.default_rng(0)
+    obs = rng.uniform(-1, 1, (2000, 9, 7)).astype(np.float32)
+    actions = np.stack([np.tanh(2 * obs[:, 0, 3]), 0.5 * obs[:, 0, 6]], axis=1).astype(np.float32)  # a smooth "controller"
+    returns = (10 * obs[:, 0, 3]).astype(np.float32)
+    demos = {"obs": obs, "actions": actions, "returns": returns}
+
+    def actor_error() -> float:
+        pred = np.stack([model.predict(o, deterministic=True)[0] for o in obs[:200]])
+        return float(np.mean((pred - actions[:200]) ** 2))
+
+    before = actor_error()
+    losses = fit(model, demos, PretrainConfig(epochs=30, log_std=-1.0), seed=0)
+    assert actor_error() < 0.1 * before and losses["actor"] < 0.01
+    assert losses["critic"] < 0.1  # values (scaled by the mean |return|) fitted too
+    if algo == "ddpg":  # targets follow the cloned networks
+        with torch.no_grad():
+            o = torch.as_tensor(obs[:5])
+            assert torch.allclose(model.policy.actor(o), model.policy.actor_target(o))
