@@ -109,13 +109,13 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
             check_spaces(model, env, model_path)
         else:
             model = make_controller(args.controller, env.unwrapped.config)
-        episodes, media = _run_episodes(
+        episodes, samples, media = _run_episodes(
             env, model, seed, args.episodes, deterministic=not args.stochastic, progress=not args.no_progress,
             out=out, video=args.video, plots=args.plots, title=f"{label} on {scenario} ({backend})",
         )  # fmt: skip
     finally:
         env.close()
-    result = aggregate(episodes, weights)
+    result = aggregate(episodes, weights, samples)
     result.update(
         {
             "label": label,
@@ -155,12 +155,12 @@ def _default_out(args: argparse.Namespace, scenario: str, backend: str) -> Path:
 def _run_episodes(
     env: Any, policy: Any, seed: int, n: int, deterministic: bool, progress: bool,
     out: Path, video: int = 0, plots: int = 0, title: str = "",
-) -> tuple[list, list[Path]]:  # fmt: skip
+) -> tuple[list, list, list[Path]]:  # fmt: skip
     from tqdm.auto import tqdm
 
     from agents import plots as plotting
 
-    episodes, media = [], []
+    episodes, samples, media = [], [], []
     bar = tqdm(range(n), unit="episode", disable=not progress, mininterval=0.5 if sys.stderr.isatty() else 10.0)
     for k in bar:
         episode_seed = eval_seed(seed, k)
@@ -176,6 +176,7 @@ def _run_episodes(
                 frames.append(env.render())
             done = terminated or truncated
         episodes.append(recorder.finish())
+        samples.append(recorder.samples)
         if frames is not None or recorder.trace is not None:
             (out / "media").mkdir(parents=True, exist_ok=True)
         if frames is not None:
@@ -187,7 +188,7 @@ def _run_episodes(
             media.append(plotting.plot_series(recorder.trace, out / "media" / f"episode{k}-series.png", name))
         successes = sum(e.success for e in episodes)
         bar.set_postfix(success=f"{successes}/{len(episodes)}", collisions=sum(e.collided for e in episodes), refresh=False)
-    return episodes, media
+    return episodes, samples, media
 
 
 def main(argv: list[str] | None = None) -> int:

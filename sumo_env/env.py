@@ -14,7 +14,7 @@ from sumo_env.backends import make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping, replace
 from sumo_env.errors import ConfigError
-from sumo_env.frame import Frame
+from sumo_env.frame import Frame, leader
 from sumo_env.scenarios import Scenario, load_scenario
 
 RESET_OPTIONS = ("route",)
@@ -49,7 +49,9 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     **Reset options**: ``{"route": (entry_edge, exit_edge)}`` fixes the ego's route.
 
-    **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``speed``, ``speed_limit``,
+    **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``lane_width``, ``heading_error``
+    (rad, to the lane), ``leader_gap`` / ``leader_speed`` (vehicle ahead in the lane, None if
+    none; :func:`sumo_env.frame.leader`), ``speed``, ``speed_limit``,
     ``acceleration``, ``vsp``, ``collided``, ``arrived``, ``wrong_lane``, ``teleported``,
     ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
     backend's episode facts (``entry``, ``exit``, ``route``...).
@@ -135,11 +137,15 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     @staticmethod
     def _step_info(frame: Frame, terms: dict[str, float] | None, vsp: float | None) -> dict[str, Any]:
         ego = frame.ego
+        ahead = leader(frame)
         return {
             "rewards": terms or {},
             "ttc": frame.ttc,
             "lane_offset": ego.lane_offset,
             "lane_width": ego.lane_width,
+            "heading_error": ego.lane_heading_difference,
+            "leader_gap": ahead[0] if ahead is not None else None,
+            "leader_speed": ahead[1] if ahead is not None else None,
             "speed": ego.speed,
             "speed_limit": ego.speed_limit,
             "acceleration": ego.acceleration,

@@ -86,3 +86,29 @@ class Frame(NamedTuple):
     """Distance driven along the route since the start of the episode (m)."""
     route_length: float = 0.0
     """Length of the ego's route (m)."""
+
+
+#: Bumper-to-bumper correction of :func:`leader` gaps: both backends place vehicles so that the
+#: distance between the ego's and the leader's reference points spans one car length (5 m).
+CAR_LENGTH = 5.0
+
+
+def leader(frame: Frame) -> tuple[float, float] | None:
+    """(gap in m, speed along the ego's heading in m/s) of the vehicle ahead in the ego's lane, or None.
+
+    "Ahead in the lane": the nearest neighbour with a positive distance along the ego's
+    heading and a lateral distance under half the ego's lane width (a straight corridor;
+    on a ring it looks along the tangent). Backend-neutral, from the frame alone.
+    """
+    ego = frame.ego
+    c, s = math.cos(ego.heading), math.sin(ego.heading)
+    half = ego.lane_width / 2
+    best: tuple[float, float] | None = None
+    for row in frame.neighbours:
+        dx, dy = row[0] - ego.x, row[1] - ego.y
+        lon = dx * c + dy * s
+        if lon > 0 and abs(-dx * s + dy * c) < half and (best is None or lon < best[0]):
+            best = (lon, row[2] * c + row[3] * s)
+    if best is None:
+        return None
+    return max(0.0, best[0] - CAR_LENGTH), best[1]

@@ -7,10 +7,12 @@ from agents.compare import mean_ci, t_critical
 from agents.metrics import EpisodeRecorder, aggregate, collision_score, markdown_table
 
 
-def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0):
+def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0,
+          offset=0.0, heading=0.0, gap=None, leader_speed=None):  # fmt: skip
     return {
         "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
         "collided": collided, "arrived": arrived, "speed": speed, "ttc": ttc, "time": time,
+        "lane_offset": offset, "lane_width": 3.5, "heading_error": heading, "leader_gap": gap, "leader_speed": leader_speed,
     }  # fmt: skip
 
 
@@ -39,6 +41,41 @@ def test_recorder_and_aggregate():
     assert result["total"] == pytest.approx(expected_total)
     table = markdown_table({**result, "weights": PAPER_WEIGHTS}, "t")
     assert "collision score (eq. 13)" in table and "success rate" in table
+
+
+def test_driving_scores_from_hand_made_steps():
+    a = EpisodeRecorder(1, {})
+    steps = [
+        _info(offset=0.2, heading=math.radians(2.0), gap=10.0, speed=10.0, leader_speed=8.0, ttc=5.0),
+        _info(offset=0.2, heading=0.0, gap=40.0, speed=10.0, leader_speed=30.0),  # following, but not closely: no tracking
+        _info(offset=1.0, heading=math.radians(-4.0), gap=5.0, speed=10.0, leader_speed=12.0, ttc=2.0),  # out of lane (> 0.85)
+        _info(offset=-1.6, heading=0.0, gap=80.0, speed=10.0, leader_speed=10.0),  # crossed into the next lane; leader too far
+        _info(offset=-1.5, heading=0.0, speed=0.5, gap=3.0, leader_speed=0.0, arrived=True),  # standing: not following
+    ]
+    for k, info in enumerate(steps):
+        a.add(1.0, info, k == len(steps) - 1, False)
+    samples = [a.samples]
+    result = aggregate([a.finish()], PAPER_WEIGHTS, samples)
+    d = result["driving"]
+    assert d["abs_lane_offset"] == pytest.approx((0.2 + 0.2 + 1.0 + 1.6 + 1.5) / 5)
+    assert d["abs_heading_error_deg"] == pytest.approx((2.0 + 4.0) / 5)
+    assert d["out_of_lane_share"] == pytest.approx(3 / 5)
+    assert d["following_share"] == pytest.approx(3 / 5)
+    assert d["headway_median"] == pytest.approx(1.0) and d["headway_below_1s_share"] == pytest.approx(1 / 3)
+    assert d["speed_tracking_rmse"] == pytest.approx(2.0)
+    assert d["ttc_below_3s_share"] == pytest.approx(1 / 5) and d["ttc_median"] == pytest.approx(3.5)
+    assert d["lane_changes_per_episode"] == 1.0
+    table = markdown_table({**result, "weights": PAPER_WEIGHTS})
+    assert "time headway, median | 1.00 s" in table and "time out of lane | 60.0%" in table
+
+
+def test_driving_scores_without_any_leader_are_absent_not_zero():
+    a = EpisodeRecorder(1, {})
+    a.add(1.0, _info(arrived=True), True, False)
+    d = aggregate([a.finish()], PAPER_WEIGHTS, [a.samples])["driving"]
+    assert d["headway_median"] is None and d["speed_tracking_rmse"] is None and d["following_share"] == 0.0
+    assert "| time headway, median | - |" in markdown_table({**aggregate([a.record], PAPER_WEIGHTS, [a.samples]),
+                                                            "weights": PAPER_WEIGHTS})  # fmt: skip
 
 
 def test_confidence_interval():

@@ -81,3 +81,18 @@ def test_only_the_nearest_n_are_observed():
     config = EnvConfig(neighbours=2, coordinates="relative", position_scale=100.0)
     obs = observe(Frame(time=0.0, ego=_ego(), neighbours=rows), config, (0.0, 0.0))
     np.testing.assert_allclose(obs[1:, 1], [0.05, 0.10], atol=1e-6)
+
+
+def test_leader_is_the_nearest_vehicle_ahead_in_the_lane_in_the_ego_frame():
+    from sumo_env.frame import leader
+
+    ego = _ego(x=0.0, y=0.0, heading=math.pi / 2, lane_width=3.5)  # driving north
+    rows = (
+        (0.0, 30.0, 0.0, 8.0, 0.0, 0.0, 30.0),  # 30 m ahead in lane, 8 m/s north
+        (0.0, 12.0, 0.0, 6.0, 0.0, 0.0, 12.0),  # 12 m ahead: the leader
+        (3.5, 8.0, 0.0, 9.0, 0.0, 0.0, 8.6),  # next lane (3.5 m to the right)
+        (0.0, -6.0, 0.0, 9.0, 0.0, 0.0, 6.0),  # behind
+    )
+    gap, speed = leader(Frame(time=0.0, ego=ego, neighbours=rows))
+    assert gap == pytest.approx(12.0 - 5.0) and speed == pytest.approx(6.0)
+    assert leader(Frame(time=0.0, ego=ego, neighbours=rows[2:])) is None
