@@ -147,8 +147,12 @@ def fit(model: Any, demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int
     return losses
 
 
-def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = True) -> dict[str, Any]:
-    """Clone the demonstrator of a run ``config`` into ``model`` (BC, then DAgger rounds); a summary for training.json."""
+def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = True, env: Any = None) -> dict[str, Any]:
+    """Clone the demonstrator of a run ``config`` into ``model`` (BC, then DAgger rounds); a summary for training.json.
+
+    ``env``: a training env of this process to drive (libsumo runs one simulation per
+    process, so a process that already holds one must lend it); one is made otherwise.
+    """
     from tqdm.auto import tqdm
 
     from agents.envs import make_env
@@ -157,7 +161,9 @@ def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = Tru
     cfg = PretrainConfig.from_mapping(config.get("pretrain"))
     started = time.time()
     gamma = float(config["hyperparams"].get("gamma", 0.99))
-    env = make_env(config["backend"], config["scenario"], config["env"])
+    own_env = env is None
+    if own_env:
+        env = make_env(config["backend"], config["scenario"], config["env"])
     rounds = []
     try:
         controller = make_controller(cfg.controller, env.unwrapped.config)
@@ -177,7 +183,8 @@ def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = Tru
             bar.set_postfix(refresh=False, driver=driver, success=success, loss=f"{losses['actor']:.4f}")
         bar.close()
     finally:
-        env.close()
+        if own_env:
+            env.close()
     for r in rounds:
         print(f"pretrain round {r['round']} ({r['driver']} drives): {r['steps']} steps, {r['episodes']} episodes, "
               f"{r['driver_success_rate']:.0%} success; actor loss {r['actor']:.4f}, critic loss {r['critic']:.4f}")  # fmt: skip

@@ -31,6 +31,7 @@ from sumo_env.backends import BACKENDS
 from sumo_env.errors import ConfigError, SumoEnvError
 
 RESUME_SEED_STRIDE = 10_000
+VEC_ENVS = ("hybrid", "subproc")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,6 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--total-timesteps", type=int, default=100_000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--n-envs", type=int, default=1, help="parallel envs; >1 runs subprocess workers")
+    p.add_argument(
+        "--vec-env",
+        choices=VEC_ENVS,
+        default="hybrid",
+        help="hybrid: env 0 in this process, the rest in workers (faster); subproc: every env in a worker",
+    )
     p.add_argument("--config", type=Path, help="YAML with hyperparams/env overrides")
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
     p.add_argument("--checkpoint-freq", type=int, default=20_000, help="env steps between checkpoints")
@@ -84,6 +91,7 @@ def _config_from_args(args: argparse.Namespace) -> dict[str, Any]:
         "seed": args.seed,
         "total_timesteps": args.total_timesteps,
         "n_envs": args.n_envs,
+        "vec_env": args.vec_env,
         "checkpoint_freq": args.checkpoint_freq,
         "hyperparams": hyperparams,
         "env": env_options,
@@ -96,9 +104,16 @@ def _config_from_args(args: argparse.Namespace) -> dict[str, Any]:
 def _make_vec_env(config: dict[str, Any], run_dir: Path, seed: int) -> Any:
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
 
+    from agents.vecenv import HybridVecEnv
+
     n = config["n_envs"]
     factories = [env_factory(config["backend"], config["scenario"], config["env"], rank=i) for i in range(n)]
-    venv = DummyVecEnv(factories) if n == 1 else SubprocVecEnv(factories)
+    if n == 1:
+        venv = DummyVecEnv(factories)
+    elif config.get("vec_env", "subproc") == "hybrid":
+        venv = HybridVecEnv(factories)
+    else:
+        venv = SubprocVecEnv(factories)
     venv.seed(seed)
     return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
 
@@ -195,7 +210,7 @@ def train(args: argparse.Namespace) -> Path:
     if args.resume is None and config.get("pretrain") is not None:
         from agents.pretrain import pretrain
 
-        pretrained = pretrain(model, config, seed, progress=not args.no_progress)
+        pretrained = pretrain(model, config, seed, progress=not args.no_progress, env=_in_process_env(venv))
     remaining = config["total_timesteps"] - model.num_timesteps
     callbacks = CallbackList(
         [
@@ -237,6 +252,18 @@ def train(args: argparse.Namespace) -> Path:
     if interrupted:
         raise KeyboardInterrupt
     return run_dir
+
+
+def _in_process_env(venv: Any) -> Any:
+    """The training env that lives in this process, if any (libsumo allows one simulation per process)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.vecenv import HybridVecEnv
+
+    inner = getattr(venv, "venv", venv)  # under VecMonitor
+    if isinstance(inner, HybridVecEnv):
+        inner = inner.local
+    return inner.envs[0] if isinstance(inner, DummyVecEnv) else None
 
 
 def _latest_model(run_dir: Path) -> Path:

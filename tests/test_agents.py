@@ -73,9 +73,39 @@ def test_resume_continues_the_step_count(tmp_path):
     assert (run / "part1.monitor.csv").is_file() and (run / "monitor.csv").is_file()
 
 
-def test_two_subprocess_workers(tmp_path):
-    run = _train(tmp_path, "ppo", "--n-envs", "2", steps=512)
-    assert yaml.safe_load((run / "config.yaml").read_text())["n_envs"] == 2
+@pytest.mark.parametrize("vec_env", ["hybrid", "subproc"])
+def test_two_parallel_envs(tmp_path, vec_env):
+    run = _train(tmp_path, "ppo", "--n-envs", "2", "--vec-env", vec_env, steps=512)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["n_envs"] == 2 and config["vec_env"] == vec_env
+
+
+def test_hybrid_vec_env_matches_single_envs_and_restores_cpu_affinity():
+    import numpy as np
+
+    from agents.envs import env_factory, make_env
+    from agents.vecenv import HybridVecEnv
+
+    before = os.sched_getaffinity(0)
+    venv = HybridVecEnv([env_factory("sumo", "tiny", {}, rank=i) for i in range(2)])
+    try:
+        venv.seed(5)
+        obs = venv.reset()
+        assert obs.shape == (2, *venv.observation_space.shape)
+        assert venv.get_attr("render_mode") == [None, None] and len(venv.env_method("get_wrapper_attr", "spec")) == 2
+        actions = np.zeros((2, 2), dtype=np.float32)
+        stepped, rewards, dones, infos = venv.step(actions)
+        assert stepped.shape == obs.shape and rewards.shape == (2,) and len(infos) == 2
+    finally:
+        venv.close()
+    assert os.sched_getaffinity(0) == before
+    for k in range(2):  # env k got seed 5 + k, as SubprocVecEnv does it
+        env = make_env("sumo", "tiny")
+        try:
+            single, _ = env.reset(seed=5 + k)
+        finally:
+            env.close()
+        np.testing.assert_array_equal(obs[k], single)
 
 
 def test_ctrl_c_saves_the_model(tmp_path):
@@ -154,7 +184,7 @@ def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
 def test_pretraining_runs_dagger_rounds_and_resets_exploration(tmp_path):
     config = tmp_path / "bc.yml"
     config.write_text("pretrain: {steps: 200, epochs: 5, dagger_rounds: 1, log_std: -2.0}\nhyperparams: {n_steps: 64}\n")
-    run = _train(tmp_path, "ppo", "--config", str(config), steps=64)
+    run = _train(tmp_path, "ppo", "--config", str(config), "--n-envs", "2", steps=128)  # demos on the in-process env
     summary = json.loads((run / "training.json").read_text())["pretrain"]
     assert [r["driver"] for r in summary["rounds"]] == ["lane-follower", "clone"]
     assert all(r["steps"] >= 200 for r in summary["rounds"])

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import sumo_env
+from sumo_env.backends.sumo import RoundaboutNetwork
 from sumo_env.controllers import LaneFollower
 from sumo_env.scenarios import NETWORKS_DIR
 
@@ -131,3 +132,16 @@ def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry):
     finally:
         env.close()
     assert info["arrived"], info
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool")), reason="needs Xvfb and xdotool")
+def test_netedit_save_tool_reproduces_the_committed_network(tmp_path):
+    out = tmp_path / "netedit.net.xml"
+    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "netedit_save.py"), "--out", str(out), "--display", ":93"],
+                          capture_output=True, text=True, timeout=180)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "by Eclipse SUMO netedit" in out.read_text()[:300]
+    committed = RoundaboutNetwork(ROOT / "networks" / "netedit" / "netedit.net.xml")
+    fresh = RoundaboutNetwork(out)
+    assert fresh.rings == committed.rings and fresh.od_pairs == committed.od_pairs

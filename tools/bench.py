@@ -17,8 +17,9 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   per wall-clock second (target >= 25),
 * the env's step rate with ``render_mode=None``, with ``"rgb_array"`` but ``render()``
   never called (rendering off must cost nothing), and rendering every step,
-* SubprocVecEnv throughput with 1..N workers (one libsumo each; target 2 workers >= 1.7x
-  one on 2 cores) and each worker's peak memory,
+* vector-env throughput with 1..N envs (one libsumo each; target 2 >= 1.7x one on 2 cores):
+  SB3's SubprocVecEnv and this project's HybridVecEnv (env 0 in the training process), and
+  each worker's peak memory,
 * PPO training throughput (env steps per second, updates included) on both backends.
 
 Prints a table; ``--json PATH`` also writes the figures.
@@ -221,31 +222,45 @@ def _peak_rss_mib(pid: int) -> float:
 
 
 def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> dict[str, float]:
-    """SubprocVecEnv throughput with 1..N workers (one libsumo each, pinned to a CPU each), random actions."""
+    """Vector-env throughput with 1..N envs, random actions: SB3's SubprocVecEnv (one worker per env)
+    and agents.vecenv.HybridVecEnv (env 0 in this process, the others in workers); every env and
+    the bench process pinned to a CPU each. Each kind's ratios are to its own 1-env figure, and the
+    hybrid's also to the in-process env (its 1-env case is exactly that)."""
+    import os
+
     import numpy as np
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     from agents.envs import env_factory
+    from agents.vecenv import HybridVecEnv
 
+    affinity = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
     results: dict[str, float] = {}
-    for n in workers:
-        venv = SubprocVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(n)])
-        venv.seed(0)
-        venv.reset()
-        rng = np.random.default_rng(0)
-        rates = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            for _ in range(steps):
-                venv.step(rng.uniform(-1, 1, size=(n, 2)).astype(np.float32))
-            rates.append(n * steps / (time.perf_counter() - t0))
-        results[f"vec_{n}_workers_steps_per_s"] = statistics.median(rates)
-        results[f"vec_{n}_workers_peak_mib_per_worker"] = statistics.fmean(_peak_rss_mib(p.pid) for p in venv.processes)
-        venv.close()
-    if 1 in workers:
+    for kind, cls in (("vec", SubprocVecEnv), ("hybrid", HybridVecEnv)):
         for n in workers:
-            if n > 1:
-                results[f"vec_{n}_to_1_ratio"] = results[f"vec_{n}_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
+            venv = cls([env_factory("sumo", scenario, {}, rank=i) for i in range(n)])
+            venv.seed(0)
+            venv.reset()
+            rng = np.random.default_rng(0)
+            rates = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                for _ in range(steps):
+                    venv.step(rng.uniform(-1, 1, size=(n, 2)).astype(np.float32))
+                rates.append(n * steps / (time.perf_counter() - t0))
+            results[f"{kind}_{n}_workers_steps_per_s"] = statistics.median(rates)
+            procs = venv.processes if kind == "vec" else (venv.remote.processes if venv.remote is not None else [])
+            if procs:
+                results[f"{kind}_{n}_workers_peak_mib_per_worker"] = statistics.fmean(_peak_rss_mib(p.pid) for p in procs)
+            venv.close()
+            if affinity is not None:
+                os.sched_setaffinity(0, affinity)  # HybridVecEnv pinned this process; undo for what follows
+        if 1 in workers:
+            for n in workers:
+                if n > 1:
+                    results[f"{kind}_{n}_to_1_ratio"] = (
+                        results[f"{kind}_{n}_workers_steps_per_s"] / results[f"{kind}_1_workers_steps_per_s"]
+                    )
     return results
 
 
@@ -290,6 +305,10 @@ ROWS = [
     ("SubprocVecEnv, 2 workers", "vec_2_workers_steps_per_s", "steps/s", ""),
     ("  2 workers / 1 worker", "vec_2_to_1_ratio", "ratio", ">= 1.7"),
     ("  peak memory per worker (2 workers)", "vec_2_workers_peak_mib_per_worker", "MiB", ""),
+    ("HybridVecEnv, 1 env (in this process)", "hybrid_1_workers_steps_per_s", "steps/s", ""),
+    ("HybridVecEnv, 2 envs (this process + 1 worker)", "hybrid_2_workers_steps_per_s", "steps/s", ""),
+    ("  2 envs / 1 env", "hybrid_2_to_1_ratio", "ratio", ">= 1.7"),
+    ("  2 envs / SubprocVecEnv 1 worker", "hybrid_2_to_vec_1_ratio", "ratio", ""),
     ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
     ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
@@ -329,6 +348,8 @@ def main(argv: list[str] | None = None) -> int:
     results.update(bench_render(args.scenario, args.render_steps, args.repeats))
     if args.workers:
         results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))
+        if "hybrid_2_workers_steps_per_s" in results and "vec_1_workers_steps_per_s" in results:
+            results["hybrid_2_to_vec_1_ratio"] = results["hybrid_2_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
     if args.ppo_steps:
         results.update(bench_ppo(args.scenario, args.ppo_steps))
     if not args.no_highway:
