@@ -45,6 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="output folder (default: <run>/eval/<scenario>-<backend>)")
     p.add_argument("--video", type=int, default=0, metavar="N", help="record the first N test episodes as GIFs")
     p.add_argument("--plots", type=int, default=1, metavar="N", help="trajectory and time-series plots of the first N episodes")
+    p.add_argument("--label", help="row label in compare tables (default: the algorithm or controller)")
     p.add_argument("--no-progress", action="store_true")
     return p
 
@@ -55,6 +56,8 @@ def _load_run(path: Path, algo: str | None) -> tuple[Path, dict[str, Any]]:
         model_path, config_path = path / "model.zip", path / "config.yaml"
     else:
         model_path, config_path = path, path.parent / "config.yaml"
+        if path.parent.name == "checkpoints":  # a run's checkpoint: the run's config is one folder up
+            config_path = path.parent.parent / "config.yaml"
     if not model_path.is_file():
         raise ConfigError(f"no model at {model_path}")
     config: dict[str, Any] = yaml.safe_load(config_path.read_text()) if config_path.is_file() else {}
@@ -96,6 +99,7 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         backend, scenario, env_options = args.backend or "sumo", args.scenario or "roundabout", {}
         seed = args.seed or 0
         label = args.controller
+    label = args.label or label
     if args.video < 0 or args.plots < 0:
         raise ConfigError("--video and --plots take a number of episodes >= 0")
     out = args.out or _default_out(args, scenario, backend)

@@ -1,83 +1,246 @@
-"""A vector env that steps one env in the training process and the others in subprocess workers.
+"""HybridVecEnv: env 0 steps in the training process, the others in workers reached through shared memory.
 
-With SB3's SubprocVecEnv, the training process sleeps while its workers step, and on a
-machine with as many cores as workers it still needs a core to send actions, wake up and
-unpickle results: measured on 2 cores, 2 workers gave 1.51-1.74x one worker. Here env 0
-lives in the training process (pinned to the first CPU) and steps while workers 1..n-1
-(pinned to the next CPUs) step theirs, so the process that would have waited does a
-worker's share, and a worker's reply is usually ready when it is collected.
+What kept two SubprocVecEnv workers on two cores from doubling one (measured here, SUMO
+roundabout, random actions): each step is a pipe round trip, and waking a process blocked
+on a pipe costs this machine about 0.13 ms each way; the sleeping core also steps the env
+itself slower when it wakes (0.69-0.75 ms against 0.57 ms in a busy process), so one
+worker ran at 964 steps/s against 1766 for the same env in-process, and the training
+process, idle while it waits, still needs a core for the wake-ups. Here:
 
-libsumo allows one simulation per process, so the training process must not run another
-SUMO env beside env 0 (evaluation runs in its own process; the backend's one-per-process
-guard says so in one line otherwise).
+* env 0 lives in the training process, which steps it while the workers step theirs, so
+  the process that used to wait does a worker's share;
+* actions and results travel through shared memory: the worker spins (yielding the CPU to
+  anything else runnable) on a step counter instead of sleeping on a pipe, measured 0.06 ms
+  per round trip against 0.26-0.34 ms; after :data:`SPIN_SECONDS` without work (PPO's
+  update phase) it goes to sleep on its pipe, and is woken through it;
+* the training process pins itself to the first CPU and worker k to CPU k (mod the CPUs),
+  as agents.envs does for SubprocVecEnv workers.
+
+Results keep SubprocVecEnv's contract: auto-reset on done with ``terminal_observation`` and
+``TimeLimit.truncated`` in the info, ``reset_infos``, seeds and options applied on the next
+reset. libsumo allows one simulation per process, so the training process must not run
+another SUMO env beside env 0.
 """
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
+import pickle
+import time
+import traceback
 from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
+from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper
+
+#: A worker with no step to do for this long sleeps on its pipe instead of spinning.
+SPIN_SECONDS = 0.005
+#: Bytes of shared memory per worker for one step's pickled result.
+RESULT_BYTES = 1 << 20
+
+
+def _spin_until(predicate: Callable[[], bool], timeout: float) -> bool:
+    """Poll ``predicate`` (yielding the CPU between polls) for up to ``timeout`` seconds."""
+    deadline = time.perf_counter() + timeout
+    while not predicate():
+        if time.perf_counter() > deadline:
+            return False
+        os.sched_yield()
+    return True
+
+
+def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus: list[int] | None) -> None:
+    if cpus:  # the forkserver may have been started by a pinned parent: restore its CPUs, the factory pins by rank
+        os.sched_setaffinity(0, set(cpus))
+    seq_in, seq_out, sleeping = shared["seq_in"], shared["seq_out"], shared["sleeping"]
+    out = memoryview(shared["result"]).cast("B")
+    env: gym.Env = env_fn.var()
+    actions = np.frombuffer(shared["action"], dtype=np.float32).reshape(env.action_space.shape)
+    done_seq = 0
+    reset_info: dict[str, Any] = {}
+
+    def publish(payload: Any, seq: int) -> None:
+        data = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
+        if len(data) + 8 > len(out):
+            data = pickle.dumps(("error", f"step result of {len(data)} bytes exceeds the {len(out)}-byte buffer"))
+        out[:8] = len(data).to_bytes(8, "little")
+        out[8 : 8 + len(data)] = data
+        seq_out.value = seq
+
+    while True:
+        if not _spin_until(lambda last=done_seq: seq_in.value != last, SPIN_SECONDS):
+            sleeping.value = 1
+            while seq_in.value == done_seq and not conn.poll(0.05):
+                pass
+            sleeping.value = 0
+            if seq_in.value == done_seq:  # a command (or a late wake-up byte) on the pipe
+                message = conn.recv()
+                if message[0] == "wake":
+                    continue
+                reply = _command(env, message)
+                conn.send(reply)
+                if message[0] == "close":
+                    return
+                if message[0] == "reset":
+                    reset_info = {}
+                continue
+        seq = seq_in.value
+        try:
+            obs, reward, terminated, truncated, info = env.step(actions.copy())
+            done = terminated or truncated
+            info["TimeLimit.truncated"] = truncated and not terminated
+            if done:
+                info["terminal_observation"] = obs
+                obs, reset_info = env.reset()
+            publish(("ok", obs, reward, done, info, reset_info), seq)
+        except Exception:  # noqa: BLE001 - reported to the training process, which raises it
+            publish(("error", traceback.format_exc()), seq)
+        done_seq = seq
+
+
+def _command(env: gym.Env, message: tuple) -> Any:
+    kind = message[0]
+    try:
+        if kind == "reset":
+            seed, options = message[1], message[2]
+            return ("ok", *env.reset(seed=seed, options=options))
+        if kind == "get_attr":
+            return ("ok", env.get_wrapper_attr(message[1]))
+        if kind == "set_attr":
+            return ("ok", setattr(env, message[1], message[2]))
+        if kind == "env_method":
+            return ("ok", env.get_wrapper_attr(message[1])(*message[2], **message[3]))
+        if kind == "is_wrapped":
+            from stable_baselines3.common.env_util import is_wrapped
+
+            return ("ok", is_wrapped(env, message[1]))
+        if kind == "render":
+            return ("ok", env.render())
+        if kind == "close":
+            env.close()
+            return ("ok", None)
+        return ("error", f"unknown command {kind!r}")
+    except Exception:  # noqa: BLE001
+        return ("error", traceback.format_exc())
+
+
+class _Remote:
+    """The training process's handle on one worker."""
+
+    def __init__(self, ctx: Any, env_fn: Callable[[], gym.Env], action_size: int, cpus: list[int] | None):
+        self.shared = {
+            "seq_in": ctx.RawValue("q", 0),
+            "seq_out": ctx.RawValue("q", 0),
+            "sleeping": ctx.RawValue("b", 0),
+            "action": ctx.RawArray("f", action_size),
+            "result": ctx.RawArray("b", RESULT_BYTES),
+        }
+        self.conn, child = ctx.Pipe()
+        self.process = ctx.Process(target=_worker, args=(child, CloudpickleWrapper(env_fn), self.shared, cpus), daemon=True)
+        self.process.start()
+        child.close()
+        self.actions = np.frombuffer(self.shared["action"], dtype=np.float32)
+        self.result = memoryview(self.shared["result"]).cast("B")
+        self.seq = 0
+
+    def step_async(self, action: np.ndarray) -> None:
+        self.actions[:] = np.asarray(action, dtype=np.float32).ravel()
+        self.seq += 1
+        self.shared["seq_in"].value = self.seq
+        if self.shared["sleeping"].value:
+            self.conn.send(("wake",))
+
+    def step_wait(self) -> tuple:
+        seq_out = self.shared["seq_out"]
+        while not _spin_until(lambda: seq_out.value == self.seq, 1.0):
+            if not self.process.is_alive():
+                raise RuntimeError(f"vector-env worker {self.process.pid} died (exit code {self.process.exitcode})")
+        n = int.from_bytes(self.result[:8], "little")
+        payload = pickle.loads(self.result[8 : 8 + n])
+        return _unwrap(payload, self.process.pid)[1:]
+
+    def call(self, *message: Any) -> Any:
+        self.conn.send(message)
+        return _unwrap(self.conn.recv(), self.process.pid)
+
+
+def _unwrap(payload: tuple, pid: int) -> tuple:
+    if payload[0] == "error":
+        raise RuntimeError(f"in vector-env worker {pid}: {payload[1]}")
+    return payload
 
 
 class HybridVecEnv(VecEnv):
-    """``n`` envs: ``env_fns[0]`` in this process, the rest in :class:`SubprocVecEnv` workers."""
+    """``n`` envs: ``env_fns[0]`` in this process, the rest in shared-memory workers (module docstring)."""
 
-    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], pin: bool = True, start_method: str | None = None):
+    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], pin: bool = True, start_method: str = "forkserver"):
         if not env_fns:
             raise ValueError("HybridVecEnv needs at least one env factory")
         self._affinity = os.sched_getaffinity(0) if pin and hasattr(os, "sched_setaffinity") else None
-        if self._affinity is not None:
-            os.sched_setaffinity(0, {min(self._affinity)})  # workers pin themselves to the next CPUs (agents.envs)
+        cpus = sorted(self._affinity) if self._affinity is not None else None
         self.local = DummyVecEnv([env_fns[0]])
-        self.remote = SubprocVecEnv(list(env_fns[1:]), start_method=start_method) if len(env_fns) > 1 else None
+        size = int(np.prod(self.local.action_space.shape))
+        ctx = mp.get_context(start_method if start_method in mp.get_all_start_methods() else None)
+        self.remotes = [_Remote(ctx, fn, size, cpus) for fn in env_fns[1:]]
+        if cpus is not None:
+            os.sched_setaffinity(0, {cpus[0]})  # worker k pins itself to CPU k (agents.envs)
         super().__init__(len(env_fns), self.local.observation_space, self.local.action_space)
         self._local_action: np.ndarray | None = None
+        self.closed = False
+
+    @property
+    def processes(self) -> list[Any]:
+        return [r.process for r in self.remotes]
 
     # -- stepping -------------------------------------------------------------------------------
     def step_async(self, actions: np.ndarray) -> None:
-        if self.remote is not None:
-            self.remote.step_async(actions[1:])
+        for remote, action in zip(self.remotes, actions[1:], strict=True):
+            remote.step_async(action)
         self._local_action = actions[:1]
 
     def step_wait(self) -> Any:
         self.local.step_async(self._local_action)
         obs, rewards, dones, infos = self.local.step_wait()  # while the workers step theirs
-        if self.remote is None:
+        if not self.remotes:
             return obs, rewards, dones, infos
-        r_obs, r_rewards, r_dones, r_infos = self.remote.step_wait()
-        return (np.concatenate([obs, r_obs]), np.concatenate([rewards, r_rewards]), np.concatenate([dones, r_dones]),
-                [*infos, *r_infos])  # fmt: skip
+        results = [r.step_wait() for r in self.remotes]
+        all_obs = np.concatenate([obs, np.stack([res[0] for res in results])])
+        all_rewards = np.concatenate([rewards, np.array([res[1] for res in results], dtype=rewards.dtype)])
+        all_dones = np.concatenate([dones, np.array([res[2] for res in results], dtype=bool)])
+        self.reset_infos[1:] = [res[4] if res[2] else self.reset_infos[i + 1] for i, res in enumerate(results)]
+        return all_obs, all_rewards, all_dones, [*infos, *(res[3] for res in results)]
 
     def reset(self) -> np.ndarray:
-        self._pass_options()
-        if self.remote is None:
-            obs = self.local.reset()
-            self.reset_infos = self.local.reset_infos
-            return obs
-        remote_obs = self.remote.reset()
-        obs = self.local.reset()
-        self.reset_infos = [*self.local.reset_infos, *self.remote.reset_infos]
-        return np.concatenate([obs, remote_obs])
-
-    def _pass_options(self) -> None:
-        """Hand the seeds and options set on us (VecEnv.seed / set_options) to the two halves."""
+        for i, remote in enumerate(self.remotes, 1):
+            remote.conn.send(("reset", self._seeds[i], self._options[i]))
         self.local._seeds, self.local._options = self._seeds[:1], self._options[:1]
-        if self.remote is not None:
-            self.remote._seeds, self.remote._options = self._seeds[1:], self._options[1:]
+        obs = self.local.reset()
+        replies = [_unwrap(r.conn.recv(), r.process.pid) for r in self.remotes]
+        self.reset_infos = [*self.local.reset_infos, *(reply[2] for reply in replies)]
         self._reset_seeds()
         self._reset_options()
+        return np.concatenate([obs, *(reply[1][None] for reply in replies)]) if replies else obs
 
     def close(self) -> None:
-        if self.remote is not None:
-            self.remote.close()
+        if self.closed:
+            return
+        for remote in self.remotes:
+            try:
+                remote.call("close")
+            except (EOFError, BrokenPipeError, ConnectionResetError, RuntimeError):
+                pass
+            remote.process.join(5)
+            if remote.process.is_alive():
+                remote.process.terminate()
         self.local.close()
         if self._affinity is not None:
             os.sched_setaffinity(0, self._affinity)  # this process may use its CPUs again
             self._affinity = None
+        self.closed = True
 
     # -- attribute access, split by index -------------------------------------------------------
     def _split(self, indices: Any) -> tuple[list[int], list[int]]:
@@ -87,26 +250,24 @@ class HybridVecEnv(VecEnv):
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         local, remote = self._split(indices)
         out = self.local.get_attr(attr_name, local) if local else []
-        return out + (self.remote.get_attr(attr_name, remote) if remote and self.remote is not None else [])
+        return out + [self.remotes[i].call("get_attr", attr_name)[1] for i in remote]
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
         local, remote = self._split(indices)
         if local:
             self.local.set_attr(attr_name, value, local)
-        if remote and self.remote is not None:
-            self.remote.set_attr(attr_name, value, remote)
+        for i in remote:
+            self.remotes[i].call("set_attr", attr_name, value)
 
     def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
         local, remote = self._split(indices)
         out = self.local.env_method(method_name, *method_args, indices=local, **method_kwargs) if local else []
-        if remote and self.remote is not None:
-            out += self.remote.env_method(method_name, *method_args, indices=remote, **method_kwargs)
-        return out
+        return out + [self.remotes[i].call("env_method", method_name, method_args, method_kwargs)[1] for i in remote]
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         local, remote = self._split(indices)
         out = self.local.env_is_wrapped(wrapper_class, local) if local else []
-        return out + (self.remote.env_is_wrapped(wrapper_class, remote) if remote and self.remote is not None else [])
+        return out + [self.remotes[i].call("is_wrapped", wrapper_class)[1] for i in remote]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
-        return [*self.local.get_images(), *(self.remote.get_images() if self.remote is not None else [])]
+        return [*self.local.get_images(), *(r.call("render")[1] for r in self.remotes)]

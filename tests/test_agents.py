@@ -226,3 +226,26 @@ def test_fit_clones_actions_and_returns(algo):
         with torch.no_grad():
             o = torch.as_tensor(obs[:5])
             assert torch.allclose(model.policy.actor(o), model.policy.actor_target(o))
+
+
+def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
+    sys.path.insert(0, str(ROOT / "tools"))
+    import select_checkpoint
+
+    run = _train(tmp_path, "ppo", "--config", str(_small_ppo(tmp_path)), steps=256)  # checkpoints every 128 steps
+    with pytest.raises(SystemExit, match="is the test family"):
+        select_checkpoint.select(run, 1, family=0)  # the run's seed 0 is its test family
+    summary = select_checkpoint.select(run, 1, family=9, progress=False)
+    assert len(summary["candidates"]) >= 3  # two checkpoints and the final model
+    assert summary["selected"]["total"] == max(c["total"] for c in summary["candidates"])
+    assert (run / "selected" / "model.zip").is_file() and (run / "selected" / "config.yaml").is_file()
+    result = json.loads((run / "selection" / f"step{summary['selected']['steps']}" / "eval.json").read_text())
+    assert all(r["seed"] >= eval_seed(9, 0) for r in result["episode_records"])  # validation family 9, not the test seeds
+    assert evaluate.main([str(run / "selected"), "--episodes", "1", "--label", "ppo (selected)", "--no-progress"]) == 0
+    assert json.loads((run / "selected" / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ppo (selected)"
+
+
+def _small_ppo(tmp_path):
+    path = tmp_path / "small.yml"
+    path.write_text("hyperparams: {n_steps: 128}\n")
+    return path
