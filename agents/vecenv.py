@@ -211,7 +211,8 @@ class HybridVecEnv(VecEnv):
         all_obs = np.concatenate([obs, np.stack([res[0] for res in results])])
         all_rewards = np.concatenate([rewards, np.array([res[1] for res in results], dtype=rewards.dtype)])
         all_dones = np.concatenate([dones, np.array([res[2] for res in results], dtype=bool)])
-        self.reset_infos[1:] = [res[4] if res[2] else self.reset_infos[i + 1] for i, res in enumerate(results)]
+        self.reset_infos = [self.local.reset_infos[0] if dones[0] else self.reset_infos[0],
+                            *(res[4] if res[2] else self.reset_infos[i + 1] for i, res in enumerate(results))]  # fmt: skip
         return all_obs, all_rewards, all_dones, [*infos, *(res[3] for res in results)]
 
     def reset(self) -> np.ndarray:
