@@ -40,8 +40,8 @@ from agents.compare import mean_ci
 from agents.runconfig import ALGOS, read_yaml
 from sumo_env.errors import ConfigError, SumoEnvError
 
-GRID_KEYS = ("backend", "scenario", "total_timesteps", "episodes", "seeds", "algo", "grid", "hyperparams", "env")
-GRID_PREFIXES = ("algo", "hyperparams.", "env.")
+GRID_KEYS = ("backend", "scenario", "total_timesteps", "episodes", "seeds", "algo", "grid", "hyperparams", "env", "pretrain")
+GRID_PREFIXES = ("algo", "hyperparams.", "env.", "pretrain.")
 METRICS = ("total", "collision", "success_rate", "mean_return")
 
 
@@ -53,7 +53,9 @@ def load_grid(path: Path) -> dict[str, Any]:
     grid = data.get("grid") or {}
     for key, values in grid.items():
         if not (key == "algo" or key.startswith(GRID_PREFIXES[1:])):
-            raise ConfigError(f"sweep file {path}: grid key {key!r} must be 'algo', 'hyperparams.NAME' or 'env.NAME'")
+            raise ConfigError(
+                f"sweep file {path}: grid key {key!r} must be 'algo', 'hyperparams.NAME', 'env.NAME' or 'pretrain.NAME'"
+            )
         if not isinstance(values, list) or not values:
             raise ConfigError(f"sweep file {path}: grid key {key!r} needs a non-empty list of values")
     seeds = data.get("seeds", [0])
@@ -68,21 +70,25 @@ def load_grid(path: Path) -> dict[str, Any]:
         "algo": data.get("algo", "ppo"),
         "hyperparams": dict(data.get("hyperparams") or {}),
         "env": dict(data.get("env") or {}),
+        "pretrain": dict(data["pretrain"]) if data.get("pretrain") is not None else None,
         "grid": grid,
     }
 
 
 def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
-    """Every combination of the grid: {"name", "algo", "hyperparams", "env"}."""
+    """Every combination of the grid: {"name", "algo", "hyperparams", "env", "pretrain"}."""
     keys = list(grid["grid"])
     out = []
     for values in itertools.product(*(grid["grid"][k] for k in keys)) if keys else [()]:
-        config = {"algo": grid["algo"], "hyperparams": copy.deepcopy(grid["hyperparams"]), "env": copy.deepcopy(grid["env"])}
+        config = {"algo": grid["algo"], "hyperparams": copy.deepcopy(grid["hyperparams"]), "env": copy.deepcopy(grid["env"]),
+                  "pretrain": copy.deepcopy(grid.get("pretrain"))}  # fmt: skip
         for key, value in zip(keys, values, strict=True):
             if key == "algo":
                 config["algo"] = value
             else:
                 section, *path = key.split(".")
+                if config[section] is None:  # a pretrain.NAME grid key without a pretrain section
+                    config[section] = {}
                 node = config[section]
                 for part in path[:-1]:
                     node = node.setdefault(part, {})
@@ -94,6 +100,14 @@ def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+def _config_file(trial: dict[str, Any]) -> dict[str, Any]:
+    """The train --config content of a trial (or of the best configuration)."""
+    out = {"algo": trial["algo"], "hyperparams": trial["hyperparams"], "env": trial["env"]}
+    if trial.get("pretrain") is not None:
+        out["pretrain"] = trial["pretrain"]
+    return out
+
+
 def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     """Train one configuration with one seed, evaluate it; returns the metrics (raises on failure)."""
     from agents import evaluate, train
@@ -101,7 +115,7 @@ def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     run = Path(trial["out"])
     run.mkdir(parents=True, exist_ok=True)
     config_file = run / "trial-config.yml"
-    config_file.write_text(yaml.safe_dump({"algo": trial["algo"], "hyperparams": trial["hyperparams"], "env": trial["env"]}))
+    config_file.write_text(yaml.safe_dump(_config_file(trial)))
     args = train.build_parser().parse_args([
         "--backend", trial["backend"], "--algo", trial["algo"], "--scenario", trial["scenario"],
         "--total-timesteps", str(trial["total_timesteps"]), "--seed", str(trial["seed"]),
@@ -194,7 +208,7 @@ def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Pa
     summary: dict[str, Any] = {"table": table, "rows": rows, "markdown": text, "best": None}
     if best is not None:
         chosen = next(c for c in configs if c["name"] == best["name"])
-        best_config = {"algo": chosen["algo"], "hyperparams": chosen["hyperparams"], "env": chosen["env"]}
+        best_config = _config_file(chosen)
         (out / "best.yml").write_text(f"# best configuration of the sweep: {best['name']}\n" + yaml.safe_dump(best_config))
         summary["best"] = best_config
     return summary

@@ -44,3 +44,18 @@ def test_tiny_sweep_on_local_ray(tmp_path):
     best_file = out / "best.yml"
     algo, hyperparams, env = resolve("ppo", "tiny", best_file)  # usable by train --config
     assert env["neighbours"] == best["env"]["neighbours"]
+
+
+def test_pretrain_grid_keys_reach_the_trial_config(tmp_path):
+    from agents.sweep import _config_file, configurations, load_grid
+
+    path = tmp_path / "grid.yaml"
+    path.write_text(
+        "algo: ppo\npretrain: {steps: 100}\ngrid:\n  pretrain.dagger_rounds: [0, 2]\n  env.reward.collision: [-20.0]\n"
+    )
+    configs = configurations(load_grid(path))
+    assert [c["pretrain"] for c in configs] == [{"steps": 100, "dagger_rounds": 0}, {"steps": 100, "dagger_rounds": 2}]
+    assert _config_file(configs[1])["pretrain"]["dagger_rounds"] == 2 and configs[1]["env"]["reward"]["collision"] == -20.0
+    plain = tmp_path / "plain.yaml"
+    plain.write_text("algo: ppo\ngrid:\n  hyperparams.learning_rate: [0.001]\n")
+    assert "pretrain" not in _config_file(configurations(load_grid(plain))[0])

@@ -278,6 +278,22 @@ def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
         model.learn(steps)
         results[f"ppo_{backend}_steps_per_s"] = steps / (time.perf_counter() - t0)
         env.close()
+    # the same PPO on two SUMO envs in a HybridVecEnv (rollouts in parallel, updates as before)
+    import os
+
+    from agents.envs import env_factory
+    from agents.vecenv import HybridVecEnv
+
+    affinity = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
+    model = PPO("MlpPolicy", venv, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu")
+    t0 = time.perf_counter()
+    model.learn(steps)
+    results["ppo_sumo_2_envs_steps_per_s"] = steps / (time.perf_counter() - t0)
+    results["ppo_sumo_2_to_1_ratio"] = results["ppo_sumo_2_envs_steps_per_s"] / results["ppo_sumo_steps_per_s"]
+    venv.close()
+    if affinity is not None:
+        os.sched_setaffinity(0, affinity)
     return results
 
 
@@ -310,6 +326,8 @@ ROWS = [
     ("  2 envs / 1 env", "hybrid_2_to_1_ratio", "ratio", ">= 1.7"),
     ("  2 envs / SubprocVecEnv 1 worker", "hybrid_2_to_vec_1_ratio", "ratio", ""),
     ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
+    ("PPO training, SUMO backend, 2 envs (HybridVecEnv)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
+    ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ""),
     ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
