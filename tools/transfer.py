@@ -14,6 +14,7 @@ plots), plus every cell's eval.json under ``<out>/cells/``.
 Usage::
 
     python tools/transfer.py runs/best-sumo [runs/best-highway] --episodes 20 --out results/transfer
+    python tools/transfer.py --report-only --episodes 20 --out results/transfer   # tables and plots again
 """
 
 from __future__ import annotations
@@ -52,7 +53,8 @@ def run_cells(models: dict[str, Path | None], episodes: int, seed: int, out: Pat
     jobs = [(label, run, s, b) for label, run in models.items() for s in SCENARIOS for b in BACKENDS]
     started = time.time()
     for k, (label, run, scenario, backend) in enumerate(jobs, 1):
-        cell_out = out / "cells" / (run.name if run is not None else "lane-follower") / f"{scenario}-{backend}"
+        slug = "".join(c if c.isalnum() else "-" for c in label.lower()).strip("-")
+        cell_out = out / "cells" / slug / f"{scenario}-{backend}"
         args = [str(run)] if run is not None else ["--controller", "lane-follower"]
         args += ["--backend", backend, "--scenario", scenario, "--episodes", str(episodes), "--seed", str(seed),
                  "--out", str(cell_out), "--plots", "1", "--no-progress"]  # fmt: skip
@@ -67,7 +69,7 @@ def run_cells(models: dict[str, Path | None], episodes: int, seed: int, out: Pat
 
 def transfer_table(cells: dict[str, dict[str, Any]], episodes: int) -> str:
     units = {key: (label, unit) for key, label, unit in DRIVING_LABELS}
-    header = ["model", "scenario", "simulator", "success", "collisions", *(units[k][0] for k in TABLE_KEYS)]
+    header = ["model", "scenario", "simulator", "success", "collisions", "mean speed", *(units[k][0] for k in TABLE_KEYS)]
     lines = [f"Each cell: {episodes} test episodes (seeds disjoint from training).", "",
              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]  # fmt: skip
     for label, results in cells.items():
@@ -76,7 +78,7 @@ def transfer_table(cells: dict[str, dict[str, Any]], episodes: int) -> str:
                 r = results[f"{scenario}/{backend}"]
                 d = r["driving"]
                 row = [label, scenario, BACKEND_NAMES[backend], f"{r['success_rate']:.0%}", str(r["collisions"]),
-                       *(format_value(d[k], units[k][1]) for k in TABLE_KEYS)]  # fmt: skip
+                       f"{r['mean_speed']:.1f} m/s", *(format_value(d[k], units[k][1]) for k in TABLE_KEYS)]  # fmt: skip
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -147,32 +149,49 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("runs", nargs="+", type=Path, help="run folders of roundabout-trained models (SUMO- and/or highway-trained)")
+    p.add_argument("runs", nargs="*", type=Path, help="run folders of roundabout-trained models (SUMO- and/or highway-trained)")
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0, help="test-seed family")
     p.add_argument("--no-baseline", action="store_true", help="skip the scripted lane follower")
     p.add_argument("--out", type=Path, default=Path("results/transfer"))
+    p.add_argument("--report-only", action="store_true", help="rewrite the tables and plots from <out>/transfer.json")
     args = p.parse_args(argv)
+    if args.report_only:
+        cells = json.loads((args.out / "transfer.json").read_text())
+        report(cells, args.episodes, args.out)
+        return 0
+    if not args.runs:
+        print("transfer: give at least one run folder (or --report-only)", file=sys.stderr)
+        return 2
     for run in args.runs:
         if not (run / "config.yaml").is_file():
             print(f"transfer: {run} is not a run folder (no config.yaml)", file=sys.stderr)
             return 2
-    models: dict[str, Path | None] = {_label(run): run for run in args.runs}
+    models: dict[str, Path | None] = {}
+    for run in args.runs:
+        label = _label(run)
+        models[label if label not in models else f"{label} {run}"] = run  # two runs of one kind stay two rows
     if not args.no_baseline:
         models["lane follower (scripted)"] = None
     args.out.mkdir(parents=True, exist_ok=True)
     cells = run_cells(models, args.episodes, args.seed, args.out)
+    slim = {label: {cell: {k: v for k, v in r.items() if k != "episode_records"} for cell, r in res.items()}
+            for label, res in cells.items()}  # fmt: skip
+    (args.out / "transfer.json").write_text(json.dumps(slim, indent=1) + "\n")
+    report(cells, args.episodes, args.out)
+    return 0
+
+
+def report(cells: dict[str, dict[str, Any]], episodes: int, out: Path) -> None:
+    """transfer.md (tables and figure links) and the figures."""
+    args = argparse.Namespace(episodes=episodes, out=out)
     text = "## Transfer: roundabout-trained models on roundabout, highway and merge\n\n" + transfer_table(cells, args.episodes)
     text += "\n## Cross-simulator matrix\n\n" + cross_matrix(cells)
     images = plot(cells, args.out)
     text += "\n" + "\n".join(f"![{img.stem}]({img.name})" for img in images) + "\n"
     (args.out / "transfer.md").write_text(text)
-    slim = {label: {cell: {k: v for k, v in r.items() if k != "episode_records"} for cell, r in res.items()}
-            for label, res in cells.items()}  # fmt: skip
-    (args.out / "transfer.json").write_text(json.dumps(slim, indent=1) + "\n")
     print(text)
     print(f"written: {args.out / 'transfer.md'}, {args.out / 'transfer.json'}, {', '.join(str(i) for i in images)}")
-    return 0
 
 
 if __name__ == "__main__":
