@@ -98,7 +98,9 @@ def leader(frame: Frame) -> tuple[float, float] | None:
 
     "Ahead in the lane": the nearest neighbour with a positive distance along the ego's
     heading and a lateral distance under half the ego's lane width (a straight corridor;
-    on a ring it looks along the tangent). Backend-neutral, from the frame alone.
+    on a ring it looks along the tangent), not driving towards the ego (a car moving at
+    more than 1 m/s against the ego's heading is oncoming traffic, e.g. on the other lane of
+    an arm seen across a curve, not a leader). Backend-neutral, from the frame alone.
     """
     ego = frame.ego
     c, s = math.cos(ego.heading), math.sin(ego.heading)
@@ -107,8 +109,11 @@ def leader(frame: Frame) -> tuple[float, float] | None:
     for row in frame.neighbours:
         dx, dy = row[0] - ego.x, row[1] - ego.y
         lon = dx * c + dy * s
+        along = row[2] * c + row[3] * s
+        if along < -1.0:
+            continue
         if lon > 0 and abs(-dx * s + dy * c) < half and (best is None or lon < best[0]):
-            best = (lon, row[2] * c + row[3] * s)
+            best = (lon, along)
     if best is None:
         return None
     return max(0.0, best[0] - CAR_LENGTH), best[1]

@@ -92,6 +92,7 @@ def test_leader_is_the_nearest_vehicle_ahead_in_the_lane_in_the_ego_frame():
         (0.0, 12.0, 0.0, 6.0, 0.0, 0.0, 12.0),  # 12 m ahead: the leader
         (3.5, 8.0, 0.0, 9.0, 0.0, 0.0, 8.6),  # next lane (3.5 m to the right)
         (0.0, -6.0, 0.0, 9.0, 0.0, 0.0, 6.0),  # behind
+        (0.0, 9.0, 0.0, -8.0, 0.0, 0.0, 9.0),  # oncoming, nearer: not a leader
     )
     gap, speed = leader(Frame(time=0.0, ego=ego, neighbours=rows))
     assert gap == pytest.approx(12.0 - 5.0) and speed == pytest.approx(6.0)
