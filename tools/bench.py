@@ -249,7 +249,7 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
                     venv.step(rng.uniform(-1, 1, size=(n, 2)).astype(np.float32))
                 rates.append(n * steps / (time.perf_counter() - t0))
             results[f"{kind}_{n}_workers_steps_per_s"] = statistics.median(rates)
-            procs = venv.processes if kind == "vec" else (venv.remote.processes if venv.remote is not None else [])
+            procs = venv.processes
             if procs:
                 results[f"{kind}_{n}_workers_peak_mib_per_worker"] = statistics.fmean(_peak_rss_mib(p.pid) for p in procs)
             venv.close()
