@@ -42,7 +42,7 @@ def test_tiny_sweep_on_local_ray(tmp_path):
     best = yaml.safe_load((out / "best.yml").read_text())
     assert best["algo"] == "ppo" and best["env"]["neighbours"] in (2, 4)
     best_file = out / "best.yml"
-    algo, hyperparams, env = resolve("ppo", "tiny", best_file)  # usable by train --config
+    algo, hyperparams, env, pretrain = resolve("ppo", "tiny", best_file)  # usable by train --config
     assert env["neighbours"] == best["env"]["neighbours"]
 
 
