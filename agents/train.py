@@ -41,7 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", default="roundabout", help="scenario name under networks/ or a path")
     p.add_argument("--total-timesteps", type=int, default=100_000)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--n-envs", type=int, default=1, help="parallel envs; >1 runs subprocess workers")
+    p.add_argument("--n-envs", type=int, default=1, help="parallel envs; >1 runs worker processes (see --vec-env)")
     p.add_argument(
         "--vec-env",
         choices=VEC_ENVS,
