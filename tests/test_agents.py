@@ -108,10 +108,11 @@ def test_hybrid_vec_env_matches_single_envs_and_restores_cpu_affinity():
         np.testing.assert_array_equal(obs[k], single)
 
 
-def test_ctrl_c_saves_the_model(tmp_path):
+@pytest.mark.parametrize("n_envs", ["1", "2"])  # 2: HybridVecEnv, its worker spinning when the signal comes
+def test_ctrl_c_saves_the_model(tmp_path, n_envs):
     out = tmp_path / "interrupted"
     cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
-           "--out", str(out), "--no-progress", "--checkpoint-freq", "200"]  # fmt: skip
+           "--out", str(out), "--no-progress", "--checkpoint-freq", "200", "--n-envs", n_envs]  # fmt: skip
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     deadline = time.time() + 120
@@ -122,6 +123,7 @@ def test_ctrl_c_saves_the_model(tmp_path):
     output = proc.communicate(timeout=180)[0].decode()
     assert proc.returncode == 130, output
     assert (out / "model.zip").is_file() and "interrupted: model saved" in output
+    assert "Traceback" not in output  # the workers were closed cleanly
 
 
 def test_model_from_another_observation_space_is_refused(tmp_path):
@@ -270,3 +272,27 @@ def test_transfer_table_and_cross_simulator_matrix(tmp_path):
     assert set(cells) == {f"{s}/{b}" for s in ("roundabout", "highway", "merge") for b in ("sumo", "highway")}
     assert all("driving" in cell for cell in cells.values())
     assert transfer.main([str(tmp_path / "nowhere")]) == 2
+
+
+def _failing_pendulum():
+    import gymnasium as gym
+
+    def boom(action):
+        raise ValueError("boom in step")
+
+    return gym.wrappers.TransformAction(gym.make("Pendulum-v1"), boom, gym.make("Pendulum-v1").action_space)
+
+
+def test_hybrid_vec_env_reports_a_worker_error_in_the_training_process():
+    import gymnasium as gym
+    import numpy as np
+
+    from agents.vecenv import HybridVecEnv
+
+    venv = HybridVecEnv([lambda: gym.make("Pendulum-v1"), _failing_pendulum], pin=False)
+    try:
+        venv.reset()
+        with pytest.raises(RuntimeError, match="boom in step"):
+            venv.step(np.zeros((2, 1), dtype=np.float32))
+    finally:
+        venv.close()
