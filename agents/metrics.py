@@ -20,8 +20,9 @@ transfer study (Table IV), computed on any scenario and backend from the same ``
 * car-following, over the steps with a leader in the ego's lane less than
   :data:`FOLLOW_GAP` m ahead while moving (> 1 m/s): time headway (gap / speed) median,
   10th percentile and share under 1 s; speed-tracking error of the leader (RMS of ego
-  speed minus leader speed, m/s, while following closely: headway under 3 s); TTC 5th percentile and median over the steps with a
-  finite TTC, and the share of all steps with TTC under 3 s (the paper's threshold);
+  speed minus leader speed, m/s, while following closely: headway under 3 s); TTC 5th
+  percentile and median over the steps with a finite TTC, and the share of all steps with
+  TTC under 3 s (the paper's threshold);
 * lane changes: completed changes per episode (the lane offset jumps by more than 0.6
   lane widths between two steps, i.e. the ego's reference point crossed into the next
   lane); a merge counts as one. Success (arrived without collision) is the merge's
@@ -75,8 +76,9 @@ class DrivingSamples:
     """Per-step samples behind the driving scores of one episode."""
 
     def __init__(self) -> None:
-        self.abs_offset: list[float] = []
-        self.abs_heading: list[float] = []
+        self.steps = 0
+        self.abs_offset = 0.0  # sums over the episode's steps
+        self.abs_heading = 0.0
         self.out_of_lane = 0
         self.headway: list[float] = []
         self.speed_error: list[float] = []
@@ -87,8 +89,9 @@ class DrivingSamples:
 
     def add(self, info: dict[str, Any]) -> None:
         offset, width = float(info["lane_offset"]), float(info["lane_width"])
-        self.abs_offset.append(abs(offset))
-        self.abs_heading.append(abs(math.degrees(float(info["heading_error"]))))
+        self.steps += 1
+        self.abs_offset += abs(offset)
+        self.abs_heading += abs(math.degrees(float(info["heading_error"])))
         self.out_of_lane += abs(offset) > (width - CAR_WIDTH) / 2
         if self._last_offset is not None and abs(offset - self._last_offset) > LANE_CHANGE_JUMP * width:
             self.lane_changes += 1
@@ -104,10 +107,10 @@ class DrivingSamples:
                 self.speed_error.append(speed - float(info["leader_speed"]))
 
     def episode_scores(self) -> dict[str, float]:
-        n = max(1, len(self.abs_offset))
+        n = max(1, self.steps)
         return {
-            "abs_lane_offset": float(np.mean(self.abs_offset)) if self.abs_offset else 0.0,
-            "abs_heading_error_deg": float(np.mean(self.abs_heading)) if self.abs_heading else 0.0,
+            "abs_lane_offset": self.abs_offset / n,
+            "abs_heading_error_deg": self.abs_heading / n,
             "out_of_lane_share": self.out_of_lane / n,
             "lane_changes": float(self.lane_changes),
         }

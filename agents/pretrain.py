@@ -67,7 +67,6 @@ def collect(env: Any, controller: Any, steps: int, gamma: float, seed: int, acto
     DAgger's rounds visit the states the learner reaches and ask the demonstrator what it
     would do there.
     """
-    driver = actor if actor is not None else controller
     obs_list, act_list, ret_list = [], [], []
     successes = episodes = 0
     while len(obs_list) < steps:
@@ -76,7 +75,7 @@ def collect(env: Any, controller: Any, steps: int, gamma: float, seed: int, acto
         done = False
         while not done:
             label, _ = controller.predict(obs, deterministic=True)
-            act, _ = driver.predict(obs, deterministic=True) if actor is not None else (label, None)
+            act = actor.predict(obs, deterministic=True)[0] if actor is not None else label
             obs_list.append(obs)
             act_list.append(label)
             obs, r, terminated, truncated, info = env.step(np.clip(act, -1.0, 1.0))

@@ -61,7 +61,6 @@ def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus:
     env: gym.Env = env_fn.var()
     actions = np.frombuffer(shared["action"], dtype=np.float32).reshape(env.action_space.shape)
     done_seq = 0
-    reset_info: dict[str, Any] = {}
 
     def publish(payload: Any, seq: int) -> None:
         data = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
@@ -85,14 +84,13 @@ def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus:
                 conn.send(reply)
                 if message[0] == "close":
                     return
-                if message[0] == "reset":
-                    reset_info = {}
                 continue
         seq = seq_in.value
         try:
             obs, reward, terminated, truncated, info = env.step(actions.copy())
             done = terminated or truncated
             info["TimeLimit.truncated"] = truncated and not terminated
+            reset_info: dict[str, Any] = {}  # read by the training process on done steps only
             if done:
                 info["terminal_observation"] = obs
                 obs, reset_info = env.reset()

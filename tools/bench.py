@@ -226,15 +226,12 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
     and agents.vecenv.HybridVecEnv (env 0 in this process, the others in workers); every env and
     the bench process pinned to a CPU each. Each kind's ratios are to its own 1-env figure, and the
     hybrid's also to the in-process env (its 1-env case is exactly that)."""
-    import os
-
     import numpy as np
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv
 
-    affinity = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
     results: dict[str, float] = {}
     for kind, cls in (("vec", SubprocVecEnv), ("hybrid", HybridVecEnv)):
         for n in workers:
@@ -252,9 +249,7 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
             procs = venv.processes
             if procs:
                 results[f"{kind}_{n}_workers_peak_mib_per_worker"] = statistics.fmean(_peak_rss_mib(p.pid) for p in procs)
-            venv.close()
-            if affinity is not None:
-                os.sched_setaffinity(0, affinity)  # HybridVecEnv pinned this process; undo for what follows
+            venv.close()  # HybridVecEnv.close also gives this process its CPUs back
         if 1 in workers:
             for n in workers:
                 if n > 1:
@@ -279,12 +274,9 @@ def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
         results[f"ppo_{backend}_steps_per_s"] = steps / (time.perf_counter() - t0)
         env.close()
     # the same PPO on two SUMO envs in a HybridVecEnv (rollouts in parallel, updates as before)
-    import os
-
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv
 
-    affinity = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
     venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
     model = PPO("MlpPolicy", venv, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu")
     t0 = time.perf_counter()
@@ -292,8 +284,6 @@ def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
     results["ppo_sumo_2_envs_steps_per_s"] = steps / (time.perf_counter() - t0)
     results["ppo_sumo_2_to_1_ratio"] = results["ppo_sumo_2_envs_steps_per_s"] / results["ppo_sumo_steps_per_s"]
     venv.close()
-    if affinity is not None:
-        os.sched_setaffinity(0, affinity)
     return results
 
 

@@ -101,10 +101,9 @@ def netedit_exe() -> str:
 def save_with_netedit(out: Path, display: str) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         args = design(Path(tmp))
-        env = {**os.environ, "DISPLAY": display}
-        os.environ["DISPLAY"] = display
+        os.environ["DISPLAY"] = display  # for netedit and every xdotool call
         cmd = [netedit_exe(), *args, "--window-size", f"{WINDOW[0]},{WINDOW[1]}", "--window-pos", "0,0"]
-        proc = subprocess.Popen(cmd, cwd=tmp, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, cwd=tmp, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             win = wait_window("netedit", 60)
             time.sleep(3)  # loading

@@ -27,6 +27,9 @@ sys.path.insert(0, str(ROOT))
 
 from agents import evaluate  # noqa: E402
 
+#: evaluate --seed family of the validation episodes (test families are the training seeds, all smaller)
+VALIDATION_FAMILY = 9
+
 
 def candidates(run: Path) -> list[tuple[int, Path]]:
     """(training step, model file) of every checkpoint and the final model, by step."""
@@ -42,18 +45,17 @@ def candidates(run: Path) -> list[tuple[int, Path]]:
     return sorted(found)
 
 
-def select(run: Path, episodes: int, family: int, test_family: int | None = None, progress: bool = True) -> dict:
+def select(run: Path, episodes: int, family: int, progress: bool = True) -> dict:
     import yaml
 
-    config = yaml.safe_load((run / "config.yaml").read_text())
-    test_family = int(config.get("seed", 0)) if test_family is None else test_family
+    test_family = int(yaml.safe_load((run / "config.yaml").read_text()).get("seed", 0))  # evaluate's default --seed
     if family == test_family:
         raise SystemExit(f"select_checkpoint: validation family {family} is the test family: choose another")
     rows = []
     for steps, path in candidates(run):
         out = run / "selection" / f"step{steps}"
         result = evaluate.evaluate(evaluate.build_parser().parse_args(
-            [str(path), "--algo", config["algo"], "--episodes", str(episodes), "--seed", str(family), "--out", str(out),
+            [str(path), "--episodes", str(episodes), "--seed", str(family), "--out", str(out),
              "--plots", "0", "--no-progress"]))  # fmt: skip
         rows.append({"steps": steps, "model": str(path), "total": result["total"], "success_rate": result["success_rate"],
                      "collisions": result["collisions"]})  # fmt: skip
@@ -77,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=30)
-    p.add_argument("--validation-family", type=int, default=9, help="evaluate's --seed for validation (not the test family)")
+    p.add_argument("--validation-family", type=int, default=VALIDATION_FAMILY,
+                   help="evaluate's --seed for validation (not the test family)")  # fmt: skip
     args = p.parse_args(argv)
     if not (args.run / "config.yaml").is_file():
         print(f"select_checkpoint: {args.run} is not a run folder (no config.yaml)", file=sys.stderr)

@@ -31,9 +31,6 @@ import select_checkpoint  # noqa: E402
 from agents import compare, evaluate  # noqa: E402
 from agents.curves import monitor_files  # noqa: E402
 
-#: evaluate --seed family of the validation episodes (the test families are the training seeds, all smaller)
-VALIDATION_FAMILY = 9
-
 
 def _episode_times(run: Path) -> list[float]:
     times: list[float] = []
@@ -103,7 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         evaluate.main([str(run), "--episodes", str(args.episodes), "--no-progress"])
         evals.append(run / "eval")
         if args.validation_episodes > 0:
-            chosen = select_checkpoint.select(run, args.validation_episodes, family=VALIDATION_FAMILY, progress=False)
+            family = select_checkpoint.VALIDATION_FAMILY
+            chosen = select_checkpoint.select(run, args.validation_episodes, family=family, progress=False)
             lines[-1] += f" selected: step {chosen['selected']['steps']}"
             out = run / "selected" / "eval"
             evaluate.main([str(run / "selected"), "--episodes", str(args.episodes), "--seed", str(seed), "--out", str(out),

@@ -31,9 +31,9 @@ sys.path.insert(0, str(ROOT))
 
 from agents import evaluate  # noqa: E402
 from agents.metrics import DRIVING_LABELS, format_value  # noqa: E402
+from sumo_env.backends import BACKENDS  # noqa: E402
 
 SCENARIOS = ("roundabout", "highway", "merge")
-BACKENDS = ("sumo", "highway")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
 #: driving scores in the transfer table (the full set is in transfer.json and each cell's eval.md)
 TABLE_KEYS = ("abs_lane_offset", "abs_heading_error_deg", "out_of_lane_share", "headway_median", "headway_below_1s_share",
@@ -184,14 +184,13 @@ def main(argv: list[str] | None = None) -> int:
 
 def report(cells: dict[str, dict[str, Any]], episodes: int, out: Path) -> None:
     """transfer.md (tables and figure links) and the figures."""
-    args = argparse.Namespace(episodes=episodes, out=out)
-    text = "## Transfer: roundabout-trained models on roundabout, highway and merge\n\n" + transfer_table(cells, args.episodes)
+    text = "## Transfer: roundabout-trained models on roundabout, highway and merge\n\n" + transfer_table(cells, episodes)
     text += "\n## Cross-simulator matrix\n\n" + cross_matrix(cells)
-    images = plot(cells, args.out)
+    images = plot(cells, out)
     text += "\n" + "\n".join(f"![{img.stem}]({img.name})" for img in images) + "\n"
-    (args.out / "transfer.md").write_text(text)
+    (out / "transfer.md").write_text(text)
     print(text)
-    print(f"written: {args.out / 'transfer.md'}, {args.out / 'transfer.json'}, {', '.join(str(i) for i in images)}")
+    print(f"written: {out / 'transfer.md'}, {out / 'transfer.json'}, {', '.join(str(i) for i in images)}")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,15 @@ from sumo_env.frame import Frame
 from sumo_env.render import RoadGeometry, VehicleBox
 from sumo_env.scenarios import Scenario
 
+# What every backend does the same way, so that both simulators give comparable episodes.
+#: Traffic states kept after the warm-up, and simulated seconds between them.
+STATE_POOL_SIZE = 4
+STATE_POOL_SPACING = 5.0
+#: Every this many unseeded resets the pool moves on (the newest state simulated on, over the oldest).
+POOL_REFRESH_EVERY = 4
+#: A lane that cannot continue the route ends the episode this many seconds before its end.
+WRONG_LANE_HORIZON = 1.0
+
 
 class Backend(Protocol):
     """A simulator seen through frames.

@@ -60,6 +60,7 @@ from highway_env.vehicle.behavior import IDMVehicle
 from highway_env.vehicle.kinematics import Vehicle
 
 from sumo_env.action import Command, integrate_speed
+from sumo_env.backends.base import POOL_REFRESH_EVERY, STATE_POOL_SIZE, STATE_POOL_SPACING, WRONG_LANE_HORIZON
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError
 from sumo_env.frame import EgoState, Frame, Neighbour, nearest_first
@@ -74,12 +75,6 @@ HEADING_TIME_CONSTANT = 0.3
 SPAWN_CLEARANCE = 15.0
 #: Miss distance under which two vehicles' closest approach counts as a conflict (m).
 CONFLICT_DISTANCE = 2.5
-#: Traffic states kept after the warm-up, and seconds between them.
-STATE_POOL_SIZE = 4
-STATE_POOL_SPACING = 5.0
-POOL_REFRESH_EVERY = 4
-#: A lane that cannot continue the route ends the episode this many seconds before its end.
-WRONG_LANE_HORIZON = 1.0
 
 Edge = tuple[str, str]
 

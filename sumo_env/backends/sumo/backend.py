@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from sumo_env.action import Command, integrate_speed
+from sumo_env.backends.base import POOL_REFRESH_EVERY, STATE_POOL_SIZE, STATE_POOL_SPACING, WRONG_LANE_HORIZON
 from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
@@ -64,17 +65,10 @@ SPEED_MODE_SAFE = 31
 LANE_CHANGE_MODE_UNSAFE = 0
 LANE_CHANGE_MODE_SAFE = 512
 
-#: Traffic states saved after the warm-up, and seconds between them.
-STATE_POOL_SIZE = 4
-STATE_POOL_SPACING = 5.0
-#: Every this many unseeded resets the pool moves on (see SumoBackend._advance_pool).
-POOL_REFRESH_EVERY = 4
 #: Give up inserting the ego after this many simulated seconds of a blocked entry.
 MAX_INSERTION_WAIT = 30.0
 #: Look-ahead (m) for the leader and junction foes used in the TTC.
 TTC_LOOKAHEAD = 60.0
-#: On a lane that cannot continue the route, the episode ends this many seconds before its end.
-WRONG_LANE_HORIZON = 1.0
 
 #: The backend that holds this process's one libsumo simulation.
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
