@@ -36,7 +36,9 @@ def algorithm_class(algo: str) -> type:
     if algo == "ppo":
         from stable_baselines3 import PPO
 
-        return PPO
+        from agents.vecenv import with_parallel_rollouts
+
+        return with_parallel_rollouts(PPO)
     if algo == "ddpg":
         from stable_baselines3 import DDPG
 
@@ -44,7 +46,9 @@ def algorithm_class(algo: str) -> type:
     if algo == "trpo":
         from sb3_contrib import TRPO
 
-        return TRPO
+        from agents.vecenv import with_parallel_rollouts
+
+        return with_parallel_rollouts(TRPO)
     raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
 
 

@@ -16,6 +16,13 @@ process, idle while it waits, still needs a core for the wake-ups. Here:
 * the training process pins itself to the first CPU and worker k to CPU k (mod the CPUs),
   as agents.envs does for SubprocVecEnv workers.
 
+Lock-step stepping still waits, at every step, for the slowest env: SUMO's step time varies
+from step to step and a reset costs several steps, and the workers idle while the training
+process computes the actions. For PPO and TRPO, :class:`ParallelRollouts` removes that wait:
+the policy is fixed during a rollout, so every env runs its whole rollout at once, the
+workers on a copy of the policy (:meth:`HybridVecEnv.collect`), and SB3's own collection
+loop then reads the recorded steps. DDPG (one gradient step per env step) stays in lock-step.
+
 Results keep SubprocVecEnv's contract: auto-reset on done with ``terminal_observation`` and
 ``TimeLimit.truncated`` in the info, ``reset_infos``, seeds and options applied on the next
 reset. libsumo allows one simulation per process, so the training process must not run
@@ -53,6 +60,49 @@ def _spin_until(predicate: Callable[[], bool], timeout: float) -> bool:
     return True
 
 
+def _step_and_reset(env: gym.Env, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict, dict]:
+    """One step with SubprocVecEnv's auto-reset: (obs, reward, done, info, reset_info)."""
+    obs, reward, terminated, truncated, info = env.step(action)
+    done = terminated or truncated
+    info["TimeLimit.truncated"] = truncated and not terminated
+    reset_info: dict[str, Any] = {}  # read by the training process on done steps only
+    if done:
+        info["terminal_observation"] = obs
+        obs, reset_info = env.reset()
+    return obs, float(reward), done, info, reset_info
+
+
+def rollout(env: gym.Env, policy: Any, obs: np.ndarray, n_steps: int, abort: Any = None) -> tuple[dict[str, Any], np.ndarray]:
+    """``n_steps`` of ``policy`` (an SB3 ActorCriticPolicy) on one env from ``obs``, recorded as
+    SB3's OnPolicyAlgorithm.collect_rollouts would see them; returns (record, last obs).
+
+    Actions are sampled and clipped (or unscaled) exactly as collect_rollouts does; ``abort``
+    (a shared flag) ends the rollout early when the training process closes the env.
+    """
+    import torch as th
+    from stable_baselines3.common.utils import obs_as_tensor
+
+    low, high = env.action_space.low, env.action_space.high
+    rec: dict[str, list] = {
+        key: [] for key in ("obs", "rewards", "dones", "infos", "reset_infos", "actions", "values", "log_probs")
+    }
+    policy.set_training_mode(False)
+    for _ in range(n_steps):
+        if abort is not None and abort.value:
+            break
+        with th.no_grad():
+            actions, values, log_probs = policy(obs_as_tensor(obs[None], policy.device))
+        action = actions.cpu().numpy()[0]
+        clipped = policy.unscale_action(action) if policy.squash_output else np.clip(action, low, high)
+        rec["actions"].append(action)
+        rec["values"].append(float(values[0, 0]))
+        rec["log_probs"].append(float(log_probs[0]))
+        obs, reward, done, info, reset_info = _step_and_reset(env, clipped)
+        for key, value in (("obs", obs), ("rewards", reward), ("dones", done), ("infos", info), ("reset_infos", reset_info)):
+            rec[key].append(value)
+    return rec, obs
+
+
 def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus: list[int] | None) -> None:
     if cpus:  # the forkserver may have been started by a pinned parent: restore its CPUs, the factory pins by rank
         os.sched_setaffinity(0, set(cpus))
@@ -61,6 +111,7 @@ def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus:
     env: gym.Env = env_fn.var()
     actions = np.frombuffer(shared["action"], dtype=np.float32).reshape(env.action_space.shape)
     done_seq = 0
+    last_obs: np.ndarray | None = None  # where the next rollout starts
 
     def publish(payload: Any, seq: int) -> None:
         data = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
@@ -80,24 +131,43 @@ def _worker(conn: Any, env_fn: CloudpickleWrapper, shared: dict[str, Any], cpus:
                 message = conn.recv()
                 if message[0] == "wake":
                     continue
-                reply = _command(env, message)
+                if message[0] == "rollout":
+                    reply = _rollout_command(env, message, last_obs, shared["abort"])
+                    if reply[0] == "ok":
+                        last_obs = reply[2]
+                else:
+                    reply = _command(env, message)
+                    if message[0] == "reset" and reply[0] == "ok":
+                        last_obs = reply[1]
                 conn.send(reply)
                 if message[0] == "close":
                     return
                 continue
         seq = seq_in.value
         try:
-            obs, reward, terminated, truncated, info = env.step(actions.copy())
-            done = terminated or truncated
-            info["TimeLimit.truncated"] = truncated and not terminated
-            reset_info: dict[str, Any] = {}  # read by the training process on done steps only
-            if done:
-                info["terminal_observation"] = obs
-                obs, reset_info = env.reset()
+            obs, reward, done, info, reset_info = _step_and_reset(env, actions.copy())
+            last_obs = obs
             publish(("ok", obs, reward, done, info, reset_info), seq)
         except Exception:  # noqa: BLE001 - reported to the training process, which raises it
             publish(("error", traceback.format_exc()), seq)
         done_seq = seq
+
+
+def _rollout_command(env: gym.Env, message: tuple, obs: np.ndarray | None, abort: Any) -> tuple:
+    """("rollout", n_steps, policy bytes, torch seed) -> ("ok", record, last obs)."""
+    try:
+        import torch as th
+
+        if obs is None:
+            raise RuntimeError("rollout before the first reset")
+        _, n_steps, blob, seed = message
+        th.set_num_threads(1)
+        th.manual_seed(seed)
+        policy = pickle.loads(blob)
+        rec, obs = rollout(env, policy, obs, n_steps, abort)
+        return ("ok", rec, obs)
+    except Exception:  # noqa: BLE001
+        return ("error", traceback.format_exc())
 
 
 def _command(env: gym.Env, message: tuple) -> Any:
@@ -134,6 +204,7 @@ class _Remote:
             "seq_in": ctx.RawValue("q", 0),
             "seq_out": ctx.RawValue("q", 0),
             "sleeping": ctx.RawValue("b", 0),
+            "abort": ctx.RawValue("b", 0),
             "action": ctx.RawArray("f", action_size),
             "result": ctx.RawArray("b", RESULT_BYTES),
         }
@@ -144,6 +215,7 @@ class _Remote:
         self.actions = np.frombuffer(self.shared["action"], dtype=np.float32)
         self.result = memoryview(self.shared["result"]).cast("B")
         self.seq = 0
+        self.rollout_pending = False
 
     def step_async(self, action: np.ndarray) -> None:
         self.actions[:] = np.asarray(action, dtype=np.float32).ravel()
@@ -164,6 +236,22 @@ class _Remote:
     def call(self, *message: Any) -> Any:
         self.conn.send(message)
         return _unwrap(self.conn.recv(), self.process.pid)
+
+    def start_rollout(self, n_steps: int, blob: bytes, seed: int) -> None:
+        self.conn.send(("rollout", n_steps, blob, seed))
+        self.rollout_pending = True
+
+    def finish_rollout(self) -> dict[str, Any]:
+        self.rollout_pending = False
+        return _unwrap(self.conn.recv(), self.process.pid)[1]
+
+    def abort_rollout(self) -> None:
+        """End a rollout in flight (the training process stopped waiting for it) and drop its result."""
+        if self.rollout_pending:
+            self.shared["abort"].value = 1
+            self.conn.recv()
+            self.shared["abort"].value = 0
+            self.rollout_pending = False
 
 
 def _unwrap(payload: tuple, pid: int) -> tuple:
@@ -188,6 +276,8 @@ class HybridVecEnv(VecEnv):
             os.sched_setaffinity(0, {cpus[0]})  # worker k pins itself to CPU k (agents.envs)
         super().__init__(len(env_fns), self.local.observation_space, self.local.action_space)
         self._local_action: np.ndarray | None = None
+        self._local_obs: np.ndarray | None = None  # env 0's latest observation, where its next rollout starts
+        self._replay: list[tuple] | None = None  # recorded steps that step_wait hands out (collect_rollouts)
         self.closed = False
 
     @property
@@ -201,8 +291,11 @@ class HybridVecEnv(VecEnv):
         self._local_action = actions[:1]
 
     def step_wait(self) -> Any:
+        if self._replay is not None:
+            return self._replay_step()
         self.local.step_async(self._local_action)
         obs, rewards, dones, infos = self.local.step_wait()  # while the workers step theirs
+        self._local_obs = obs[0]
         if not self.remotes:
             return obs, rewards, dones, infos
         results = [r.step_wait() for r in self.remotes]
@@ -218,17 +311,63 @@ class HybridVecEnv(VecEnv):
             remote.conn.send(("reset", self._seeds[i], self._options[i]))
         self.local._seeds, self.local._options = self._seeds[:1], self._options[:1]
         obs = self.local.reset()
+        self._local_obs = obs[0]
         replies = [_unwrap(r.conn.recv(), r.process.pid) for r in self.remotes]
         self.reset_infos = [*self.local.reset_infos, *(reply[2] for reply in replies)]
         self._reset_seeds()
         self._reset_options()
         return np.concatenate([obs, *(reply[1][None] for reply in replies)]) if replies else obs
 
+    # -- whole rollouts in parallel (ParallelRollouts) --------------------------------------------
+    def collect(self, policy: Any, n_steps: int) -> dict[str, np.ndarray]:
+        """Every env runs ``n_steps`` of ``policy`` on its own, at its own pace: env 0 here, the
+        others in their workers on a copy of it. Nothing waits on the slowest env at each step,
+        as lock-step stepping must (see :class:`ParallelRollouts`).
+
+        The steps are then handed out by step_wait, in order, to the wrappers above and the
+        algorithm's own collection loop; returns what the policy chose at each step:
+        actions (n_steps, n_envs, dim), values and log_probs (n_steps, n_envs)."""
+        import torch as th
+
+        if self._local_obs is None:
+            raise RuntimeError("HybridVecEnv.collect before reset")
+        blob = pickle.dumps(policy, protocol=pickle.HIGHEST_PROTOCOL)
+        seeds = th.randint(0, 2**31 - 1, (len(self.remotes),)).tolist()  # from the algorithm's seeded torch stream
+        for remote, seed in zip(self.remotes, seeds, strict=True):
+            remote.start_rollout(n_steps, blob, seed)
+        local, self._local_obs = rollout(self.local.envs[0], policy, self._local_obs, n_steps)
+        records = [local, *(remote.finish_rollout() for remote in self.remotes)]
+        if any(len(rec["obs"]) != n_steps for rec in records):
+            raise RuntimeError("HybridVecEnv.collect: a rollout ended early")
+        self._replay = [
+            (np.stack([rec["obs"][t] for rec in records]),
+             np.array([rec["rewards"][t] for rec in records], dtype=np.float32),
+             np.array([rec["dones"][t] for rec in records], dtype=bool),
+             [rec["infos"][t] for rec in records],
+             [rec["reset_infos"][t] for rec in records])
+            for t in range(n_steps)
+        ]  # fmt: skip
+        self._replay.reverse()  # popped from the end
+        return {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
+                for key in ("actions", "values", "log_probs")}  # fmt: skip
+
+    def _replay_step(self) -> Any:
+        obs, rewards, dones, infos, reset_infos = self._replay.pop()
+        if not self._replay:
+            self._replay = None
+        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
+        return obs, rewards, dones, infos
+
+    def end_replay(self) -> None:
+        """Drop the recorded steps not handed out (collection stopped early)."""
+        self._replay = None
+
     def close(self) -> None:
         if self.closed:
             return
         for remote in self.remotes:
             try:
+                remote.abort_rollout()
                 remote.call("close")
             except (EOFError, BrokenPipeError, ConnectionResetError, RuntimeError):
                 pass
@@ -270,3 +409,55 @@ class HybridVecEnv(VecEnv):
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         return [*self.local.get_images(), *(r.call("render")[1] for r in self.remotes)]
+
+
+class ParallelRollouts:
+    """Mixin for SB3 on-policy algorithms (PPO, TRPO): on a :class:`HybridVecEnv` (under a
+    VecMonitor at most), each rollout runs in every env at once instead of in lock-step.
+
+    The policy does not change during a rollout, so each env can run its ``n_steps`` on its
+    own with a copy of it. Lock-step stepping waits at every step for the slowest env (SUMO
+    step times vary, and a reset costs several steps), and leaves the workers idle while the
+    training process computes the actions. Collected here, the recorded steps are then fed
+    through SB3's own collect_rollouts (its policy call answered from the record), so the
+    buffer, callbacks, monitor, episode statistics and time-limit bootstrapping are SB3's.
+    Other envs, wrappers that change observations (VecNormalize), gSDE and non-Box
+    observations take SB3's path unchanged.
+    """
+
+    def collect_rollouts(self, env: VecEnv, callback: Any, rollout_buffer: Any, n_rollout_steps: int) -> bool:
+        from stable_baselines3.common.vec_env import VecMonitor
+
+        inner = env
+        while isinstance(inner, VecMonitor):
+            inner = inner.venv
+        if (not isinstance(inner, HybridVecEnv) or not inner.remotes or self.use_sde
+                or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
+            return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
+        chosen = inner.collect(self.policy, n_rollout_steps)
+        expected = iter(range(n_rollout_steps))
+        policy = self.policy
+
+        def replayed_forward(obs: Any, deterministic: bool = False) -> tuple:
+            import torch as th
+
+            t = next(expected)
+            return (th.as_tensor(chosen["actions"][t]), th.as_tensor(chosen["values"][t][:, None]),
+                    th.as_tensor(chosen["log_probs"][t]))  # fmt: skip
+
+        policy.forward = replayed_forward  # what SB3's loop calls as self.policy(obs)
+        try:
+            return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
+        finally:
+            del policy.forward
+            inner.end_replay()
+
+
+_PARALLEL: dict[type, type] = {}
+
+
+def with_parallel_rollouts(cls: type) -> type:
+    """``cls`` (an SB3 on-policy algorithm) with :class:`ParallelRollouts`, under the same name."""
+    if cls not in _PARALLEL:
+        _PARALLEL[cls] = type(cls.__name__, (ParallelRollouts, cls), {"__doc__": cls.__doc__})
+    return _PARALLEL[cls]

@@ -296,3 +296,71 @@ def test_hybrid_vec_env_reports_a_worker_error_in_the_training_process():
             venv.step(np.zeros((2, 1), dtype=np.float32))
     finally:
         venv.close()
+
+
+def _pendulum():
+    import gymnasium as gym
+
+    return gym.make("Pendulum-v1")
+
+
+def _ppo_rollout(cls, venv, steps):
+    """(buffer arrays, episode returns) of PPO's first ``steps`` steps on ``venv``; a near-zero
+    action std makes the policy's choices all but deterministic, so two ways of collecting compare."""
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    venv.seed(3)
+    model = cls("MlpPolicy", VecMonitor(venv), n_steps=steps // venv.num_envs, batch_size=100, n_epochs=1, seed=0,
+                device="cpu", policy_kwargs={"net_arch": [64, 64], "log_std_init": -20.0})  # fmt: skip
+    try:
+        model.learn(steps)
+    finally:
+        venv.close()
+    buffer = model.rollout_buffer
+    arrays = {key: getattr(buffer, key).copy() for key in ("observations", "actions", "rewards", "episode_starts", "values",
+                                                             "returns", "advantages", "log_probs")}  # fmt: skip
+    return arrays, [info["r"] for info in model.ep_info_buffer]
+
+
+def test_parallel_rollouts_fill_the_buffer_as_sb3s_lock_step_collection_does():
+    import numpy as np
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    # 300 steps per env: Pendulum's 200-step limit truncates in the middle (value bootstrap, auto-reset)
+    parallel, parallel_returns = _ppo_rollout(with_parallel_rollouts(PPO), HybridVecEnv([_pendulum, _pendulum], pin=False), 600)
+    lock_step, lock_step_returns = _ppo_rollout(PPO, DummyVecEnv([_pendulum, _pendulum]), 600)
+    for key in ("observations", "actions", "rewards", "episode_starts", "values", "returns", "advantages"):
+        np.testing.assert_allclose(parallel[key], lock_step[key], rtol=1e-4, atol=1e-4, err_msg=key)
+    np.testing.assert_allclose(parallel_returns, lock_step_returns, rtol=1e-5)
+    assert len(parallel_returns) == 2 and parallel["episode_starts"][200].tolist() == [1.0, 1.0]
+
+
+def test_parallel_rollouts_are_reproducible_across_updates():
+    import numpy as np
+    from stable_baselines3 import PPO
+
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    cls = with_parallel_rollouts(PPO)
+    first, first_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 1200)  # two rollouts
+    second, second_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 1200)
+    for key, value in first.items():
+        np.testing.assert_array_equal(value, second[key], err_msg=key)
+    assert first_returns == second_returns
+
+
+def test_parallel_rollouts_report_a_worker_error():
+    from stable_baselines3 import PPO
+
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    venv = HybridVecEnv([_pendulum, _failing_pendulum], pin=False)
+    model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+    try:
+        with pytest.raises(RuntimeError, match="boom in step"):
+            model.learn(128)
+    finally:
+        venv.close()

@@ -20,6 +20,10 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
 * vector-env throughput with 1..N envs (one libsumo each; target 2 >= 1.7x one on 2 cores):
   SB3's SubprocVecEnv and this project's HybridVecEnv (env 0 in the training process), and
   each worker's peak memory,
+* PPO rollout collection with the policy in the loop (env steps per second, no updates):
+  one env in this process, two envs in a HybridVecEnv stepped in lock-step (SB3's loop), and
+  the same two envs collecting their rollouts in parallel (agents.vecenv.ParallelRollouts,
+  train's path for PPO and TRPO); repeats interleaved, ratios per repeat (target 2 >= 1.7x one),
 * PPO training throughput (env steps per second, updates included) on both backends.
 
 Prints a table; ``--json PATH`` also writes the figures.
@@ -259,6 +263,52 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
     return results
 
 
+def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """PPO's rollout collection alone (policy forward in the loop, no update), env steps per second:
+    1 env in-process; 2 envs in a HybridVecEnv, lock-step; the same 2 envs, parallel rollouts.
+    The three run in turn in each repeat (one warm-up rollout each, then a timed one), so slow
+    moments of the machine fall on all of them; each ratio is the median of per-repeat ratios."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.envs import env_factory
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    torch.set_num_threads(1)
+
+    def two() -> HybridVecEnv:
+        return HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
+
+    kinds = {
+        "1_env": (PPO, lambda: DummyVecEnv([env_factory("sumo", scenario, {}, rank=0)])),
+        "2_lockstep": (PPO, two),
+        "2_parallel": (with_parallel_rollouts(PPO), two),
+    }
+    rates: dict[str, list[float]] = {kind: [] for kind in kinds}
+    for repeat in range(repeats):
+        for kind, (cls, make) in kinds.items():
+            venv = make()
+            venv.seed(repeat)
+            n_steps = steps // venv.num_envs
+            model = cls("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=repeat, device="cpu")
+            model._setup_learn(10 * steps, None)
+            callback = CallbackList([])
+            callback.init_callback(model)
+            try:
+                model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)  # warm-up
+                t0 = time.perf_counter()
+                model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)
+                rates[kind].append(n_steps * venv.num_envs / (time.perf_counter() - t0))
+            finally:
+                venv.close()
+    results = {f"collect_{kind}_steps_per_s": statistics.median(r) for kind, r in rates.items()}
+    for kind in ("2_lockstep", "2_parallel"):
+        results[f"collect_{kind}_to_1_ratio"] = statistics.median(a / b for a, b in zip(rates[kind], rates["1_env"], strict=True))
+    return results
+
+
 def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
     """PPO training throughput (env steps per second, updates included) on each backend, one env in-process."""
     import torch
@@ -273,12 +323,14 @@ def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
         model.learn(steps)
         results[f"ppo_{backend}_steps_per_s"] = steps / (time.perf_counter() - t0)
         env.close()
-    # the same PPO on two SUMO envs in a HybridVecEnv (rollouts in parallel, updates as before)
+    # train's PPO on two SUMO envs in a HybridVecEnv (rollouts in parallel, updates as before)
     from agents.envs import env_factory
-    from agents.vecenv import HybridVecEnv
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
     venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
-    model = PPO("MlpPolicy", venv, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu")
+    model = with_parallel_rollouts(PPO)(
+        "MlpPolicy", venv, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu"
+    )
     t0 = time.perf_counter()
     model.learn(steps)
     results["ppo_sumo_2_envs_steps_per_s"] = steps / (time.perf_counter() - t0)
@@ -315,6 +367,11 @@ ROWS = [
     ("HybridVecEnv, 2 envs (this process + 1 worker)", "hybrid_2_workers_steps_per_s", "steps/s", ""),
     ("  2 envs / 1 env", "hybrid_2_to_1_ratio", "ratio", ">= 1.7"),
     ("  2 envs / SubprocVecEnv 1 worker", "hybrid_2_to_vec_1_ratio", "ratio", ""),
+    ("PPO rollout collection (policy in the loop), 1 env", "collect_1_env_steps_per_s", "env steps/s", ""),
+    ("  2 envs (HybridVecEnv), lock-step", "collect_2_lockstep_steps_per_s", "env steps/s", ""),
+    ("    / 1 env", "collect_2_lockstep_to_1_ratio", "ratio", ""),
+    ("  2 envs (HybridVecEnv), parallel rollouts (train's path)", "collect_2_parallel_steps_per_s", "env steps/s", ""),
+    ("    / 1 env", "collect_2_parallel_to_1_ratio", "ratio", ">= 1.7"),
     ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
     ("PPO training, SUMO backend, 2 envs (HybridVecEnv)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
     ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ""),
@@ -347,6 +404,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--render-steps", type=int, default=600, help="env steps per timed rendering run")
     parser.add_argument("--workers", type=int, nargs="*", default=[1, 2], help="vector-env worker counts (none: skip)")
     parser.add_argument("--vec-steps", type=int, default=1000, help="vector steps per timed run")
+    parser.add_argument("--collect-steps", type=int, default=4096, help="env steps per timed PPO rollout (0: skip)")
     parser.add_argument("--ppo-steps", type=int, default=4096, help="PPO training steps per backend (0: skip)")
     parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
     parser.add_argument("--json", type=Path, help="also write the figures here")
@@ -358,6 +416,8 @@ def main(argv: list[str] | None = None) -> int:
         results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))
         if "hybrid_2_workers_steps_per_s" in results and "vec_1_workers_steps_per_s" in results:
             results["hybrid_2_to_vec_1_ratio"] = results["hybrid_2_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
+    if args.collect_steps:
+        results.update(bench_collect(args.scenario, args.collect_steps, args.repeats))
     if args.ppo_steps:
         results.update(bench_ppo(args.scenario, args.ppo_steps))
     if not args.no_highway:
