@@ -46,7 +46,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--vec-env",
         choices=VEC_ENVS,
         default="hybrid",
-        help="hybrid: env 0 in this process, the rest in workers (faster); subproc: every env in a worker",
+        help="hybrid: env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at once "
+        "(faster); subproc: every env in a worker, lock-step",
     )
     p.add_argument("--config", type=Path, help="YAML with hyperparams/env overrides")
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")

@@ -422,7 +422,8 @@ class ParallelRollouts:
     through SB3's own collect_rollouts (its policy call answered from the record), so the
     buffer, callbacks, monitor, episode statistics and time-limit bootstrapping are SB3's.
     Other envs, wrappers that change observations (VecNormalize), gSDE and non-Box
-    observations take SB3's path unchanged.
+    observations take SB3's path unchanged. The monitor sees a rollout's episodes when they
+    are replayed, so its episode times advance in steps of one rollout.
     """
 
     def collect_rollouts(self, env: VecEnv, callback: Any, rollout_buffer: Any, n_rollout_steps: int) -> bool:

@@ -73,11 +73,13 @@ def test_resume_continues_the_step_count(tmp_path):
     assert (run / "part1.monitor.csv").is_file() and (run / "monitor.csv").is_file()
 
 
-@pytest.mark.parametrize("vec_env", ["hybrid", "subproc"])
-def test_two_parallel_envs(tmp_path, vec_env):
-    run = _train(tmp_path, "ppo", "--n-envs", "2", "--vec-env", vec_env, steps=512)
+@pytest.mark.parametrize(("algo", "vec_env"), [("ppo", "hybrid"), ("ppo", "subproc"), ("trpo", "hybrid")])
+def test_two_parallel_envs(tmp_path, algo, vec_env):
+    run = _train(tmp_path, algo, "--n-envs", "2", "--vec-env", vec_env, steps=512)
     config = yaml.safe_load((run / "config.yaml").read_text())
     assert config["n_envs"] == 2 and config["vec_env"] == vec_env
+    assert json.loads((run / "training.json").read_text())["timesteps"] == 512
+    assert len((run / "monitor.csv").read_text().splitlines()) > 2  # episodes from both envs reached the monitor
 
 
 def test_hybrid_vec_env_matches_single_envs_and_restores_cpu_affinity():
