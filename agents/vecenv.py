@@ -86,6 +86,7 @@ def rollout(env: gym.Env, policy: Any, obs: np.ndarray, n_steps: int, abort: Any
     rec: dict[str, list] = {
         key: [] for key in ("obs", "rewards", "dones", "infos", "reset_infos", "actions", "values", "log_probs")
     }
+    rec["start_obs"] = obs
     policy.set_training_mode(False)
     for _ in range(n_steps):
         if abort is not None and abort.value:
@@ -243,7 +244,12 @@ class _Remote:
 
     def finish_rollout(self) -> dict[str, Any]:
         self.rollout_pending = False
-        return _unwrap(self.conn.recv(), self.process.pid)[1]
+        try:
+            reply = self.conn.recv()
+        except EOFError:
+            self.process.join(1)
+            raise RuntimeError(f"vector-env worker {self.process.pid} died (exit code {self.process.exitcode})") from None
+        return _unwrap(reply, self.process.pid)[1]
 
     def abort_rollout(self) -> None:
         """End a rollout in flight (the training process stopped waiting for it) and drop its result."""
@@ -286,6 +292,8 @@ class HybridVecEnv(VecEnv):
 
     # -- stepping -------------------------------------------------------------------------------
     def step_async(self, actions: np.ndarray) -> None:
+        if self._replay is not None:  # the envs took these steps already (collect)
+            return
         for remote, action in zip(self.remotes, actions[1:], strict=True):
             remote.step_async(action)
         self._local_action = actions[:1]
@@ -325,8 +333,9 @@ class HybridVecEnv(VecEnv):
         as lock-step stepping must (see :class:`ParallelRollouts`).
 
         The steps are then handed out by step_wait, in order, to the wrappers above and the
-        algorithm's own collection loop; returns what the policy chose at each step:
-        actions (n_steps, n_envs, dim), values and log_probs (n_steps, n_envs)."""
+        algorithm's own collection loop; returns what the policy saw and chose at each step:
+        observations (n_steps, n_envs, ...), actions (n_steps, n_envs, dim), values and
+        log_probs (n_steps, n_envs)."""
         import torch as th
 
         if self._local_obs is None:
@@ -348,8 +357,10 @@ class HybridVecEnv(VecEnv):
             for t in range(n_steps)
         ]  # fmt: skip
         self._replay.reverse()  # popped from the end
-        return {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
-                for key in ("actions", "values", "log_probs")}  # fmt: skip
+        chosen = {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
+                  for key in ("actions", "values", "log_probs")}  # fmt: skip
+        chosen["observations"] = np.stack([np.stack([rec["start_obs"], *rec["obs"][:-1]]) for rec in records], axis=1)
+        return chosen
 
     def _replay_step(self) -> Any:
         obs, rewards, dones, infos, reset_infos = self._replay.pop()
@@ -443,6 +454,8 @@ class ParallelRollouts:
             import torch as th
 
             t = next(expected)
+            if not np.allclose(obs.cpu().numpy(), chosen["observations"][t]):
+                raise RuntimeError(f"parallel rollouts: the collection loop is out of step with the recorded rollout at step {t}")
             return (th.as_tensor(chosen["actions"][t]), th.as_tensor(chosen["values"][t][:, None]),
                     th.as_tensor(chosen["log_probs"][t]))  # fmt: skip
 

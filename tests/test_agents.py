@@ -306,16 +306,17 @@ def _pendulum():
     return gym.make("Pendulum-v1")
 
 
-def _ppo_rollout(cls, venv, steps):
-    """(buffer arrays, episode returns) of PPO's first ``steps`` steps on ``venv``; a near-zero
-    action std makes the policy's choices all but deterministic, so two ways of collecting compare."""
+def _ppo_rollout(cls, venv, n_steps, rollouts=1, learning_rate=3e-4):
+    """(last buffer's arrays, episode returns) of PPO's first ``rollouts`` rollouts of ``n_steps``
+    per env on ``venv``; a near-zero action std makes the policy's choices all but deterministic,
+    so two ways of collecting compare."""
     from stable_baselines3.common.vec_env import VecMonitor
 
     venv.seed(3)
-    model = cls("MlpPolicy", VecMonitor(venv), n_steps=steps // venv.num_envs, batch_size=100, n_epochs=1, seed=0,
-                device="cpu", policy_kwargs={"net_arch": [64, 64], "log_std_init": -20.0})  # fmt: skip
+    model = cls("MlpPolicy", VecMonitor(venv), n_steps=n_steps, batch_size=100, n_epochs=1, seed=0, device="cpu",
+                learning_rate=learning_rate, policy_kwargs={"net_arch": [64, 64], "log_std_init": -20.0})  # fmt: skip
     try:
-        model.learn(steps)
+        model.learn(rollouts * n_steps * venv.num_envs)
     finally:
         venv.close()
     buffer = model.rollout_buffer
@@ -331,13 +332,16 @@ def test_parallel_rollouts_fill_the_buffer_as_sb3s_lock_step_collection_does():
 
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
-    # 300 steps per env: Pendulum's 200-step limit truncates in the middle (value bootstrap, auto-reset)
-    parallel, parallel_returns = _ppo_rollout(with_parallel_rollouts(PPO), HybridVecEnv([_pendulum, _pendulum], pin=False), 600)
-    lock_step, lock_step_returns = _ppo_rollout(PPO, DummyVecEnv([_pendulum, _pendulum]), 600)
+    # three rollouts of 150 steps per env: Pendulum's 200-step limit truncates in the second
+    # (value bootstrap, auto-reset); learning rate 0 keeps the policy, so the sampled actions'
+    # log-probabilities (which differ with the noise drawn) cannot steer the two apart
+    hybrid = HybridVecEnv([_pendulum, _pendulum], pin=False)
+    parallel, parallel_returns = _ppo_rollout(with_parallel_rollouts(PPO), hybrid, 150, rollouts=3, learning_rate=0.0)
+    lock_step, lock_step_returns = _ppo_rollout(PPO, DummyVecEnv([_pendulum, _pendulum]), 150, rollouts=3, learning_rate=0.0)
     for key in ("observations", "actions", "rewards", "episode_starts", "values", "returns", "advantages"):
         np.testing.assert_allclose(parallel[key], lock_step[key], rtol=1e-4, atol=1e-4, err_msg=key)
     np.testing.assert_allclose(parallel_returns, lock_step_returns, rtol=1e-5)
-    assert len(parallel_returns) == 2 and parallel["episode_starts"][200].tolist() == [1.0, 1.0]
+    assert len(parallel_returns) == 4 and parallel["episode_starts"][100].tolist() == [1.0, 1.0]  # step 400 of 450
 
 
 def test_parallel_rollouts_are_reproducible_across_updates():
@@ -347,8 +351,9 @@ def test_parallel_rollouts_are_reproducible_across_updates():
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
     cls = with_parallel_rollouts(PPO)
-    first, first_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 1200)  # two rollouts
-    second, second_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 1200)
+    # three rollouts of 150 steps: an episode spans rollouts, the workers keep their state between them
+    first, first_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 150, rollouts=3)
+    second, second_returns = _ppo_rollout(cls, HybridVecEnv([_pendulum, _pendulum], pin=False), 150, rollouts=3)
     for key, value in first.items():
         np.testing.assert_array_equal(value, second[key], err_msg=key)
     assert first_returns == second_returns
