@@ -254,10 +254,13 @@ class _Remote:
     def abort_rollout(self) -> None:
         """End a rollout in flight (the training process stopped waiting for it) and drop its result."""
         if self.rollout_pending:
-            self.shared["abort"].value = 1
-            self.conn.recv()
-            self.shared["abort"].value = 0
             self.rollout_pending = False
+            self.shared["abort"].value = 1
+            try:
+                self.conn.recv()
+            except (EOFError, OSError):  # the worker is gone: nothing to drop
+                pass
+            self.shared["abort"].value = 0
 
 
 def _unwrap(payload: tuple, pid: int) -> tuple:
@@ -344,8 +347,13 @@ class HybridVecEnv(VecEnv):
         seeds = th.randint(0, 2**31 - 1, (len(self.remotes),)).tolist()  # from the algorithm's seeded torch stream
         for remote, seed in zip(self.remotes, seeds, strict=True):
             remote.start_rollout(n_steps, blob, seed)
-        local, self._local_obs = rollout(self.local.envs[0], policy, self._local_obs, n_steps)
-        records = [local, *(remote.finish_rollout() for remote in self.remotes)]
+        try:
+            local, self._local_obs = rollout(self.local.envs[0], policy, self._local_obs, n_steps)
+            records = [local, *(remote.finish_rollout() for remote in self.remotes)]
+        except BaseException:  # an env failed or Ctrl-C: no worker may be left mid-rollout
+            for remote in self.remotes:
+                remote.abort_rollout()
+            raise
         if any(len(rec["obs"]) != n_steps for rec in records):
             raise RuntimeError("HybridVecEnv.collect: a rollout ended early")
         self._replay = [
