@@ -17,6 +17,8 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   per wall-clock second (target >= 25),
 * the env's step rate with ``render_mode=None``, with ``"rgb_array"`` but ``render()``
   never called (rendering off must cost nothing), and rendering every step,
+* the ceiling of two CPUs: one env alone in one process against two envs in two independent
+  processes at once (nothing shared, nothing sent),
 * vector-env throughput with 1..N envs (one libsumo each; target 2 >= 1.7x one on 2 cores):
   SB3's SubprocVecEnv and this project's HybridVecEnv (env 0 in the training process), and
   each worker's peak memory,
@@ -263,11 +265,55 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
     return results
 
 
-def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
-    """PPO's rollout collection alone (policy forward in the loop, no update), env steps per second:
-    1 env in-process; 2 envs in a HybridVecEnv, lock-step; the same 2 envs, parallel rollouts.
-    The three run in turn in each repeat (one warm-up rollout each, then a timed one), so slow
-    moments of the machine fall on all of them; each ratio is the median of per-repeat ratios."""
+def _independent_env(scenario: str, rank: int, steps: int, start: Any, out: Any) -> None:
+    """One env alone in its own process (pinned to CPU ``rank``): random-action steps, elapsed time to ``out``."""
+    import numpy as np
+
+    from agents.envs import env_factory
+
+    env = env_factory("sumo", scenario, {}, rank=rank)()
+    env.reset(seed=rank)
+    rng = np.random.default_rng(rank)
+    start.wait()
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+        if terminated or truncated:
+            env.reset()
+    out.put(time.perf_counter() - t0)
+    env.close()
+
+
+def bench_ceiling(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """What two cores give at best: one env alone in one process, then two envs in two
+    independent processes at once (no messages between them), random actions; repeats
+    interleaved, the ratio the median of per-repeat ratios. The vector envs' ratios are
+    read against it: the host lends this VM its two CPUs unevenly over time."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("forkserver")
+    alone, pair = [], []
+    for _ in range(repeats):
+        for n, rates in ((1, alone), (2, pair)):
+            start, out = ctx.Barrier(n), ctx.Queue()
+            procs = [ctx.Process(target=_independent_env, args=(scenario, rank, steps, start, out)) for rank in range(n)]
+            for proc in procs:
+                proc.start()
+            elapsed = [out.get(timeout=600) for _ in procs]
+            for proc in procs:
+                proc.join()
+            rates.append(n * steps / max(elapsed))
+    return {
+        "ceiling_1_process_steps_per_s": statistics.median(alone),
+        "ceiling_2_processes_steps_per_s": statistics.median(pair),
+        "ceiling_2_to_1_ratio": statistics.median(b / a for a, b in zip(alone, pair, strict=True)),
+    }
+
+
+def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0, start: Any = None) -> float:
+    """Env steps per second of one timed PPO rollout collection (after a warm-up one) of ``kind``:
+    "1_env" (DummyVecEnv, env pinned by ``rank`` when in a worker process), "2_lockstep" or
+    "2_parallel" (HybridVecEnv). ``start``: a barrier passed after the warm-up."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CallbackList
@@ -277,35 +323,60 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
     torch.set_num_threads(1)
+    if kind == "1_env":
+        cls, venv = PPO, DummyVecEnv([env_factory("sumo", scenario, {}, rank=rank)])
+    else:
+        cls = with_parallel_rollouts(PPO) if kind == "2_parallel" else PPO
+        venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
+    try:
+        venv.seed(seed)
+        n_steps = steps // venv.num_envs
+        model = cls("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
+        model._setup_learn(10 * steps, None)
+        callback = CallbackList([])
+        callback.init_callback(model)
+        model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)  # warm-up
+        if start is not None:
+            start.wait()
+        t0 = time.perf_counter()
+        model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)
+        return n_steps * venv.num_envs / (time.perf_counter() - t0)
+    finally:
+        venv.close()
 
-    def two() -> HybridVecEnv:
-        return HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
 
-    kinds = {
-        "1_env": (PPO, lambda: DummyVecEnv([env_factory("sumo", scenario, {}, rank=0)])),
-        "2_lockstep": (PPO, two),
-        "2_parallel": (with_parallel_rollouts(PPO), two),
-    }
-    rates: dict[str, list[float]] = {kind: [] for kind in kinds}
+def _independent_collect(scenario: str, steps: int, seed: int, rank: int, start: Any, out: Any) -> None:
+    out.put(_collect_rate("1_env", scenario, steps, seed, rank=rank, start=start))
+
+
+def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """PPO's rollout collection alone (policy forward in the loop, no update), env steps per second:
+    1 env in-process; 2 envs in a HybridVecEnv, lock-step; the same 2 envs, parallel rollouts;
+    and the ceiling: the 1-env collection in two independent processes at once (pinned to a CPU
+    each, nothing sent between them; steps/s summed over both). The four run in turn in each
+    repeat, so slow moments of the machine fall on all of them; each ratio is the median of
+    per-repeat ratios."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("forkserver")
+    rates: dict[str, list[float]] = {kind: [] for kind in ("1_env", "2_lockstep", "2_parallel", "2_independent")}
     for repeat in range(repeats):
-        for kind, (cls, make) in kinds.items():
-            venv = make()
-            venv.seed(repeat)
-            n_steps = steps // venv.num_envs
-            model = cls("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=repeat, device="cpu")
-            model._setup_learn(10 * steps, None)
-            callback = CallbackList([])
-            callback.init_callback(model)
-            try:
-                model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)  # warm-up
-                t0 = time.perf_counter()
-                model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)
-                rates[kind].append(n_steps * venv.num_envs / (time.perf_counter() - t0))
-            finally:
-                venv.close()
+        for kind in ("1_env", "2_lockstep", "2_parallel"):
+            rates[kind].append(_collect_rate(kind, scenario, steps, repeat))
+        start, out = ctx.Barrier(2), ctx.Queue()
+        args = [(scenario, steps // 2, repeat, rank, start, out) for rank in range(2)]
+        procs = [ctx.Process(target=_independent_collect, args=a) for a in args]
+        for proc in procs:
+            proc.start()
+        rates["2_independent"].append(sum(out.get(timeout=600) for _ in procs))
+        for proc in procs:
+            proc.join()
     results = {f"collect_{kind}_steps_per_s": statistics.median(r) for kind, r in rates.items()}
-    for kind in ("2_lockstep", "2_parallel"):
+    for kind in ("2_lockstep", "2_parallel", "2_independent"):
         results[f"collect_{kind}_to_1_ratio"] = statistics.median(a / b for a, b in zip(rates[kind], rates["1_env"], strict=True))
+    results["collect_2_parallel_to_independent_ratio"] = statistics.median(
+        a / b for a, b in zip(rates["2_parallel"], rates["2_independent"], strict=True)
+    )
     return results
 
 
@@ -359,6 +430,9 @@ ROWS = [
     ("  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
     ("  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
     ("SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
+    ("ceiling: 1 env alone in 1 process (random actions)", "ceiling_1_process_steps_per_s", "steps/s", ""),
+    ("ceiling: 2 envs in 2 independent processes", "ceiling_2_processes_steps_per_s", "steps/s", ""),
+    ("  2 / 1 (what the two CPUs give at best)", "ceiling_2_to_1_ratio", "ratio", ""),
     ("SubprocVecEnv, 1 worker (random actions)", "vec_1_workers_steps_per_s", "steps/s", ""),
     ("SubprocVecEnv, 2 workers", "vec_2_workers_steps_per_s", "steps/s", ""),
     ("  2 workers / 1 worker", "vec_2_to_1_ratio", "ratio", ">= 1.7"),
@@ -372,6 +446,9 @@ ROWS = [
     ("    / 1 env", "collect_2_lockstep_to_1_ratio", "ratio", ""),
     ("  2 envs (HybridVecEnv), parallel rollouts (train's path)", "collect_2_parallel_steps_per_s", "env steps/s", ""),
     ("    / 1 env", "collect_2_parallel_to_1_ratio", "ratio", ">= 1.7"),
+    ("  ceiling: 1 env in each of 2 independent processes", "collect_2_independent_steps_per_s", "env steps/s", ""),
+    ("    / 1 env", "collect_2_independent_to_1_ratio", "ratio", ""),
+    ("  parallel rollouts / ceiling", "collect_2_parallel_to_independent_ratio", "ratio", ""),
     ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
     ("PPO training, SUMO backend, 2 envs (HybridVecEnv)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
     ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ""),
@@ -413,6 +490,7 @@ def main(argv: list[str] | None = None) -> int:
     results.update(bench_traci(args.scenario, args.render_steps, args.repeats))
     results.update(bench_render(args.scenario, args.render_steps, args.repeats))
     if args.workers:
+        results.update(bench_ceiling(args.scenario, args.vec_steps, args.repeats))
         results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))
         if "hybrid_2_workers_steps_per_s" in results and "vec_1_workers_steps_per_s" in results:
             results["hybrid_2_to_vec_1_ratio"] = results["hybrid_2_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
