@@ -380,34 +380,45 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     return results
 
 
-def bench_ppo(scenario: str, steps: int) -> dict[str, float]:
-    """PPO training throughput (env steps per second, updates included) on each backend, one env in-process."""
-    import torch
+def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int) -> float:
+    """Env steps per second of ``steps`` of PPO training (updates included); 2 envs: train's
+    HybridVecEnv with parallel rollouts, the same buffer size (512 steps) as 1 env."""
     from stable_baselines3 import PPO
 
-    torch.set_num_threads(1)
-    results = {}
-    for backend, name in (("sumo", scenario), ("highway", "roundabout")):
-        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=name, disable_env_checker=True)
-        model = PPO("MlpPolicy", env, n_steps=512, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu")
-        t0 = time.perf_counter()
-        model.learn(steps)
-        results[f"ppo_{backend}_steps_per_s"] = steps / (time.perf_counter() - t0)
-        env.close()
-    # train's PPO on two SUMO envs in a HybridVecEnv (rollouts in parallel, updates as before)
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
-    venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
-    model = with_parallel_rollouts(PPO)(
-        "MlpPolicy", venv, n_steps=256, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=0, device="cpu"
-    )
-    t0 = time.perf_counter()
-    model.learn(steps)
-    results["ppo_sumo_2_envs_steps_per_s"] = steps / (time.perf_counter() - t0)
-    results["ppo_sumo_2_to_1_ratio"] = results["ppo_sumo_2_envs_steps_per_s"] / results["ppo_sumo_steps_per_s"]
-    venv.close()
-    return results
+    if n_envs == 1:
+        cls, env = PPO, gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, disable_env_checker=True)
+    else:
+        cls, env = with_parallel_rollouts(PPO), HybridVecEnv([env_factory(backend, scenario, {}, rank=i) for i in range(n_envs)])
+    try:
+        model = cls("MlpPolicy", env, n_steps=512 // n_envs, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=seed,
+                    device="cpu")  # fmt: skip
+        t0 = time.perf_counter()
+        model.learn(steps)
+        return steps / (time.perf_counter() - t0)
+    finally:
+        env.close()
+
+
+def bench_ppo(scenario: str, steps: int, repeats: int) -> dict[str, float]:
+    """PPO training throughput (env steps per second, updates included): SUMO with 1 env
+    in-process and with 2 envs (HybridVecEnv, parallel rollouts), in turn in each of
+    ``repeats`` repeats (ratio: median of per-repeat ratios); the highway backend once, 1 env."""
+    import torch
+
+    torch.set_num_threads(1)
+    one, two = [], []
+    for repeat in range(repeats):
+        one.append(_ppo_rate("sumo", scenario, steps, 1, repeat))
+        two.append(_ppo_rate("sumo", scenario, steps, 2, repeat))
+    return {
+        "ppo_sumo_steps_per_s": statistics.median(one),
+        "ppo_sumo_2_envs_steps_per_s": statistics.median(two),
+        "ppo_sumo_2_to_1_ratio": statistics.median(b / a for a, b in zip(one, two, strict=True)),
+        "ppo_highway_steps_per_s": _ppo_rate("highway", "roundabout", steps, 1, 0),
+    }
 
 
 ROWS = [
@@ -497,7 +508,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.collect_steps:
         results.update(bench_collect(args.scenario, args.collect_steps, args.repeats))
     if args.ppo_steps:
-        results.update(bench_ppo(args.scenario, args.ppo_steps))
+        results.update(bench_ppo(args.scenario, args.ppo_steps, min(args.repeats, 3)))
     if not args.no_highway:
         results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
         # the same comparison with our inflow thinned to the stock env's vehicle count
