@@ -265,6 +265,22 @@ def bench_vec(scenario: str, workers: list[int], steps: int, repeats: int) -> di
     return results
 
 
+def _in_processes(target: Any, args: list[tuple]) -> list[float]:
+    """``target(*a, start, out)`` for every ``a``, each in its own process, all at once (they
+    pass the ``start`` barrier together before their timed part); the numbers they put on ``out``."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("forkserver")
+    start, out = ctx.Barrier(len(args)), ctx.Queue()
+    procs = [ctx.Process(target=target, args=(*a, start, out)) for a in args]
+    for proc in procs:
+        proc.start()
+    results = [out.get(timeout=600) for _ in procs]
+    for proc in procs:
+        proc.join()
+    return results
+
+
 def _independent_env(scenario: str, rank: int, steps: int, start: Any, out: Any) -> None:
     """One env alone in its own process (pinned to CPU ``rank``): random-action steps, elapsed time to ``out``."""
     import numpy as np
@@ -289,19 +305,10 @@ def bench_ceiling(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     independent processes at once (no messages between them), random actions; repeats
     interleaved, the ratio the median of per-repeat ratios. The vector envs' ratios are
     read against it: the host lends this VM its two CPUs unevenly over time."""
-    import multiprocessing as mp
-
-    ctx = mp.get_context("forkserver")
     alone, pair = [], []
     for _ in range(repeats):
         for n, rates in ((1, alone), (2, pair)):
-            start, out = ctx.Barrier(n), ctx.Queue()
-            procs = [ctx.Process(target=_independent_env, args=(scenario, rank, steps, start, out)) for rank in range(n)]
-            for proc in procs:
-                proc.start()
-            elapsed = [out.get(timeout=600) for _ in procs]
-            for proc in procs:
-                proc.join()
+            elapsed = _in_processes(_independent_env, [(scenario, rank, steps) for rank in range(n)])
             rates.append(n * steps / max(elapsed))
     return {
         "ceiling_1_process_steps_per_s": statistics.median(alone),
@@ -356,21 +363,12 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     each, nothing sent between them; steps/s summed over both). The four run in turn in each
     repeat, so slow moments of the machine fall on all of them; each ratio is the median of
     per-repeat ratios."""
-    import multiprocessing as mp
-
-    ctx = mp.get_context("forkserver")
     rates: dict[str, list[float]] = {kind: [] for kind in ("1_env", "2_lockstep", "2_parallel", "2_independent")}
     for repeat in range(repeats):
         for kind in ("1_env", "2_lockstep", "2_parallel"):
             rates[kind].append(_collect_rate(kind, scenario, steps, repeat))
-        start, out = ctx.Barrier(2), ctx.Queue()
-        args = [(scenario, steps // 2, repeat, rank, start, out) for rank in range(2)]
-        procs = [ctx.Process(target=_independent_collect, args=a) for a in args]
-        for proc in procs:
-            proc.start()
-        rates["2_independent"].append(sum(out.get(timeout=600) for _ in procs))
-        for proc in procs:
-            proc.join()
+        halves = [(scenario, steps // 2, repeat, rank) for rank in range(2)]
+        rates["2_independent"].append(sum(_in_processes(_independent_collect, halves)))
     results = {f"collect_{kind}_steps_per_s": statistics.median(r) for kind, r in rates.items()}
     for kind in ("2_lockstep", "2_parallel", "2_independent"):
         results[f"collect_{kind}_to_1_ratio"] = statistics.median(a / b for a, b in zip(rates[kind], rates["1_env"], strict=True))
