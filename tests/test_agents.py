@@ -371,3 +371,26 @@ def test_parallel_rollouts_report_a_worker_error():
             model.learn(128)
     finally:
         venv.close()
+
+
+def _dying_pendulum():
+    import gymnasium as gym
+
+    def die(action):
+        os._exit(3)
+
+    return gym.wrappers.TransformAction(gym.make("Pendulum-v1"), die, gym.make("Pendulum-v1").action_space)
+
+
+def test_parallel_rollouts_report_a_worker_that_died():
+    from stable_baselines3 import PPO
+
+    from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    venv = HybridVecEnv([_pendulum, _dying_pendulum], pin=False)
+    model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+    try:
+        with pytest.raises(RuntimeError, match=r"worker \d+ died \(exit code 3\)"):
+            model.learn(128)
+    finally:
+        venv.close()
