@@ -7,12 +7,21 @@ silently dropped. Variants are made with :func:`dataclasses.replace`.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import sys
+import types
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
 
 from sumo_env.errors import ConfigError
+
+if TYPE_CHECKING:
+    from sumo_env.scenarios import Scenario
 
 T = TypeVar("T")
 
@@ -50,6 +59,7 @@ class RewardConfig:
     """Lower clip of R_TTC (eq. 2 tends to minus infinity as TTC -> 0); -5 is reached at TTC = 0.5 s."""
 
     def __post_init__(self) -> None:
+        check_types(self, "reward")
         if not self.ttc_threshold > 0:
             raise ConfigError(f"reward.ttc_threshold must be > 0, got {self.ttc_threshold}")
         if self.ttc_floor > 0:
@@ -62,8 +72,9 @@ class EnvConfig:
 
     backend: str = "sumo"
     """Simulator: "sumo" (libsumo/traci) or "highway" (highway-env)."""
-    scenario: str = "roundabout"
-    """A scenario name under networks/, a scenario folder, a scenario .toml or a .net.xml path."""
+    scenario: str | Scenario = "roundabout"
+    """A shipped scenario's name, a scenario folder, a scenario .toml or a .net.xml path, or a resolved
+    :class:`~sumo_env.scenarios.Scenario`; resolved once, here (:func:`~sumo_env.scenarios.load_scenario`)."""
     neighbours: int = 8
     """Number of nearest vehicles observed (rows after the ego row)."""
     control_period: float = 0.5
@@ -101,6 +112,10 @@ class EnvConfig:
     """Reward weights and clips (a mapping of RewardConfig fields is accepted)."""
 
     def __post_init__(self) -> None:
+        check_types(self, skip=("scenario",))
+        from sumo_env.scenarios import load_scenario  # scenarios builds on this module
+
+        object.__setattr__(self, "scenario", load_scenario(self.scenario))
         if self.backend not in ("sumo", "highway"):
             raise ConfigError(f"unknown backend {self.backend!r}: choose 'sumo' or 'highway'")
         if self.coordinates not in COORDINATES:
@@ -126,8 +141,6 @@ class EnvConfig:
         for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed", "render_view_radius"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
-        if isinstance(self.reward, Mapping):
-            object.__setattr__(self, "reward", from_mapping(RewardConfig, self.reward, where="reward"))
 
     def _check_backend_options(self) -> None:
         """Options that only one backend understands are refused on the other, naming both."""
@@ -150,6 +163,8 @@ class EnvConfig:
 
 def from_mapping(cls: type[T], values: Mapping[str, Any], where: str = "") -> T:
     """Build dataclass ``cls`` from ``values``, refusing unknown keys with a one-line message."""
+    if not isinstance(values, Mapping):
+        raise ConfigError(f"{where or cls.__name__} must be a mapping of options, got {type(values).__name__}")
     check_keys(cls, values, where)
     return cls(**values)
 
@@ -163,10 +178,90 @@ def replace(config: T, **changes: Any) -> T:
 def check_keys(cls: type, values: Mapping[str, Any], where: str = "") -> None:
     """Raise :class:`ConfigError` naming every key of ``values`` that ``cls`` has no field for."""
     known = [f.name for f in fields(cls)]
-    unknown = sorted(set(values) - set(known))
+    unknown = sorted(str(k) for k in set(values) - set(known))
     if unknown:
         prefix = f"{where}." if where else ""
         raise ConfigError(
             f"unknown option{'s' if len(unknown) > 1 else ''} {', '.join(prefix + k for k in unknown)} "
             f"for {cls.__name__}; known: {', '.join(known)}"
         )
+
+
+def check_types(obj: Any, where: str = "", skip: tuple[str, ...] = ()) -> None:
+    """Check (and normalise) every field of the frozen dataclass ``obj`` against its annotation.
+
+    Called from ``__post_init__``, so a config is typed however it is built (keywords, a
+    mapping, YAML, TOML). Numbers: ``int`` fields take integers only (never ``True``),
+    ``float`` fields integers or floats, made ``float``, and neither takes NaN or infinity;
+    ``bool`` takes ``True``/``False`` only (never ``"no"`` or ``1``); ``str`` a string;
+    ``tuple[str, ...]`` a list or tuple of strings; ``X | None`` also ``None``; a nested
+    dataclass an instance or a mapping of its fields. Raises a one-line :class:`ConfigError`.
+    """
+    prefix = f"{where}." if where else ""
+    for f in fields(obj):
+        if f.name in skip:
+            continue
+        value = getattr(obj, f.name)
+        checked = _checked(value, _annotation(type(obj), f.name), prefix + f.name)
+        if checked is not value:
+            object.__setattr__(obj, f.name, checked)
+
+
+@functools.cache
+def _annotation(cls: type, name: str) -> Any:
+    """The evaluated annotation of field ``name`` (annotations are strings under ``from __future__ import annotations``)."""
+    hint = next(f.type for f in fields(cls) if f.name == name)
+    return eval(hint, vars(sys.modules[cls.__module__])) if isinstance(hint, str) else hint  # noqa: S307 - our own source
+
+
+def _checked(value: Any, hint: Any, name: str) -> Any:
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        options = typing.get_args(hint)
+        if value is None and type(None) in options:
+            return None
+        errors = []
+        for option in options:
+            if option is type(None):
+                continue
+            try:
+                return _checked(value, option, name)
+            except ConfigError as exc:
+                errors.append(str(exc))
+        raise ConfigError(errors[0] if len(errors) == 1 else f"{name}: got {value!r}, which is none of {hint}")
+    if hint in (bool, int, float, str):
+        return _checked_scalar(value, hint, name)
+    if origin is tuple:
+        if isinstance(value, list | tuple):
+            (item,) = {a for a in typing.get_args(hint) if a is not Ellipsis}
+            return tuple(_checked(v, item, f"{name}[{i}]") for i, v in enumerate(value))
+        raise ConfigError(f"{name} must be a list, got {value!r}")
+    if dataclasses.is_dataclass(hint):
+        if isinstance(value, hint):
+            return value
+        if isinstance(value, Mapping):
+            return from_mapping(hint, value, where=name)
+        raise ConfigError(f"{name} must be a mapping of {hint.__name__} options, got {value!r}")
+    return value
+
+
+def _checked_scalar(value: Any, hint: type, name: str) -> Any:
+    if hint is bool:
+        if isinstance(value, bool | np.bool_):
+            return bool(value)
+        raise ConfigError(f"{name} must be true or false, got {value!r}")
+    if hint is int:
+        if isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_):
+            return int(value)
+        raise ConfigError(f"{name} must be an integer, got {value!r}")
+    if hint is float:
+        if isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool | np.bool_):
+            if not math.isfinite(float(value)):
+                raise ConfigError(f"{name} must be a finite number, got {value!r}")
+            return float(value)
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    if hint is str:
+        if isinstance(value, str):
+            return value
+        raise ConfigError(f"{name} must be a string, got {value!r}")
+    return value

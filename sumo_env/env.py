@@ -10,12 +10,13 @@ from gymnasium import spaces
 
 from sumo_env import action as action_map
 from sumo_env import observation, reward
-from sumo_env.backends import make_backend
+from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
-from sumo_env.config import EnvConfig, from_mapping, replace
+from sumo_env.config import EnvConfig, from_mapping
 from sumo_env.errors import ConfigError
 from sumo_env.frame import Frame, leader
-from sumo_env.scenarios import Scenario, load_scenario
+from sumo_env.render import info_text, overlay_text
+from sumo_env.scenarios import Scenario
 
 RESET_OPTIONS = ("route",)
 
@@ -73,21 +74,18 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ConfigError(f"render_mode {render_mode!r} is not supported; use None, 'rgb_array' or 'human'")
         self.render_mode = render_mode
         if isinstance(backend, str):
-            self.config = from_mapping(EnvConfig, {"backend": backend, **options})
-        else:
+            self.config = configure_rendering(from_mapping(EnvConfig, {"backend": backend, **options}), render_mode)
+            self.backend: Backend = make_backend(self.config, self.config.scenario)
+        else:  # a Backend object (tests use a fake one)
+            if render_mode == "human":
+                raise ConfigError("render_mode='human' needs a backend given by name (a Backend object has no window)")
             self.config = from_mapping(EnvConfig, options)
-        if render_mode == "human":
-            if not isinstance(backend, str):
-                raise ConfigError("render_mode='human' needs backend 'sumo' (sumo-gui) or 'highway' (highway-env's window)")
-            if self.config.backend == "sumo":
-                self.config = replace(self.config, sumo_interface="traci", sumo_gui=True)
-        self.backend: Backend = make_backend(self.config) if isinstance(backend, str) else backend
-        self.scenario: Scenario = getattr(self.backend, "scenario", None) or load_scenario(self.config.scenario)
+            self.backend = backend
+        self.scenario: Scenario = self.backend.scenario if hasattr(self.backend, "scenario") else self.config.scenario
         self.observation_space = observation.observation_space(self.config)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.max_time = self.config.max_episode_time or self.scenario.episode.max_time
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_period}
-        self._renderer: Any = None
         self._previous_action: np.ndarray | None = None
         self._frame: Frame | None = None
         self._last_frame: Frame | None = None
@@ -127,9 +125,9 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._observe(frame), float(terms["total"]), terminated, truncated, info
 
     def _show(self) -> None:
-        """Human mode: sumo-gui follows by itself; highway-env's window is redrawn every step."""
-        if self.render_mode == "human" and self.config.backend == "highway":
-            self.backend.render_frame(self.config.render_size, self.config.render_view_radius, window=True)
+        """Human mode: the backend refreshes its window after every reset and step."""
+        if self.render_mode == "human":
+            self.backend.show(self.config.render_size, self.config.render_view_radius)
 
     def _observe(self, frame: Frame) -> np.ndarray:
         return observation.observe(frame, self.config, self.backend.reference_point)
@@ -163,31 +161,14 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         }
 
     def render(self) -> np.ndarray | None:
-        """rgb_array: a top-down frame around the ego (:mod:`sumo_env.render`); human: sumo-gui follows itself."""
+        """rgb_array: the backend's top-down image around the ego, with time, speed and TTC; human: None."""
         if self.render_mode != "rgb_array":
             return None
         if self._last_frame is None:
             raise RuntimeError("call reset() before render()")
-        from sumo_env.render import TopDownRenderer, info_text, overlay_text
-
         frame = self._last_frame
-        native = getattr(self.backend, "render_frame", None)  # a backend's own renderer (highway-env's)
-        if native is not None:
-            image = native(self.config.render_size, self.config.render_view_radius)
-            if image is not None:
-                return overlay_text(image, info_text(frame.ego.speed, frame.ttc, frame.time))
-        if self._renderer is None:
-            self._renderer = TopDownRenderer(
-                self.backend.road_geometry(), self.config.render_size, self.config.render_view_radius
-            )
-        boxes = self.backend.vehicle_boxes()
-        ego = next((b for b in boxes if b.ego), None)  # the ego's box centre (SUMO reports its front bumper)
-        return self._renderer.draw(
-            boxes,
-            centre=(ego.x, ego.y) if ego is not None else (frame.ego.x, frame.ego.y),
-            target=self.backend.target_shape(),
-            text=info_text(frame.ego.speed, frame.ttc, frame.time),
-        )
+        image = self.backend.render(self.config.render_size, self.config.render_view_radius)
+        return overlay_text(image, info_text(frame.ego.speed, frame.ttc, frame.time))
 
     def close(self) -> None:
         self.backend.close()

@@ -12,7 +12,10 @@ direction of travel.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 from typing import NamedTuple
+
+import numpy as np
 
 #: Columns of :attr:`Frame.neighbours`, one tuple per vehicle, nearest first.
 NEIGHBOUR_COLUMNS = ("x", "y", "vx", "vy", "lane_heading_difference", "lane_offset", "distance")
@@ -117,3 +120,25 @@ def leader(frame: Frame) -> tuple[float, float] | None:
     if best is None:
         return None
     return max(0.0, best[0] - CAR_LENGTH), best[1]
+
+
+@dataclass(frozen=True)
+class RoadGeometry:
+    """The road network as drawn and plotted, in world metres (a backend's :meth:`road_geometry`)."""
+
+    lanes: list[tuple[np.ndarray, float]]
+    """(centre polyline (n, 2), width) per lane."""
+    areas: list[np.ndarray] = field(default_factory=list)
+    """Filled polygons (junction areas), each (n, 2)."""
+
+
+@dataclass(frozen=True)
+class VehicleBox:
+    """One vehicle to draw: centre, heading (rad, CCW from +x), size."""
+
+    x: float
+    y: float
+    heading: float
+    length: float = 5.0
+    width: float = 1.8
+    ego: bool = False

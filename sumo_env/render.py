@@ -1,7 +1,7 @@
 """Top-down ``rgb_array`` frames drawn from road geometry and vehicle boxes (no display needed).
 
-Backends hand over plain geometry (:class:`RoadGeometry` once, :class:`VehicleBox` lists per
-frame) in the frames' world coordinates; this module draws them with Pillow, a few
+Backends hand over plain geometry (:class:`~sumo_env.frame.RoadGeometry` once,
+:class:`~sumo_env.frame.VehicleBox` lists per image) in world coordinates; this module draws them with Pillow, a few
 milliseconds a frame, so every step of an evaluation episode can be recorded. The view
 follows the ego; the ego is red, human drivers grey-blue, the ego's target exit green, and
 the ego's speed and TTC are written in the corner.
@@ -10,10 +10,11 @@ the ego's speed and TTC are written in the corner.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 from PIL import Image, ImageDraw
+
+from sumo_env.frame import RoadGeometry, VehicleBox
 
 ROAD = (96, 96, 96)
 BACKGROUND = (236, 238, 230)
@@ -22,28 +23,6 @@ EGO = (214, 40, 40)
 HUMAN = (70, 110, 160)
 TARGET = (40, 160, 70)
 TEXT = (20, 20, 20)
-
-
-@dataclass(frozen=True)
-class RoadGeometry:
-    """Static drawing of a road network in world metres."""
-
-    lanes: list[tuple[np.ndarray, float]]
-    """(centre polyline (n, 2), width) per lane."""
-    areas: list[np.ndarray] = field(default_factory=list)
-    """Filled polygons (junction areas), each (n, 2)."""
-
-
-@dataclass(frozen=True)
-class VehicleBox:
-    """One vehicle to draw: centre, heading (rad, CCW from +x), size."""
-
-    x: float
-    y: float
-    heading: float
-    length: float = 5.0
-    width: float = 1.8
-    ego: bool = False
 
 
 class TopDownRenderer:

@@ -13,7 +13,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.slow
 def test_bench_runs_and_writes_every_figure(tmp_path):
     out = tmp_path / "bench.json"
-    cmd = [sys.executable, "tools/bench.py", "--steps", "50", "--repeats", "1", "--resets", "2", "--highway-steps", "10",
+    cmd = [sys.executable, "-m", "tools.bench", "--steps", "50", "--repeats", "1", "--resets", "2", "--highway-steps", "10",
            "--render-steps", "10", "--workers", "1", "2", "--vec-steps", "20", "--collect-steps", "128",
            "--ppo-steps", "256", "--json", str(out)]  # fmt: skip
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)

@@ -1,4 +1,4 @@
-"""tools/check_scenario.py: what it finds on networks made differently, and its one-line errors."""
+"""check-scenario (sumo_env.check): what it finds on networks made differently, and its one-line errors."""
 
 import shutil
 import subprocess
@@ -12,14 +12,14 @@ import pytest
 import sumo_env
 from sumo_env.backends.sumo import RoundaboutNetwork
 from sumo_env.controllers import LaneFollower
-from sumo_env.scenarios import NETWORKS_DIR
+from sumo_env.scenarios import networks_dir
 
 ROOT = Path(__file__).resolve().parents[1]
-TOOL = ROOT / "tools" / "check_scenario.py"
+NETWORKS = networks_dir()
 
 
 def _check(spec):
-    return subprocess.run([sys.executable, str(TOOL), str(spec)], capture_output=True, text=True, timeout=60)
+    return subprocess.run([sys.executable, "-m", "sumo_env.check", str(spec)], capture_output=True, text=True, timeout=60)
 
 
 def test_reports_ring_entries_exits_and_routes_of_a_five_arm_two_lane_ring_far_from_the_origin():
@@ -32,7 +32,7 @@ def test_reports_ring_entries_exits_and_routes_of_a_five_arm_two_lane_ring_far_f
 
 
 def test_netedit_saved_network_is_found_from_its_structure():
-    net_file = ROOT / "networks" / "netedit" / "netedit.net.xml"
+    net_file = NETWORKS / "netedit" / "netedit.net.xml"
     assert "by Eclipse SUMO netedit" in net_file.read_text()[:300]  # saved by netedit (tools/netedit_save.py)
     proc = _check("netedit")  # a folder with the .net.xml alone: no scenario.toml, no routes
     assert proc.returncode == 0, proc.stderr
@@ -76,7 +76,7 @@ def test_errors_are_one_line(tmp_path):
 
 
 def test_entry_without_route_to_any_exit(tmp_path):
-    src = NETWORKS_DIR / "tiny"
+    src = NETWORKS / "tiny"
     for f in src.glob("tiny.*.xml"):
         if not f.name.endswith(".net.xml"):
             shutil.copy(f, tmp_path)
@@ -92,7 +92,7 @@ def test_entry_without_route_to_any_exit(tmp_path):
 def test_vehicle_type_the_sublane_model_refuses(tmp_path):
     routes = tmp_path / "mine.rou.xml"
     routes.write_text('<routes><vType id="old" laneChangeModel="LC2013"/></routes>\n')
-    (tmp_path / "scenario.toml").write_text(f'network = "{NETWORKS_DIR / "tiny" / "tiny.net.xml"}"\nroutes = "mine.rou.xml"\n')
+    (tmp_path / "scenario.toml").write_text(f'network = "{NETWORKS / "tiny" / "tiny.net.xml"}"\nroutes = "mine.rou.xml"\n')
     proc = _check(tmp_path / "scenario.toml")
     assert proc.returncode == 2 and "laneChangeModel='LC2013'" in proc.stderr and "SL2015" in proc.stderr
     with pytest.raises(sumo_env.ScenarioError, match="sublane"):
@@ -103,7 +103,7 @@ def test_user_route_file_is_used(tmp_path):
     routes = tmp_path / "mine.rou.xml"
     routes.write_text('<routes><vType id="car" laneChangeModel="SL2015"/>'
                       '<flow id="f" type="car" from="in1" to="out0" begin="0" end="1e9" period="4"/></routes>\n')  # fmt: skip
-    (tmp_path / "scenario.toml").write_text(f'network = "{NETWORKS_DIR / "tiny" / "tiny.net.xml"}"\nroutes = "mine.rou.xml"\n')
+    (tmp_path / "scenario.toml").write_text(f'network = "{NETWORKS / "tiny" / "tiny.net.xml"}"\nroutes = "mine.rou.xml"\n')
     proc = _check(tmp_path / "scenario.toml")
     assert proc.returncode == 0 and "vTypes: car" in proc.stdout
     env = gym.make(sumo_env.ENV_ID, scenario=str(tmp_path / "scenario.toml"), sensing_radius=200.0)
@@ -138,10 +138,10 @@ def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry):
 @pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool")), reason="needs Xvfb and xdotool")
 def test_netedit_save_tool_reproduces_the_committed_network(tmp_path):
     out = tmp_path / "netedit.net.xml"
-    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "netedit_save.py"), "--out", str(out), "--display", ":93"],
+    proc = subprocess.run([sys.executable, "-m", "tools.netedit_save", "--out", str(out), "--display", ":93"],
                           capture_output=True, text=True, timeout=180)  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     assert "by Eclipse SUMO netedit" in out.read_text()[:300]
-    committed = RoundaboutNetwork(ROOT / "networks" / "netedit" / "netedit.net.xml")
+    committed = RoundaboutNetwork(NETWORKS / "netedit" / "netedit.net.xml")
     fresh = RoundaboutNetwork(out)
     assert fresh.rings == committed.rings and fresh.od_pairs == committed.od_pairs

@@ -48,7 +48,7 @@ def test_render_mode_none_renders_nothing_and_bad_modes_are_refused():
     env = gym.make(sumo_env.ENV_ID, scenario="tiny")
     try:
         env.reset(seed=0)
-        assert env.unwrapped.render() is None and env.unwrapped._renderer is None
+        assert env.unwrapped.render() is None and env.unwrapped.backend._renderer is None
     finally:
         env.close()
     with pytest.raises(ConfigError, match="render_mode 'ascii'"):
@@ -57,7 +57,7 @@ def test_render_mode_none_renders_nothing_and_bad_modes_are_refused():
 
     from sumo_env.env import DrivingEnv
 
-    with pytest.raises(ConfigError, match="human.*needs backend 'sumo'"):
+    with pytest.raises(ConfigError, match="human.*needs a backend given by name"):
         DrivingEnv(backend=FakeBackend(), render_mode="human")
 
 
@@ -121,7 +121,7 @@ def test_evaluate_writes_video_with_one_frame_per_step_and_plots(tmp_path):
 
 def test_screenshot_script_writes_images(tmp_path):
     root = Path(__file__).resolve().parents[1]
-    proc = subprocess.run([sys.executable, str(root / "tools" / "screenshots.py"), "--out", str(tmp_path), "--scenario", "tiny"],
+    proc = subprocess.run([sys.executable, "-m", "tools.screenshots", "--out", str(tmp_path), "--scenario", "tiny"],
                           capture_output=True, text=True, timeout=300)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-2000:]
     for name in ("frame-sumo.png", "frame-highway.png", "trajectory.png"):

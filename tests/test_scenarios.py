@@ -7,10 +7,11 @@ import pytest
 
 import sumo_env
 from sumo_env.errors import ScenarioError
-from sumo_env.scenarios import NETWORKS_DIR, known_scenarios, load_scenario
+from sumo_env.scenarios import known_scenarios, load_scenario, networks_dir
 
 DATA = Path(__file__).parent / "data"
-TINY_NET = NETWORKS_DIR / "tiny" / "tiny.net.xml"
+NETWORKS = networks_dir()
+TINY_NET = NETWORKS / "tiny" / "tiny.net.xml"
 
 
 def _one_line(err: pytest.ExceptionInfo) -> str:
@@ -27,7 +28,7 @@ def test_shipped_scenarios_resolve():
 
 def test_scenario_by_network_path_and_folder(tmp_path):
     assert load_scenario(TINY_NET).network == TINY_NET
-    assert load_scenario(NETWORKS_DIR / "tiny").name == "tiny"
+    assert load_scenario(NETWORKS / "tiny").name == "tiny"
 
 
 def test_unknown_scenario_name():

@@ -32,7 +32,7 @@ Prints a table; ``--json PATH`` also writes the figures.
 
 Usage::
 
-    python tools/bench.py --scenario roundabout --steps 2000 --repeats 5 --json bench.json
+    python -m tools.bench --scenario roundabout --steps 2000 --repeats 5 --json bench.json
 """
 
 from __future__ import annotations
@@ -48,9 +48,8 @@ from typing import Any
 
 import gymnasium as gym
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import sumo_env  # noqa: E402
-from sumo_env.controllers import LaneFollower  # noqa: E402
+import sumo_env
+from sumo_env.controllers import LaneFollower
 
 
 def _timed_steps(

@@ -1,6 +1,6 @@
-"""Build every scenario network under networks/ from its plain-XML sources.
+"""Build every shipped scenario network (sumo_env/networks/) from its plain-XML sources.
 
-Each folder ``networks/<name>/`` holding ``<name>.nod.xml`` and ``<name>.edg.xml``
+Each folder ``sumo_env/networks/<name>/`` holding ``<name>.nod.xml`` and ``<name>.edg.xml``
 (optionally ``<name>.con.xml``) is turned into ``<name>.net.xml`` by netconvert with
 the options below. The built file is committed so users need not rebuild; the header
 line carrying netconvert's timestamp is normalised so that a rebuild reproduces the
@@ -8,9 +8,9 @@ committed file byte for byte (``--check`` verifies exactly that).
 
 Usage::
 
-    python tools/build_networks.py            # rebuild all
-    python tools/build_networks.py tiny       # rebuild one
-    python tools/build_networks.py --check    # exit 1 if a committed network is stale
+    python -m tools.build_networks            # rebuild all
+    python -m tools.build_networks tiny       # rebuild one
+    python -m tools.build_networks --check    # exit 1 if a committed network is stale
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-NETWORKS_DIR = Path(__file__).resolve().parents[1] / "networks"
+NETWORKS_DIR = Path(__file__).resolve().parents[1] / "sumo_env" / "networks"
 
 #: netconvert options that matter for roundabouts (see ARCHITECTURE.md).
 NETCONVERT_OPTIONS = (

@@ -1,4 +1,4 @@
-"""Produce networks/netedit/netedit.net.xml with netedit itself, headless (Xvfb + xdotool).
+"""Produce sumo_env/networks/netedit/netedit.net.xml with netedit itself, headless (Xvfb + xdotool).
 
 The design below (four arms at irregular angles and of unequal lengths, a ring of radius
 22 m drawn as plain edges *without* a ``<roundabout>`` element) is loaded into netedit,
@@ -12,7 +12,7 @@ saved beside the output when a step fails.
 
 Usage::
 
-    python tools/netedit_save.py [--out networks/netedit/netedit.net.xml]
+    python -m tools.netedit_save [--out sumo_env/networks/netedit/netedit.net.xml]
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_OUT = ROOT / "networks" / "netedit" / "netedit.net.xml"
+DEFAULT_OUT = ROOT / "sumo_env" / "networks" / "netedit" / "netedit.net.xml"
 
 RADIUS = 22.0
 #: (arm angle in degrees, arm length in metres, speed limit in m/s) of each arm

@@ -6,7 +6,7 @@ both eval.json files and ``parity.md``.
 
 Usage::
 
-    python tools/parity.py --scenario roundabout --episodes 50
+    python -m tools.parity --scenario roundabout --episodes 50
 """
 
 from __future__ import annotations
@@ -16,10 +16,7 @@ import json
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from agents import evaluate  # noqa: E402
+from agents import evaluate
 
 ROWS = [
     ("collision score (eq. 13)", lambda r: r["indicators"]["collision"], "{:.4f}"),

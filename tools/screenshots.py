@@ -2,7 +2,7 @@
 
 Usage::
 
-    python tools/screenshots.py --out docs/images
+    python -m tools.screenshots --out docs/images
 """
 
 from __future__ import annotations
@@ -16,12 +16,11 @@ from pathlib import Path
 import gymnasium as gym
 from PIL import Image
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+import sumo_env
+from agents import evaluate
+from sumo_env.controllers import LaneFollower
 
-import sumo_env  # noqa: E402
-from agents import evaluate  # noqa: E402
-from sumo_env.controllers import LaneFollower  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def frame(backend: str, scenario: str, steps: int, out: Path) -> None:

@@ -9,7 +9,7 @@ with every candidate's validation scores.
 
 Usage::
 
-    python tools/select_checkpoint.py runs/roundabout-sumo-ppo-s0 --episodes 30
+    python -m tools.select_checkpoint runs/roundabout-sumo-ppo-s0 --episodes 30
     evaluate runs/roundabout-sumo-ppo-s0/selected --episodes 50     # the test, on the test seeds
 """
 
@@ -22,10 +22,7 @@ import shutil
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from agents import evaluate  # noqa: E402
+from agents import evaluate
 
 #: evaluate --seed family of the validation episodes (test families are the training seeds, all smaller)
 VALIDATION_FAMILY = 9

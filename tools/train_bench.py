@@ -10,7 +10,7 @@ confidence intervals over seeds (plus the scripted lane follower for reference).
 
 Usage::
 
-    python tools/train_bench.py --timesteps 200000 --seeds 0 1 2 --config agents/configs/bc-safe.yml \
+    python -m tools.train_bench --timesteps 200000 --seeds 0 1 2 --config agents/configs/bc-safe.yml \
         --validation-episodes 30 --out runs/train_bench_bcsafe
 """
 
@@ -23,13 +23,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import select_checkpoint
+
+from agents import compare, evaluate
+from agents.curves import monitor_files
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import select_checkpoint  # noqa: E402
-
-from agents import compare, evaluate  # noqa: E402
-from agents.curves import monitor_files  # noqa: E402
 
 
 def _episode_times(run: Path) -> list[float]:

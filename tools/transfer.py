@@ -13,8 +13,8 @@ plots), plus every cell's eval.json under ``<out>/cells/``.
 
 Usage::
 
-    python tools/transfer.py runs/best-sumo [runs/best-highway] --episodes 20 --out results/transfer
-    python tools/transfer.py --report-only --episodes 20 --out results/transfer   # tables and plots again
+    python -m tools.transfer runs/best-sumo [runs/best-highway] --episodes 20 --out results/transfer
+    python -m tools.transfer --report-only --episodes 20 --out results/transfer   # tables and plots again
 """
 
 from __future__ import annotations
@@ -26,12 +26,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from agents import evaluate  # noqa: E402
-from agents.metrics import DRIVING_LABELS, format_value  # noqa: E402
-from sumo_env.backends import BACKENDS  # noqa: E402
+from agents import evaluate
+from agents.metrics import DRIVING_LABELS, format_value
+from sumo_env.backends import BACKENDS
 
 SCENARIOS = ("roundabout", "highway", "merge")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}

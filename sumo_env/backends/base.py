@@ -7,17 +7,10 @@ from typing import Any, Protocol
 import numpy as np
 
 from sumo_env.action import Command
-from sumo_env.frame import Frame
-from sumo_env.render import RoadGeometry, VehicleBox
+from sumo_env.frame import Frame, RoadGeometry
 from sumo_env.scenarios import Scenario
 
-# What every backend does the same way, so that both simulators give comparable episodes.
-#: Traffic states kept after the warm-up, and simulated seconds between them.
-STATE_POOL_SIZE = 4
-STATE_POOL_SPACING = 5.0
-#: Every this many unseeded resets the pool moves on (the newest state simulated on, over the oldest).
-POOL_REFRESH_EVERY = 4
-#: A lane that cannot continue the route ends the episode this many seconds before its end.
+#: A lane that cannot continue the route ends the episode this many seconds before its end (both backends).
 WRONG_LANE_HORIZON = 1.0
 
 
@@ -26,12 +19,13 @@ class Backend(Protocol):
 
     ``reset`` starts an episode (re-seeding the simulator when ``seed`` is given, else
     drawing what it needs from ``rng``) and ``step`` applies one control period's
-    command. Both return the resulting :class:`Frame`.
+    command. Both return the resulting :class:`Frame`. Resets restore warmed-up traffic
+    from a :class:`~sumo_env.backends.pool.StatePool`.
     """
 
     #: Origin of the ego's observed position (e.g. the roundabout centre), world metres.
     reference_point: tuple[float, float]
-    #: The scenario's metadata (episode length, demand) as this backend runs it.
+    #: The scenario this backend runs.
     scenario: Scenario
 
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
@@ -45,15 +39,15 @@ class Backend(Protocol):
         ...
 
     def road_geometry(self) -> RoadGeometry:
-        """The network to draw (world metres), for rgb_array rendering."""
+        """The network (world metres), for trajectory plots."""
         ...
 
-    def vehicle_boxes(self) -> list[VehicleBox]:
-        """Every vehicle now, the ego flagged, for rgb_array rendering."""
+    def render(self, size: int, view_radius: float) -> np.ndarray:
+        """An RGB image (``size`` x ``size`` x 3, uint8) of the road within ``view_radius`` metres of the ego."""
         ...
 
-    def target_shape(self) -> np.ndarray | None:
-        """A polyline of the ego's target exit, for rendering."""
+    def show(self, size: int, view_radius: float) -> None:
+        """Human mode, after every reset and step: refresh the simulator's window (a no-op where it follows by itself)."""
         ...
 
     def close(self) -> None: ...

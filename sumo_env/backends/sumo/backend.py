@@ -3,7 +3,8 @@
 Episode life cycle:
 
 1. A seeded ``reset`` (re)starts SUMO with ``--seed``, simulates the scenario's warm-up
-   and saves a small pool of traffic states (``saveState``), a few seconds apart.
+   and saves a small pool of traffic states (``saveState``), a few seconds apart
+   (:class:`~sumo_env.backends.pool.StatePool`, shared with the highway backend).
 2. Every ``reset`` loads one pool state (``loadState``, a few ms, no restart) chosen
    by the env's seeded generator. SUMO's random generator is *not* restored with the
    state, so human drivers behave differently each episode while a given seed still
@@ -30,13 +31,14 @@ from typing import Any
 import numpy as np
 
 from sumo_env.action import Command, integrate_speed
-from sumo_env.backends.base import POOL_REFRESH_EVERY, STATE_POOL_SIZE, STATE_POOL_SPACING, WRONG_LANE_HORIZON
+from sumo_env.backends.base import WRONG_LANE_HORIZON
+from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError
-from sumo_env.frame import EgoState, Frame, Neighbour, nearest_first
-from sumo_env.render import RoadGeometry, VehicleBox
+from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first
+from sumo_env.render import TopDownRenderer
 from sumo_env.scenarios import Scenario
 
 EGO = "ego"
@@ -96,15 +98,21 @@ class SumoBackend:
             ego_file = tmp / "ego.rou.xml"
             ego_file.write_text(demand.ego_type_xml())
             self._route_files = [ego_file, scenario.routes]
-        self._state_files = [tmp / f"state{i}.xml.gz" for i in range(STATE_POOL_SIZE)]
+        self.pool = StatePool(self, scenario.episode.warmup)
+        self._state_files = [tmp / f"state{i}.xml.gz" for i in range(self.pool.size)]
         self._sim: Any = None
         self._seed: int | None = None
+        self._t0 = 0.0
+        self._ego_min_gap = 0.0
+        self._route_length = 0.0
         self._lane_cache: dict[str, tuple[float, float]] = {}
         self._best_lane_cache: dict[str, tuple[float, bool]] = {}
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
-        self._ego_gone = True
+        """The frame of the episode's last step; None when no episode is running."""
         self._type_sizes: dict[str, tuple[float, float]] = {}
+        self._renderer: TopDownRenderer | None = None
+        self._view_centre = self.reference_point
 
     # ------------------------------------------------------------------ set-up
     def _ego_pairs(self) -> list[tuple[str, str]]:
@@ -162,8 +170,11 @@ class SumoBackend:
         ]
         return args
 
-    def _start(self, seed: int) -> None:
+    # -------------------------------------------------------------- state pool (PoolHost)
+    def restart(self, seed: int) -> None:
+        """(Re)start SUMO with ``--seed`` (a reload after the first start) and no traffic yet."""
         global _LIBSUMO_OWNER
+        seed = seed % MAX_SIMULATOR_SEED
         args = self._sumo_args(seed)
         if self._sim is None:
             if self.config.sumo_interface == "libsumo":
@@ -191,59 +202,33 @@ class SumoBackend:
         else:
             self._sim.load(args)
         self._seed = seed
-        sim = self._sim
-        warmup_steps = round(self.scenario.episode.warmup / self.config.step_length)
-        spacing = round(STATE_POOL_SPACING / self.config.step_length)
-        for _ in range(warmup_steps):
-            sim.simulationStep()
-        for i, path in enumerate(self._state_files):
-            if i:
-                for _ in range(spacing):
-                    sim.simulationStep()
-            sim.simulation.saveState(str(path))
-        self._newest = len(self._state_files) - 1
-        self._unseeded_resets = 0
 
-    def _advance_pool(self) -> None:
-        """Simulate the newest pool state on by the pool spacing and save it over the oldest one.
+    def simulate(self, seconds: float) -> None:
+        step = self._sim.simulationStep
+        for _ in range(round(seconds / self.config.step_length)):
+            step()
 
-        The traffic the ego meets keeps evolving over training instead of cycling through the
-        few states of the last warm-up (which a policy can memorise and then fail on fresh
-        traffic); it costs one spacing of simulation every POOL_REFRESH_EVERY resets.
-        """
-        sim = self._sim
-        sim.simulation.loadState(str(self._state_files[self._newest]))
-        for _ in range(round(STATE_POOL_SPACING / self.config.step_length)):
-            sim.simulationStep()
-        self._newest = (self._newest + 1) % len(self._state_files)
-        sim.simulation.saveState(str(self._state_files[self._newest]))
+    def save(self, slot: int) -> None:
+        self._sim.simulation.saveState(str(self._state_files[slot]))
+
+    def load(self, slot: int) -> None:
+        self._sim.simulation.loadState(str(self._state_files[slot]))
 
     # ---------------------------------------------------------------- episode
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
-        if self._sim is None or seed is not None:
-            self._start(int(seed) % (2**31 - 1) if seed is not None else int(rng.integers(2**31 - 1)))
-        else:
-            self._unseeded_resets += 1
-            if self._unseeded_resets % POOL_REFRESH_EVERY == 0:
-                self._advance_pool()
+        self.pool.begin_episode(seed, rng)
         sim = self._sim
-        state = self._state_files[int(rng.integers(len(self._state_files)))]
-        sim.simulation.loadState(str(state))
         self._t0 = sim.simulation.getTime()
         if route is None:
             entry, exit_ = self.ego_pairs[int(rng.integers(len(self.ego_pairs)))]
         else:
             entry, exit_ = route
-        route = self._routes.get((entry, exit_))
+        edges = self._routes.get((entry, exit_))
+        if edges is None:
+            edges = self._routes[(entry, exit_)] = self.network.route(entry, exit_)
         route_id = f"ego_{entry}_{exit_}"
-        if route is None:
-            route = self.network.route(entry, exit_)
-            self._routes[(entry, exit_)] = route
-        try:
-            sim.route.add(route_id, list(route))
-        except Exception as exc:  # noqa: BLE001 - libsumo and traci raise their own TraCIException
-            if "exists" not in str(exc) and "already" not in str(exc):
-                raise
+        if route_id not in sim.route.getIDList():  # known already from an earlier episode of this run
+            sim.route.add(route_id, list(edges))
         sim.vehicle.add(
             EGO,
             route_id,
@@ -272,15 +257,13 @@ class SumoBackend:
         sim.vehicle.subscribeContext(EGO, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
         self._best_lane_cache.clear()
         self._ego_min_gap = sim.vehicle.getMinGap(EGO)
-        self._ego_gone = False
-        self._route_length = sum(self.network.edge_length(e) for e in route)
-        self._episode = {"entry": entry, "exit": exit_, "route": route, "simulator_seed": self._seed}
-        self._last = None
+        self._route_length = sum(self.network.edge_length(e) for e in edges)
+        self._episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
         self._last = self._frame(collided=False)
         return self._last
 
     def step(self, command: Command) -> Frame:
-        if self._ego_gone or self._last is None:
+        if self._last is None:
             raise RuntimeError("step() after the episode ended: call reset()")
         sim = self._sim
         vehicle, simulation = sim.vehicle, sim.simulation
@@ -301,10 +284,10 @@ class SumoBackend:
                 teleported = True
             if collided or arrived or teleported:
                 break
-        if arrived or teleported:
-            self._ego_gone = True
+        if arrived or teleported:  # the ego has left the simulation: its last seen state stands
             last = self._last
-            self._last = Frame(
+            self._last = None
+            return Frame(
                 time=simulation.getTime() - self._t0,
                 ego=last.ego,
                 neighbours=last.neighbours,
@@ -315,9 +298,8 @@ class SumoBackend:
                 progress=self._route_length if arrived else last.progress,
                 route_length=self._route_length,
             )
-            return self._last
         frame = self._frame(collided, speed0=speed0)
-        self._last = frame
+        self._last = None if (collided or frame.wrong_lane) else frame
         return frame
 
     def _frame(self, collided: bool, speed0: float | None = None) -> Frame:
@@ -451,7 +433,22 @@ class SumoBackend:
         areas = [np.array(node.getShape()) for node in net.getNodes() if len(node.getShape()) >= 3]
         return RoadGeometry(lanes=lanes, areas=areas)
 
-    def vehicle_boxes(self) -> list[VehicleBox]:
+    def render(self, size: int, view_radius: float) -> np.ndarray:
+        """This project's top-down image (:mod:`sumo_env.render`): the network, every vehicle, the target exit."""
+        if self._sim is None:
+            raise RuntimeError("render() before reset()")
+        if self._renderer is None or (self._renderer.size, self._renderer.view_radius) != (size, view_radius):
+            self._renderer = TopDownRenderer(self.road_geometry(), size, view_radius)
+        boxes = self._vehicle_boxes()
+        ego = next((b for b in boxes if b.ego), None)  # the ego's box centre (SUMO reports its front bumper)
+        if ego is not None:
+            self._view_centre = (ego.x, ego.y)  # kept for the image after the ego has left (arrival)
+        return self._renderer.draw(boxes, centre=self._view_centre, target=self._target_shape())
+
+    def show(self, size: int, view_radius: float) -> None:
+        """Human mode: sumo-gui tracks the ego by itself."""
+
+    def _vehicle_boxes(self) -> list[VehicleBox]:
         vehicle = self._sim.vehicle
         boxes = []
         for vid in vehicle.getIDList():
@@ -466,7 +463,7 @@ class SumoBackend:
             boxes.append(VehicleBox(cx, cy, heading, length, width, ego=vid == EGO))
         return boxes
 
-    def target_shape(self) -> np.ndarray | None:
+    def _target_shape(self) -> np.ndarray | None:
         exit_edge = self._episode.get("exit")
         if not exit_edge:
             return None

@@ -8,21 +8,18 @@ type the sublane model refuses) and exit status 2.
 
 Usage::
 
-    python tools/check_scenario.py my_roundabout.net.xml
-    python tools/check_scenario.py roundabout2
+    check-scenario my_roundabout.net.xml            # or: python -m sumo_env.check ...
+    check-scenario roundabout2
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file  # noqa: E402
-from sumo_env.errors import ScenarioError, SumoEnvError  # noqa: E402
-from sumo_env.scenarios import load_scenario  # noqa: E402
+from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
+from sumo_env.errors import ScenarioError, SumoEnvError
+from sumo_env.scenarios import load_scenario
 
 
 def report(spec: str) -> str:
@@ -81,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         print(report(args.scenario))
     except SumoEnvError as exc:
-        print(f"check_scenario: error: {exc}", file=sys.stderr)
+        print(f"check-scenario: error: {exc}", file=sys.stderr)
         return 2
     return 0
 
