@@ -8,28 +8,31 @@ from typing import Any
 import gymnasium as gym
 
 import sumo_env
-
-#: Evaluation seeds start here; training seeds must stay below, so test episodes are never seen in training.
-EVAL_SEED_BASE = 1_000_000
+from sumo_env.scenarios import Scenario
 
 
-def make_env(backend: str, scenario: str, env_options: dict[str, Any] | None = None, render_mode: str | None = None) -> gym.Env:
+def make_env(
+    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, render_mode: str | None = None
+) -> gym.Env:
     """One driving env (the env checker is Gymnasium's default: on)."""
     return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
 
 
-def env_factory(backend: str, scenario: str, env_options: dict[str, Any] | None = None, rank: int = 0) -> Callable[[], gym.Env]:
+def env_factory(
+    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, rank: int = 0
+) -> Callable[[], gym.Env]:
     """A picklable factory for vector-env workers (each worker process owns one simulation).
 
     In a worker process it pins the worker to CPU ``rank`` (modulo the CPUs this process may
-    use): measured on this 2-core machine, two unpinned SubprocVecEnv workers gave 1.4-1.5x
-    one worker, the scheduler often waking a worker on the core of the other; pinned, 1.8x.
+    use) and keeps BLAS to one thread: unpinned, the scheduler often wakes a worker on the
+    other worker's core, and on a machine with as many cores as envs that costs a good part of
+    the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
     """
     return _Factory(backend, scenario, dict(env_options or {}), rank)
 
 
 class _Factory:
-    def __init__(self, backend: str, scenario: str, env_options: dict[str, Any], rank: int = 0):
+    def __init__(self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int = 0):
         self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
 
     def __call__(self) -> gym.Env:
@@ -58,8 +61,3 @@ def _limit_threads() -> None:
 
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")
-
-
-def eval_seed(seed: int, episode: int) -> int:
-    """The seed of test episode ``episode`` for a run seeded ``seed``: disjoint from every training seed."""
-    return EVAL_SEED_BASE + 100_000 * seed + episode

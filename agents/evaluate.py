@@ -1,7 +1,7 @@
 """``evaluate``: test a trained model (or a scripted controller) the way the paper does (section IV-B).
 
-Runs ``--episodes`` test episodes (50 by default) on seeds disjoint from every training
-seed (:func:`agents.envs.eval_seed`), then writes ``eval.json`` (indicators, total,
+Runs ``--episodes`` test episodes (50 by default) on seeds disjoint from every training,
+demonstration and validation seed (:mod:`agents.seeds`), then writes ``eval.json`` (indicators, total,
 success rate, every episode) and ``eval.md`` (the table) and prints the table.
 
 Examples::
@@ -20,15 +20,17 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
+from agents import runconfig, seeds
 from agents.ahp import load_weights
-from agents.envs import eval_seed, make_env
+from agents.atomic import write_text
+from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
 from sumo_env.controllers import CONTROLLERS, make_controller
 from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.scenarios import Scenario, load_scenario
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", help="default: the run's scenario")
     p.add_argument("--episodes", type=int, default=50)
     p.add_argument("--seed", type=int, help="test-seed family (default: the run's seed); never a training seed")
+    p.add_argument("--split", choices=seeds.SPLITS, default="test", help="test episodes (default) or validation episodes")
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
     p.add_argument("--stochastic", action="store_true", help="sample actions instead of the deterministic policy")
     p.add_argument("--out", type=Path, help="output folder (default: <run>/eval/<scenario>-<backend>)")
@@ -51,17 +54,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _load_run(path: Path, algo: str | None) -> tuple[Path, dict[str, Any]]:
-    """(model file, run config) for a run folder or a model zip."""
+    """(model file, run config as a mapping) for a run folder or a model zip."""
     if path.is_dir():
-        model_path, config_path = path / "model.zip", path / "config.yaml"
+        model_path, run_dir = path / "model.zip", path
     else:
-        model_path, config_path = path, path.parent / "config.yaml"
+        model_path, run_dir = path, path.parent
         if path.parent.name == "checkpoints":  # a run's checkpoint: the run's config is one folder up
-            config_path = path.parent.parent / "config.yaml"
+            run_dir = path.parent.parent
     if not model_path.is_file():
         raise ConfigError(f"no model at {model_path}")
-    config: dict[str, Any] = yaml.safe_load(config_path.read_text()) if config_path.is_file() else {}
+    config: dict[str, Any] = runconfig.load(run_dir).to_dict() if (run_dir / "config.yaml").is_file() else {}
     if algo is not None:
+        if config and config["algo"] != algo:
+            raise ConfigError(f"--algo {algo} contradicts the run's algo {config['algo']} ({run_dir / 'config.yaml'})")
         config["algo"] = algo
     if "algo" not in config:
         raise ConfigError(f"{model_path}: no config.yaml beside it; say which algorithm with --algo")
@@ -91,14 +96,16 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
     if args.model is not None:
         model_path, config = _load_run(args.model, args.algo)
         backend = args.backend or config.get("backend", "sumo")
-        scenario = args.scenario or config.get("scenario", "roundabout")
+        scenario = load_scenario(args.scenario or config.get("scenario", "roundabout"))
         env_options = dict(config.get("env") or {})
         seed = args.seed if args.seed is not None else int(config.get("seed", 0))
         label = config["algo"]
     else:
-        backend, scenario, env_options = args.backend or "sumo", args.scenario or "roundabout", {}
+        backend, scenario, env_options = args.backend or "sumo", load_scenario(args.scenario or "roundabout"), {}
         seed = args.seed or 0
         label = args.controller
+    seeds.check_run_seed(seed, "--seed (the test family)")
+    seeds.episode_seed(args.split, seed, args.episodes - 1)  # the whole family fits
     label = args.label or label
     if args.video < 0 or args.plots < 0:
         raise ConfigError("--video and --plots take a number of episodes >= 0")
@@ -114,8 +121,9 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         else:
             model = make_controller(args.controller, env.unwrapped.config)
         episodes, samples, media = _run_episodes(
-            env, model, seed, args.episodes, deterministic=not args.stochastic, progress=not args.no_progress,
-            out=out, video=args.video, plots=args.plots, title=f"{label} on {scenario} ({backend})",
+            env, model, lambda k: seeds.episode_seed(args.split, seed, k), args.episodes, deterministic=not args.stochastic,
+            progress=not args.no_progress, out=out, video=args.video, plots=args.plots,
+            title=f"{label} on {scenario.name} ({backend})",
         )  # fmt: skip
     finally:
         env.close()
@@ -126,11 +134,12 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
             "algo": label,
             "model": str(args.model) if args.model is not None else None,
             "train_backend": config.get("backend") if args.model is not None else None,
-            "train_scenario": config.get("scenario") if args.model is not None else None,
+            "train_scenario": load_scenario(config["scenario"]).name if args.model is not None and "scenario" in config else None,
             "train_seed": config.get("seed") if args.model is not None else None,
             "backend": backend,
-            "scenario": scenario,
+            "scenario": scenario.name,
             "seed": seed,
+            "split": args.split,
             "weights": weights,
             "weights_source": weights_source,
             "deterministic": not args.stochastic,
@@ -139,17 +148,17 @@ def evaluate(args: argparse.Namespace) -> dict[str, Any]:
         }
     )
     out.mkdir(parents=True, exist_ok=True)
-    (out / "eval.json").write_text(json.dumps(result, indent=2) + "\n")
-    title = f"{label} on {scenario} ({backend}), {result['episodes']} test episodes"
+    write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
+    title = f"{label} on {scenario.name} ({backend}), {result['episodes']} {args.split} episodes"
     table = markdown_table(result, title)
-    (out / "eval.md").write_text(table)
+    write_text(out / "eval.md", table)
     print(table)
     print(f"written: {out / 'eval.json'}, {out / 'eval.md'}")
     return result
 
 
-def _default_out(args: argparse.Namespace, scenario: str, backend: str) -> Path:
-    name = f"{Path(scenario).name.removesuffix('.net.xml')}-{backend}"
+def _default_out(args: argparse.Namespace, scenario: Scenario, backend: str) -> Path:
+    name = f"{scenario.name}-{backend}" + ("-validation" if args.split == "validation" else "")
     if args.model is not None:
         run = args.model if args.model.is_dir() else args.model.parent
         return run / "eval" / name
@@ -157,7 +166,7 @@ def _default_out(args: argparse.Namespace, scenario: str, backend: str) -> Path:
 
 
 def _run_episodes(
-    env: Any, policy: Any, seed: int, n: int, deterministic: bool, progress: bool,
+    env: Any, policy: Any, episode_seed: Any, n: int, deterministic: bool, progress: bool,
     out: Path, video: int = 0, plots: int = 0, title: str = "",
 ) -> tuple[list, list, list[Path]]:  # fmt: skip
     from tqdm.auto import tqdm
@@ -167,24 +176,23 @@ def _run_episodes(
     episodes, samples, media = [], [], []
     bar = tqdm(range(n), unit="episode", disable=not progress, mininterval=0.5 if sys.stderr.isatty() else 10.0)
     for k in bar:
-        episode_seed = eval_seed(seed, k)
-        obs, info = env.reset(seed=episode_seed)
-        recorder = EpisodeRecorder(episode_seed, info, trace=k < plots)
-        frames = [env.render()] if k < video else None
+        obs, info = env.reset(seed=episode_seed(k))
+        recorder = EpisodeRecorder(episode_seed(k), info, trace=k < plots)
+        images = [env.render()] if k < video else None
         done = False
         while not done:
             action, _ = policy.predict(obs, deterministic=deterministic)
             obs, reward, terminated, truncated, info = env.step(action)
             recorder.add(reward, info, terminated, truncated)
-            if frames is not None:
-                frames.append(env.render())
+            if images is not None:
+                images.append(env.render())
             done = terminated or truncated
         episodes.append(recorder.finish())
         samples.append(recorder.samples)
-        if frames is not None or recorder.trace is not None:
+        if images is not None or recorder.trace is not None:
             (out / "media").mkdir(parents=True, exist_ok=True)
-        if frames is not None:
-            media.append(plotting.write_gif(frames, out / "media" / f"episode{k}.gif", fps=env.metadata["render_fps"]))
+        if images is not None:
+            media.append(plotting.write_gif(images, out / "media" / f"episode{k}.gif", fps=env.metadata["render_fps"]))
         if recorder.trace is not None:
             name = f"{title}, test episode {k} ({info.get('time', 0):.0f} s)"
             road = env.unwrapped.backend.road_geometry()

@@ -10,7 +10,7 @@ A run config may hold::
       log_std: -1.5               # PPO/TRPO: exploration std after cloning (exp(-1.5) = 0.22)
 
 Round 0 is behaviour cloning: the demonstrator drives the training env (same backend,
-scenario and env options, seeds below the test range). In each DAgger round (Ross et al.,
+scenario and env options, on demonstration seeds of their own: :mod:`agents.seeds`). In each DAgger round (Ross et al.,
 2011) the clone drives and the demonstrator labels the states it reaches (a scripted
 driver acts from the observation alone, so it can label any state); the data add up and
 the clone is refitted. Measured on the SUMO roundabout: plain cloning collides where its
@@ -26,51 +26,28 @@ demonstrated (observation, action) pairs.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from agents import seeds
+from agents.runconfig import PretrainConfig, RunConfig
 from sumo_env.errors import ConfigError
 
-#: Demonstration episodes are seeded from here (below agents.envs.EVAL_SEED_BASE, above any train seed family).
-DEMO_SEED_BASE = 500_000
+__all__ = ["PretrainConfig", "collect", "fit", "pretrain"]
 
 
-@dataclass(frozen=True)
-class PretrainConfig:
-    controller: str = "lane-follower"
-    steps: int = 30_000
-    epochs: int = 30
-    batch_size: int = 256
-    learning_rate: float = 1.0e-3
-    log_std: float = -1.5
-    dagger_rounds: int = 3
-
-    @classmethod
-    def from_mapping(cls, data: dict[str, Any] | None) -> PretrainConfig:
-        from sumo_env.config import from_mapping
-
-        cfg = from_mapping(cls, dict(data or {}), where="pretrain")
-        if min(cfg.steps, cfg.epochs, cfg.batch_size) < 1 or cfg.dagger_rounds < 0:
-            raise ConfigError(
-                f"pretrain: steps, epochs, batch_size must be >= 1 and dagger_rounds >= 0, got "
-                f"{cfg.steps}, {cfg.epochs}, {cfg.batch_size}, {cfg.dagger_rounds}"
-            )
-        return cfg
-
-
-def collect(env: Any, controller: Any, steps: int, gamma: float, seed: int, actor: Any = None) -> dict[str, np.ndarray]:
+def collect(env: Any, controller: Any, steps: int, gamma: float, episode_seed: Any, actor: Any = None) -> dict[str, np.ndarray]:
     """``steps`` steps labelled by ``controller``: observations, its actions, discounted returns-to-go.
 
     ``actor`` (a model with SB3's ``predict``) drives when given, the controller otherwise:
     DAgger's rounds visit the states the learner reaches and ask the demonstrator what it
-    would do there.
+    would do there. ``episode_seed(k)`` seeds episode ``k``.
     """
     obs_list, act_list, ret_list = [], [], []
     successes = episodes = 0
     while len(obs_list) < steps:
-        obs, _ = env.reset(seed=seed + episodes)
+        obs, _ = env.reset(seed=episode_seed(episodes))
         rewards: list[float] = []
         done = False
         while not done:
@@ -146,7 +123,7 @@ def fit(model: Any, demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int
     return losses
 
 
-def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = True, env: Any = None) -> dict[str, Any]:
+def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = None) -> dict[str, Any]:
     """Clone the demonstrator of a run ``config`` into ``model`` (BC, then DAgger rounds); a summary for training.json.
 
     ``env``: a training env of this process to drive (libsumo runs one simulation per
@@ -157,12 +134,13 @@ def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = Tru
     from agents.envs import make_env
     from sumo_env.controllers import make_controller
 
-    cfg = PretrainConfig.from_mapping(config.get("pretrain"))
+    cfg = config.pretrain or PretrainConfig()
+    seed = config.seed
     started = time.time()
-    gamma = float(config["hyperparams"].get("gamma", 0.99))
+    gamma = float(config.hyperparams.get("gamma", 0.99))
     own_env = env is None
     if own_env:
-        env = make_env(config["backend"], config["scenario"], config["env"])
+        env = make_env(config.backend, config.scenario_object, config.env)
     rounds = []
     try:
         controller = make_controller(cfg.controller, env.unwrapped.config)
@@ -170,7 +148,7 @@ def pretrain(model: Any, config: dict[str, Any], seed: int, progress: bool = Tru
         bar = tqdm(total=cfg.dagger_rounds + 1, unit="round", desc=f"cloning {cfg.controller}", disable=not progress)
         for k in range(cfg.dagger_rounds + 1):
             # round 0: the demonstrator drives (behaviour cloning); later rounds: the clone drives, the demonstrator labels
-            batch = collect(env, controller, cfg.steps, gamma, DEMO_SEED_BASE + 100_000 * k + 1_000 * seed,
+            batch = collect(env, controller, cfg.steps, gamma, lambda e, k=k: seeds.demonstration_seed(k, seed, e),
                             actor=model if k > 0 else None)  # fmt: skip
             data = {key: np.concatenate([data[key], batch[key]]) if data else batch[key] for key in ("obs", "actions", "returns")}
             losses = fit(model, data, cfg, seed + k)

@@ -36,9 +36,11 @@ from typing import Any
 
 import yaml
 
+from agents import runconfig
 from agents.compare import mean_ci
 from agents.runconfig import ALGOS, read_yaml
 from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.scenarios import load_scenario
 
 GRID_KEYS = ("backend", "scenario", "total_timesteps", "episodes", "seeds", "algo", "grid", "hyperparams", "env", "pretrain")
 GRID_PREFIXES = ("algo", "hyperparams.", "env.", "pretrain.")
@@ -100,6 +102,18 @@ def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+def check_trials(grid: dict[str, Any], configs: list[dict[str, Any]]) -> None:
+    """Every grid point as train would resolve it, before anything starts: a typo is one error, not N failed trials."""
+    scenario = load_scenario(grid["scenario"])
+    for config in configs:
+        for seed in grid["seeds"]:
+            try:
+                runconfig.build(config["algo"], grid["backend"], scenario, _config_file(config), seed=seed,
+                                total_timesteps=grid["total_timesteps"])  # fmt: skip
+            except SumoEnvError as exc:
+                raise ConfigError(f"sweep: configuration {config['name']} (seed {seed}): {exc}") from exc
+
+
 def _config_file(trial: dict[str, Any]) -> dict[str, Any]:
     """The train --config content of a trial (or of the best configuration)."""
     out = {"algo": trial["algo"], "hyperparams": trial["hyperparams"], "env": trial["env"]}
@@ -150,6 +164,7 @@ def sweep(grid_file: Path, out: Path, address: str | None = None, num_cpus: int 
         raise ConfigError("sweep needs Ray: pip install 'sumo-env[sweep]'") from exc
     grid = load_grid(grid_file)
     configs = configurations(grid)
+    check_trials(grid, configs)
     out = out.resolve()
     trials = [
         {**c, "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"], "total_timesteps": grid["total_timesteps"],

@@ -231,6 +231,10 @@ def _checked(value: Any, hint: Any, name: str) -> Any:
         raise ConfigError(errors[0] if len(errors) == 1 else f"{name}: got {value!r}, which is none of {hint}")
     if hint in (bool, int, float, str):
         return _checked_scalar(value, hint, name)
+    if origin is dict or hint is dict:
+        if isinstance(value, Mapping):
+            return dict(value)
+        raise ConfigError(f"{name} must be a mapping, got {value!r}")
     if origin is tuple:
         if isinstance(value, list | tuple):
             (item,) = {a for a in typing.get_args(hint) if a is not Ellipsis}

@@ -76,7 +76,10 @@ def test_lane_follower_drives_and_reports_progress(env):
 
 
 def test_unknown_scenario_on_highway_names_the_backend():
-    with pytest.raises(ScenarioError, match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table.*highway, merge, roundabout, roundabout2"):
+    with pytest.raises(
+        ScenarioError,
+        match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table.*highway, merge, roundabout",
+    ):
         gym.make(sumo_env.ENV_ID, backend="highway", scenario="tiny")
 
 

@@ -6,7 +6,6 @@ import shutil
 import subprocess
 import sys
 import textwrap
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -120,7 +119,6 @@ def test_evaluate_writes_video_with_one_frame_per_step_and_plots(tmp_path):
 
 
 def test_screenshot_script_writes_images(tmp_path):
-    root = Path(__file__).resolve().parents[1]
     proc = subprocess.run([sys.executable, "-m", "tools.screenshots", "--out", str(tmp_path), "--scenario", "tiny"],
                           capture_output=True, text=True, timeout=300)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-2000:]

@@ -3,9 +3,9 @@
 import pytest
 import yaml
 
-from agents import sweep
-from agents.runconfig import resolve
+from agents import runconfig, sweep
 from sumo_env.errors import ConfigError
+from sumo_env.scenarios import load_scenario
 
 ray = pytest.importorskip("ray")
 
@@ -32,18 +32,25 @@ def test_tiny_sweep_on_local_ray(tmp_path):
     grid_file = tmp_path / "tiny.yml"
     grid_file.write_text(
         "backend: sumo\nscenario: tiny\ntotal_timesteps: 256\nepisodes: 2\nseeds: [0]\nalgo: ppo\n"
-        "grid:\n  env.neighbours: [2, 4, -1]\n"  # -1 neighbours: that trial raises
+        "grid:\n  hyperparams.n_steps: [64, 128, 1]\n"  # one step a rollout: PPO refuses it when the trial builds the model
     )
     out = tmp_path / "out"
     assert sweep.main([str(grid_file), "--out", str(out), "--num-cpus", "2"]) == 0
     text = (out / "results.md").read_text().replace("**", "")  # the best row is in bold
-    assert "| env.neighbours=2 | 1 | 0 |" in text and "| env.neighbours=4 | 1 | 0 |" in text
-    assert "env.neighbours=-1" in text and "Failed trials:" in text and "neighbours must be an integer" in text
+    assert "| hyperparams.n_steps=64 | 1 | 0 |" in text and "| hyperparams.n_steps=128 | 1 | 0 |" in text
+    assert "hyperparams.n_steps=1 " in text and "Failed trials:" in text and "hyperparameters refused by PPO" in text
     best = yaml.safe_load((out / "best.yml").read_text())
-    assert best["algo"] == "ppo" and best["env"]["neighbours"] in (2, 4)
-    best_file = out / "best.yml"
-    algo, hyperparams, env, pretrain = resolve("ppo", "tiny", best_file)  # usable by train --config
-    assert env["neighbours"] == best["env"]["neighbours"]
+    assert best["algo"] == "ppo" and best["hyperparams"]["n_steps"] in (64, 128)
+    config = runconfig.build("ppo", "sumo", load_scenario("tiny"), out / "best.yml")  # usable by train --config
+    assert config.hyperparams["n_steps"] == best["hyperparams"]["n_steps"]
+
+
+def test_a_bad_grid_point_is_refused_before_ray_starts(tmp_path):
+    grid_file = tmp_path / "typo.yml"
+    grid_file.write_text("scenario: tiny\nseeds: [0]\ngrid:\n  hyperparams.learning_rat: [0.1]\n")
+    with pytest.raises(ConfigError, match="configuration hyperparams.learning_rat=0.1 .*unknown hyperparameter"):
+        sweep.sweep(grid_file, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
 
 
 def test_pretrain_grid_keys_reach_the_trial_config(tmp_path):

@@ -1,8 +1,8 @@
 """Pick a run's best checkpoint on validation episodes, never on the test episodes.
 
 Evaluates the final model and every checkpoint of a run folder on ``--episodes``
-validation episodes (the test-seed family ``--validation-family``, which must differ from
-the family the run is tested on, so the choice never sees a test episode) and copies the
+validation episodes (``evaluate --split validation``: seeds of their own, disjoint from
+every test seed, :mod:`agents.seeds`, so the choice never sees a test episode) and copies the
 one with the highest Table III total (ties: the later one) with the run's config to
 ``<run>/selected/``, a run folder ``evaluate`` accepts. Writes ``<run>/selection.json``
 with every candidate's validation scores.
@@ -24,9 +24,6 @@ from pathlib import Path
 
 from agents import evaluate
 
-#: evaluate --seed family of the validation episodes (test families are the training seeds, all smaller)
-VALIDATION_FAMILY = 9
-
 
 def candidates(run: Path) -> list[tuple[int, Path]]:
     """(training step, model file) of every checkpoint and the final model, by step."""
@@ -42,17 +39,12 @@ def candidates(run: Path) -> list[tuple[int, Path]]:
     return sorted(found)
 
 
-def select(run: Path, episodes: int, family: int, progress: bool = True) -> dict:
-    import yaml
-
-    test_family = int(yaml.safe_load((run / "config.yaml").read_text()).get("seed", 0))  # evaluate's default --seed
-    if family == test_family:
-        raise SystemExit(f"select_checkpoint: validation family {family} is the test family: choose another")
+def select(run: Path, episodes: int, progress: bool = True) -> dict:
     rows = []
     for steps, path in candidates(run):
         out = run / "selection" / f"step{steps}"
         result = evaluate.evaluate(evaluate.build_parser().parse_args(
-            [str(path), "--episodes", str(episodes), "--seed", str(family), "--out", str(out),
+            [str(path), "--episodes", str(episodes), "--split", "validation", "--out", str(out),
              "--plots", "0", "--no-progress"]))  # fmt: skip
         rows.append({"steps": steps, "model": str(path), "total": result["total"], "success_rate": result["success_rate"],
                      "collisions": result["collisions"]})  # fmt: skip
@@ -66,7 +58,7 @@ def select(run: Path, episodes: int, family: int, progress: bool = True) -> dict
     target.mkdir(exist_ok=True)
     shutil.copy(best["model"], target / "model.zip")
     shutil.copy(run / "config.yaml", target / "config.yaml")
-    summary = {"validation_family": family, "episodes": episodes, "selected": best, "candidates": rows}
+    summary = {"split": "validation", "episodes": episodes, "selected": best, "candidates": rows}
     (run / "selection.json").write_text(json.dumps(summary, indent=2) + "\n")
     print(f"selected step {best['steps']} (validation total {best['total']:.4f}): {target}/")
     return summary
@@ -76,13 +68,11 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=30)
-    p.add_argument("--validation-family", type=int, default=VALIDATION_FAMILY,
-                   help="evaluate's --seed for validation (not the test family)")  # fmt: skip
     args = p.parse_args(argv)
     if not (args.run / "config.yaml").is_file():
         print(f"select_checkpoint: {args.run} is not a run folder (no config.yaml)", file=sys.stderr)
         return 2
-    select(args.run, args.episodes, args.validation_family)
+    select(args.run, args.episodes)
     return 0
 
 

@@ -23,10 +23,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import select_checkpoint
-
 from agents import compare, evaluate
 from agents.curves import monitor_files
+from tools import select_checkpoint
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -78,7 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--config", type=Path, help="a train --config file for every run (hyperparams/env overrides)")
     p.add_argument("--validation-episodes", type=int, default=0,
                    help="also pick each run's best checkpoint on this many validation episodes "
-                        "(tools/select_checkpoint.py) and test it")  # fmt: skip
+                        "(python -m tools.select_checkpoint) and test it")  # fmt: skip
     p.add_argument("--skip-training", action="store_true", help="only evaluate and report existing runs")
     args = p.parse_args(argv)
     runs = {(a, s): args.out / f"{args.scenario}-sumo-{a}-s{s}" for s in args.seeds for a in args.algos}
@@ -99,8 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         evaluate.main([str(run), "--episodes", str(args.episodes), "--no-progress"])
         evals.append(run / "eval")
         if args.validation_episodes > 0:
-            family = select_checkpoint.VALIDATION_FAMILY
-            chosen = select_checkpoint.select(run, args.validation_episodes, family=family, progress=False)
+            chosen = select_checkpoint.select(run, args.validation_episodes, progress=False)
             lines[-1] += f" selected: step {chosen['selected']['steps']}"
             out = run / "selected" / "eval"
             evaluate.main([str(run / "selected"), "--episodes", str(args.episodes), "--seed", str(seed), "--out", str(out),

@@ -1,0 +1,67 @@
+"""The imitation warm start (BC + DAgger) and validation-based checkpoint selection."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+import yaml
+from helpers import small_ppo, train_run
+
+from agents import evaluate
+from agents.pretrain import PretrainConfig, fit
+from agents.runconfig import algorithm_class
+from tools import select_checkpoint
+
+
+def test_pretraining_runs_dagger_rounds_and_resets_exploration(tmp_path):
+    config = tmp_path / "bc.yml"
+    config.write_text("pretrain: {steps: 200, epochs: 5, dagger_rounds: 1, log_std: -2.0}\nhyperparams: {n_steps: 64}\n")
+    run = train_run(tmp_path, "ppo", "--config", str(config), "--n-envs", "2", steps=128)  # demos on the in-process env
+    summary = json.loads((run / "training.json").read_text())["pretrain"]
+    assert [r["driver"] for r in summary["rounds"]] == ["lane-follower", "clone"]
+    assert all(r["steps"] >= 200 for r in summary["rounds"])
+    assert yaml.safe_load((run / "config.yaml").read_text())["pretrain"]["dagger_rounds"] == 1
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run / "model.zip", device="cpu")
+    assert float(model.policy.log_std.detach().max()) < -1.5  # exploration std reset to exp(-2), moved little by one update
+
+
+@pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
+def test_fit_clones_actions_and_returns(algo):
+    space = gym.spaces.Box(-1.0, 1.0, (9, 7), np.float32)
+    env = gym.make("Pendulum-v1")  # any env: the spaces are overridden below
+    env.observation_space, env.action_space = space, gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+    model = algorithm_class(algo)("MlpPolicy", env, device="cpu", seed=0, policy_kwargs={"net_arch": [64, 64]})
+    rng = np.random.default_rng(0)
+    obs = rng.uniform(-1, 1, (2000, 9, 7)).astype(np.float32)
+    actions = np.stack([np.tanh(2 * obs[:, 0, 3]), 0.5 * obs[:, 0, 6]], axis=1).astype(np.float32)  # a smooth "controller"
+    returns = (10 * obs[:, 0, 3]).astype(np.float32)
+    demos = {"obs": obs, "actions": actions, "returns": returns}
+
+    def actor_error() -> float:
+        pred = np.stack([model.predict(o, deterministic=True)[0] for o in obs[:200]])
+        return float(np.mean((pred - actions[:200]) ** 2))
+
+    before = actor_error()
+    losses = fit(model, demos, PretrainConfig(epochs=30, log_std=-1.0), seed=0)
+    assert actor_error() < 0.1 * before and losses["actor"] < 0.01
+    assert losses["critic"] < 0.1  # values (scaled by the mean |return|) fitted too
+    if algo == "ddpg":  # targets follow the cloned networks
+        with torch.no_grad():
+            o = torch.as_tensor(obs[:5])
+            assert torch.allclose(model.policy.actor(o), model.policy.actor_target(o))
+
+
+def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
+    run = train_run(tmp_path, "ppo", "--config", str(small_ppo(tmp_path)), steps=256)  # checkpoints every 128 steps
+    summary = select_checkpoint.select(run, 1, progress=False)
+    assert len(summary["candidates"]) >= 3  # two checkpoints and the final model
+    assert summary["selected"]["total"] == max(c["total"] for c in summary["candidates"])
+    assert (run / "selected" / "model.zip").is_file() and (run / "selected" / "config.yaml").is_file()
+    result = json.loads((run / "selection" / f"step{summary['selected']['steps']}" / "eval.json").read_text())
+    assert [r["seed"] for r in result["episode_records"]] == [1_010_000_000]  # validation family 0, no test seed
+    assert evaluate.main([str(run / "selected"), "--episodes", "1", "--label", "ppo (selected)", "--no-progress"]) == 0
+    assert json.loads((run / "selected" / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ppo (selected)"

@@ -1,0 +1,190 @@
+"""train: every algorithm on both backends, the run folder, resume, Ctrl-C, parallel envs, bad input."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+from helpers import ROOT, small_ppo, train_run
+
+from agents import evaluate, runconfig, seeds, train
+from sumo_env.errors import ConfigError
+from sumo_env.scenarios import load_scenario, networks_dir
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+@pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
+def test_train_save_load_evaluate(tmp_path, algo, backend):
+    scenario = "tiny" if backend == "sumo" else "roundabout"
+    small = tmp_path / "small.yml"  # short rollouts: the highway backend steps ~10x slower than SUMO
+    small.write_text("hyperparams: {learning_starts: 100}\n" if algo == "ddpg" else "hyperparams: {n_steps: 128}\n")
+    run = train_run(tmp_path, algo, "--config", str(small), backend=backend, scenario=scenario)
+    for name in ("config.yaml", "model.zip", "monitor.csv", "curve.png", "curve.json", "training.json"):
+        assert (run / name).is_file(), name
+    assert list((run / "checkpoints").glob("model_*_steps.zip"))
+    assert list((run / "tb").iterdir())
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["algo"] == algo and config["hyperparams"]["policy_kwargs"]["net_arch"] == [64, 64]
+    assert evaluate.main([str(run), "--episodes", "2", "--no-progress"]) == 0
+    result = json.loads((run / "eval" / f"{scenario}-{backend}" / "eval.json").read_text())
+    assert set(result["indicators"]) == {"collision", "lane_centering", "efficiency", "comfort", "energy"}
+    assert result["episodes"] == 2
+    assert [r["seed"] for r in result["episode_records"]] == [1_000_000, 1_000_001]  # test family 0, never a training seed
+    assert (run / "eval" / f"{scenario}-{backend}" / "eval.md").read_text().count("|") > 20
+
+
+def test_a_scenario_given_by_path_is_the_same_scenario(tmp_path, monkeypatch):
+    """--scenario .../tiny/scenario.toml gets tiny's hyperparameter section and folders named after tiny."""
+    monkeypatch.chdir(tmp_path)
+    toml = networks_dir() / "tiny" / "scenario.toml"
+    assert train.main(["--scenario", str(toml), "--total-timesteps", "256", "--no-progress"]) == 0
+    run = tmp_path / "runs" / "tiny-sumo-ppo-s0"
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["hyperparams"]["n_steps"] == 256  # tiny's section (the default is 1024)
+    assert config["scenario"] == str(toml.resolve())
+    assert evaluate.main([str(run), "--episodes", "1", "--no-progress"]) == 0
+    assert (run / "eval" / "tiny-sumo" / "eval.json").is_file()
+
+
+def test_resume_continues_the_step_count(tmp_path):
+    run = train_run(tmp_path, "ppo", steps=256)
+    assert train.main(["--resume", str(run), "--total-timesteps", "512", "--no-progress"]) == 0
+    from stable_baselines3 import PPO
+
+    assert PPO.load(run / "model.zip").num_timesteps == 512
+    summary = json.loads((run / "training.json").read_text())
+    assert [s["timesteps"] for s in summary["sessions"]] == [256, 512]
+    assert (run / "part1.monitor.csv").is_file() and (run / "monitor.csv").is_file()
+
+
+def test_an_existing_run_is_never_overwritten(tmp_path, capsys):
+    run = train_run(tmp_path, "ppo", steps=256)
+    before = (run / "model.zip").read_bytes()
+    code = train.main(["--scenario", "tiny", "--total-timesteps", "128", "--seed", "1", "--out", str(run), "--no-progress"])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert "holds a run already" in err and f"--resume {run}" in err and "--force" in err and "\n" not in err
+    assert (run / "model.zip").read_bytes() == before
+    assert train.main(["--scenario", "tiny", "--total-timesteps", "128", "--seed", "1", "--out", str(run), "--no-progress",
+                       "--force", "--checkpoint-freq", "0"]) == 0  # fmt: skip
+    assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 1
+    assert not (run / "checkpoints").exists()  # the old run's checkpoints went with it; 0 writes none
+    assert len(json.loads((run / "training.json").read_text())["sessions"]) == 1  # not merged with the old run's
+
+
+def test_resume_skips_a_truncated_checkpoint(tmp_path, capsys):
+    run = train_run(tmp_path, "ppo", steps=256)
+    newest = run / "checkpoints" / "model_384_steps.zip"
+    newest.write_bytes((run / "model.zip").read_bytes()[:500])  # a write cut short, under the final name
+    assert train.latest_model(run) == run / "model.zip"
+    assert "model_384_steps.zip is incomplete" in capsys.readouterr().err
+    (run / "model.zip").write_bytes(b"")
+    assert train.latest_model(run).name == "model_256_steps.zip"
+
+
+@pytest.mark.parametrize(
+    "flags, match",
+    [
+        (["--algo", "trpo"], "--algo trpo contradicts the run's ppo"),
+        (["--seed", "3"], "--seed 3 contradicts the run's 0"),
+        (["--scenario", "roundabout"], "is not the run's scenario"),
+        (["--config", "x.yml"], "--config cannot be combined with --resume"),
+        ([], "has 256 steps already"),
+    ],
+)
+def test_resume_refuses_what_contradicts_the_run(tmp_path, flags, match):
+    run = train_run(tmp_path, "ppo", steps=256)
+    total = ["--total-timesteps", "256"] if not flags else ["--total-timesteps", "512"]
+    with pytest.raises(ConfigError, match=match):
+        train.train(train.build_parser().parse_args(["--resume", str(run), *total, *flags]))
+    assert not (run / "part1.monitor.csv").exists()  # a refused resume leaves the run as it was
+
+
+@pytest.mark.parametrize(("algo", "vec_env"), [("ppo", "hybrid"), ("ppo", "subproc"), ("trpo", "hybrid")])
+def test_two_parallel_envs(tmp_path, algo, vec_env):
+    run = train_run(tmp_path, algo, "--n-envs", "2", "--vec-env", vec_env, steps=512)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    assert config["n_envs"] == 2 and config["vec_env"] == vec_env
+    assert json.loads((run / "training.json").read_text())["timesteps"] == 512
+    assert len((run / "monitor.csv").read_text().splitlines()) > 2  # episodes from both envs reached the monitor
+
+
+@pytest.mark.parametrize("n_envs", ["1", "2"])  # 2: HybridVecEnv, its worker spinning when the signal comes
+def test_ctrl_c_saves_the_model(tmp_path, n_envs):
+    out = tmp_path / "interrupted"
+    cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
+           "--out", str(out), "--no-progress", "--checkpoint-freq", "200", "--n-envs", n_envs]  # fmt: skip
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(out.glob("checkpoints/*.zip")) and proc.poll() is None:
+        time.sleep(0.5)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    output = proc.communicate(timeout=180)[0].decode()
+    assert proc.returncode == 130, output
+    assert (out / "model.zip").is_file() and "interrupted: model saved" in output
+    assert "Traceback" not in output  # the workers were closed cleanly
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ("hyperparams: {learning_rat: 0.1}\n", "unknown hyperparameter.*learning_rat"),
+        ("hyperparams: {learning_rate: fast}\n", "hyperparams.learning_rate must be a finite number, got 'fast'"),
+        ("hyperparams: {n_steps: -5}\n", "hyperparams.n_steps must be an integer >= 1, got -5"),
+        ("hyperparams: {gamma: 1.5}\n", r"hyperparams.gamma must be in \(0, 1\]"),
+        ("env: {neighbors: 3}\n", "env.neighbors"),
+        ("env: {reward: {colision: -1}}\n", "reward.colision"),
+        ("env: {control_period: '0.5'}\n", "control_period must be a number, got '0.5'"),
+        ("env: {sumo_safety: 'no'}\n", "sumo_safety must be true or false, got 'no'"),
+        ("env: {neighbours: true}\n", "neighbours must be an integer, got True"),
+        ("env: {reward: 5}\n", "reward must be a mapping"),
+        ("env: {reward: {safe: x}}\n", "reward.safe must be a number, got 'x'"),
+        ("env: {scenario: tiny}\n", "set by --backend/--scenario"),
+        ("algo: trpo\n", "for algo 'trpo'"),
+        ("optimiser: adam\n", "unknown key.*optimiser"),
+        ("[unclosed\n", "not valid YAML"),
+        ("- a list\n", "expected a mapping at the top level, got list"),
+        ("pretrain: {controler: lane-follower}\n", "pretrain.controler"),
+        ("pretrain: {dagger_rounds: -1}\n", "dagger_rounds >= 0"),
+    ],
+)
+def test_bad_config_files(tmp_path, content, match):
+    path = tmp_path / "c.yml"
+    path.write_text(content)
+    with pytest.raises(ConfigError, match=match):
+        runconfig.build("ppo", "sumo", load_scenario("tiny"), path)
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--scenario", "nowhere"], "train: error: unknown scenario 'nowhere'"),
+        (["--total-timesteps", "-5"], r"train: error: --total-timesteps must be in \[0,"),
+        (["--checkpoint-freq", "-1"], "train: error: --checkpoint-freq must be >= 0"),
+        (["--n-envs", "0"], r"train: error: --n-envs must be in \[1, 64\]"),
+        (["--seed", "-1"], r"train: error: --seed must be an integer in \[0, 10,000\)"),
+        (["--seed", "10000"], r"train: error: --seed must be an integer in \[0, 10,000\)"),
+    ],
+)
+def test_cli_errors_are_one_line(tmp_path, capsys, argv, match):
+    assert train.main([*argv, "--out", str(tmp_path / "x"), "--no-progress"] + ([] if "--total-timesteps" in argv else
+                      ["--total-timesteps", "10"])) == 2  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and re.match(match, err), err
+    assert not (tmp_path / "x").exists()  # nothing was written
+
+
+def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
+    out = tmp_path / "cross"
+    assert train.main(["--algo", "ppo", "--scenario", "roundabout", "--total-timesteps", "128", "--out", str(out),
+                       "--config", str(small_ppo(tmp_path)), "--no-progress"]) == 0  # fmt: skip
+    assert evaluate.main([str(out), "--backend", "highway", "--episodes", "1", "--no-progress"]) == 0
+    result = json.loads((out / "eval" / "roundabout-highway" / "eval.json").read_text())
+    assert result["backend"] == "highway" and result["train_backend"] == "sumo" and result["episodes"] == 1
