@@ -29,10 +29,10 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check . && $(VENV)/bin/ruff format --check .
 
 bench: $(STAMP)
-	$(PY) tools/bench.py --json bench.json
+	$(PY) -m tools.bench --json bench.json
 
 networks: $(STAMP)
-	$(PY) tools/build_networks.py
+	$(PY) -m tools.build_networks
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache

@@ -127,8 +127,8 @@ def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     from agents import evaluate, train
 
     run = Path(trial["out"])
-    run.mkdir(parents=True, exist_ok=True)
-    config_file = run / "trial-config.yml"
+    run.parent.mkdir(parents=True, exist_ok=True)
+    config_file = run.parent / f"{run.name}.config.yml"  # beside the run folder, which train wants empty or new
     config_file.write_text(yaml.safe_dump(_config_file(trial)))
     args = train.build_parser().parse_args([
         "--backend", trial["backend"], "--algo", trial["algo"], "--scenario", trial["scenario"],

@@ -12,7 +12,7 @@ import pytest
 import yaml
 from helpers import ROOT, small_ppo, train_run
 
-from agents import evaluate, runconfig, seeds, train
+from agents import evaluate, runconfig, train
 from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario, networks_dir
 

@@ -1,0 +1,57 @@
+"""Writes that never leave a half-written file under the final name: write a temporary file beside
+it, flush it to disk, then rename it over the target (``os.replace`` is atomic on POSIX).
+
+A crash (or a kill) during the write leaves the previous file intact and at most a
+``.tmp-*`` file beside it, never a truncated model that ``--resume`` or ``evaluate`` would
+then trip over.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import zipfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+
+def write_with(path: Path, write: Callable[[Path], Any]) -> Path:
+    """Call ``write(temporary path)``, then move the result onto ``path``; returns ``path``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".tmp-{path.name}.", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_text(path: Path, text: str) -> Path:
+    return write_with(path, lambda tmp: tmp.write_text(text))
+
+
+def save_model(model: Any, path: Path) -> Path:
+    """An SB3 model saved to ``path`` (a .zip) atomically."""
+
+    def save(tmp: Path) -> None:
+        with open(tmp, "wb") as f:  # a file object: SB3 would append ".zip" to a path without it
+            model.save(f)
+
+    return write_with(path, save)
+
+
+def is_valid_zip(path: Path) -> bool:
+    """True for a complete zip archive (a model or checkpoint written to its end)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return archive.testzip() is None and "policy.pth" in archive.namelist()
+    except (zipfile.BadZipFile, OSError, EOFError):
+        return False

@@ -1,0 +1,63 @@
+"""Environment factories for training and evaluation (light: no torch import, so workers start fast)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+
+import sumo_env
+from sumo_env.scenarios import Scenario
+
+
+def make_env(
+    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, render_mode: str | None = None
+) -> gym.Env:
+    """One driving env (the env checker is Gymnasium's default: on)."""
+    return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
+
+
+def env_factory(
+    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, rank: int = 0
+) -> Callable[[], gym.Env]:
+    """A picklable factory for vector-env workers (each worker process owns one simulation).
+
+    In a worker process it pins the worker to CPU ``rank`` (modulo the CPUs this process may
+    use) and keeps BLAS to one thread: unpinned, the scheduler often wakes a worker on the
+    other worker's core, and on a machine with as many cores as envs that costs a good part of
+    the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
+    """
+    return _Factory(backend, scenario, dict(env_options or {}), rank)
+
+
+class _Factory:
+    def __init__(self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int = 0):
+        self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
+
+    def __call__(self) -> gym.Env:
+        import multiprocessing
+        import signal
+
+        if multiprocessing.current_process().name != "MainProcess":
+            # a worker: Ctrl-C is the parent's to handle (it saves the model, then closes us)
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            _limit_threads()
+            _pin(self.rank)
+        return make_env(self.backend, self.scenario, self.env_options)
+
+
+def _pin(rank: int) -> None:
+    import os
+
+    if hasattr(os, "sched_setaffinity"):
+        cpus = sorted(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpus[rank % len(cpus)]})
+
+
+def _limit_threads() -> None:
+    """Keep BLAS pools in a worker to one thread: two cores shared by N workers oversubscribe otherwise."""
+    import os
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")

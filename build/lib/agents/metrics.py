@@ -1,0 +1,286 @@
+"""Test metrics of the paper's section IV-B, from the env's per-step ``info``.
+
+Per test episode the recorder keeps the step means of the reward terms that the paper
+scores (lane-centering R_LC, efficiency, comfort, energy), the collision and arrival
+flags, the return and the length. :func:`aggregate` averages the per-episode means over
+episodes (each episode weighs the same) and computes the collision-rate score of eq. 13:
+
+    collision score = 1 - 1000 * collisions / total_steps, clipped to [0, 1]
+
+which is one minus the collisions per thousand steps (ARCHITECTURE.md); collisions per
+episode and the success rate (arrived without collision) are reported beside it.
+
+Beside the paper's indicators, :func:`aggregate` reports objective **driving scores**
+(``result["driving"]``), the repeatable stand-in for the paper's expert ratings of its
+transfer study (Table IV), computed on any scenario and backend from the same ``info``:
+
+* lane-keeping: mean absolute lane offset (m), mean absolute heading error to the lane
+  (degrees), share of time out of lane (the car's body, 1.8 m wide, crosses a marking:
+  ``|offset| > (lane width - 1.8) / 2``);
+* car-following, over the steps with a leader in the ego's lane less than
+  :data:`FOLLOW_GAP` m ahead while moving (> 1 m/s): time headway (gap / speed) median,
+  10th percentile and share under 1 s; speed-tracking error of the leader (RMS of ego
+  speed minus leader speed, m/s, while following closely: headway under 3 s); TTC 5th
+  percentile and median over the steps with a finite TTC, and the share of all steps with
+  TTC under 3 s (the paper's threshold);
+* lane changes: completed changes per episode (the lane offset jumps by more than 0.6
+  lane widths between two steps, i.e. the ego's reference point crossed into the next
+  lane); a merge counts as one. Success (arrived without collision) is the merge's
+  completion score on the merge scenarios.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from agents.ahp import INDICATORS, total_score
+
+#: info["rewards"] term -> indicator
+STEP_TERMS = {"lane_centering": "lane_centering", "efficient": "efficiency", "comfort": "comfort", "energy": "energy"}
+
+
+@dataclass
+class EpisodeRecord:
+    seed: int
+    steps: int = 0
+    episode_return: float = 0.0
+    collided: bool = False
+    arrived: bool = False
+    success: bool = False
+    truncated: bool = False
+    time: float = 0.0
+    entry: str = ""
+    exit: str = ""
+    means: dict[str, float] = field(default_factory=dict)
+    mean_speed: float = 0.0
+    min_ttc: float = math.inf
+    driving: dict[str, float] = field(default_factory=dict)
+    """Per-episode lane-keeping means and lane-change count (see the module docstring)."""
+
+
+TRACE_KEYS = ("time", "x", "y", "speed", "speed_limit", "acceleration", "lane_offset", "ttc")
+#: A leader closer than this (m, bumper to bumper) counts as followed.
+FOLLOW_GAP = 50.0
+CAR_WIDTH = 1.8
+TTC_THRESHOLD = 3.0
+#: Speed tracking is scored while following closely: time headway under this (s).
+CLOSE_HEADWAY = 3.0
+LANE_CHANGE_JUMP = 0.6  # lane widths
+
+
+class DrivingSamples:
+    """Per-step samples behind the driving scores of one episode."""
+
+    def __init__(self) -> None:
+        self.steps = 0
+        self.abs_offset = 0.0  # sums over the episode's steps
+        self.abs_heading = 0.0
+        self.out_of_lane = 0
+        self.headway: list[float] = []
+        self.speed_error: list[float] = []
+        self.ttc: list[float] = []
+        self.low_ttc = 0
+        self.lane_changes = 0
+        self._last_offset: float | None = None
+
+    def add(self, info: dict[str, Any]) -> None:
+        offset, width = float(info["lane_offset"]), float(info["lane_width"])
+        self.steps += 1
+        self.abs_offset += abs(offset)
+        self.abs_heading += abs(math.degrees(float(info["heading_error"])))
+        self.out_of_lane += abs(offset) > (width - CAR_WIDTH) / 2
+        if self._last_offset is not None and abs(offset - self._last_offset) > LANE_CHANGE_JUMP * width:
+            self.lane_changes += 1
+        self._last_offset = offset
+        ttc = float(info["ttc"])
+        if math.isfinite(ttc):
+            self.ttc.append(ttc)
+        self.low_ttc += ttc < TTC_THRESHOLD
+        gap, speed = info.get("leader_gap"), float(info["speed"])
+        if gap is not None and gap < FOLLOW_GAP and speed > 1.0:
+            self.headway.append(float(gap) / speed)
+            if gap / speed < CLOSE_HEADWAY:
+                self.speed_error.append(speed - float(info["leader_speed"]))
+
+    def episode_scores(self) -> dict[str, float]:
+        n = max(1, self.steps)
+        return {
+            "abs_lane_offset": self.abs_offset / n,
+            "abs_heading_error_deg": self.abs_heading / n,
+            "out_of_lane_share": self.out_of_lane / n,
+            "lane_changes": float(self.lane_changes),
+        }
+
+
+def driving_scores(episodes: list[EpisodeRecord], samples: list[DrivingSamples]) -> dict[str, Any]:
+    """The driving scores of the module docstring over test episodes (per-step pools for the distributions)."""
+    steps = sum(e.steps for e in episodes)
+    headway = np.concatenate([s.headway for s in samples]) if samples else np.zeros(0)
+    speed_error = np.concatenate([s.speed_error for s in samples]) if samples else np.zeros(0)
+    ttc = np.concatenate([s.ttc for s in samples]) if samples else np.zeros(0)
+
+    def pct(values: np.ndarray, q: float) -> float | None:
+        return float(np.percentile(values, q)) if len(values) else None
+
+    return {
+        "abs_lane_offset": float(np.mean([e.driving["abs_lane_offset"] for e in episodes])),
+        "abs_heading_error_deg": float(np.mean([e.driving["abs_heading_error_deg"] for e in episodes])),
+        "out_of_lane_share": sum(s.out_of_lane for s in samples) / max(1, steps),
+        "following_share": len(headway) / max(1, steps),
+        "headway_median": pct(headway, 50),
+        "headway_p10": pct(headway, 10),
+        "headway_below_1s_share": float(np.mean(headway < 1.0)) if len(headway) else None,
+        "speed_tracking_rmse": float(np.sqrt(np.mean(speed_error**2))) if len(speed_error) else None,
+        "ttc_p5": pct(ttc, 5),
+        "ttc_median": pct(ttc, 50),
+        "ttc_below_3s_share": sum(s.low_ttc for s in samples) / max(1, steps),
+        "lane_changes_per_episode": float(np.mean([e.driving["lane_changes"] for e in episodes])),
+        "samples": {"headway": headway.round(3).tolist(), "ttc": ttc.round(3).tolist()},
+    }
+
+
+class EpisodeRecorder:
+    """Accumulates one episode's steps (and, with ``trace=True``, keeps every step for plots)."""
+
+    def __init__(self, seed: int, reset_info: dict[str, Any], trace: bool = False):
+        self.record = EpisodeRecord(seed=seed, entry=str(reset_info.get("entry", "")), exit=str(reset_info.get("exit", "")))
+        self._sums = dict.fromkeys(STEP_TERMS.values(), 0.0)
+        self._speed = 0.0
+        self.samples = DrivingSamples()
+        self.trace: dict[str, Any] | None = None
+        if trace:
+            self.trace = {k: [float(reset_info.get(k, 0.0))] for k in TRACE_KEYS}
+            self.trace["rewards"] = {}
+
+    def add(self, reward: float, info: dict[str, Any], terminated: bool, truncated: bool) -> None:
+        r = self.record
+        r.steps += 1
+        r.episode_return += float(reward)
+        for term, indicator in STEP_TERMS.items():
+            self._sums[indicator] += float(info["rewards"][term])
+        self._speed += float(info["speed"])
+        self.samples.add(info)
+        r.min_ttc = min(r.min_ttc, float(info["ttc"]))
+        r.collided |= bool(info["collided"])
+        r.arrived |= bool(info["arrived"])
+        r.time = float(info["time"])
+        if self.trace is not None:
+            for k in TRACE_KEYS:
+                self.trace[k].append(float(info[k]))
+            for term, value in info["rewards"].items():
+                self.trace["rewards"].setdefault(term, [float("nan")]).append(float(value))
+        if terminated or truncated:
+            r.truncated = bool(truncated)
+            r.success = r.arrived and not r.collided
+
+    def finish(self) -> EpisodeRecord:
+        r = self.record
+        n = max(1, r.steps)
+        r.means = {k: v / n for k, v in self._sums.items()}
+        r.mean_speed = self._speed / n
+        r.driving = self.samples.episode_scores()
+        return r
+
+
+def collision_score(collisions: int, total_steps: int) -> float:
+    """Eq. 13, clipped to [0, 1]."""
+    if total_steps <= 0:
+        return 0.0
+    return float(min(1.0, max(0.0, 1.0 - 1000.0 * collisions / total_steps)))
+
+
+def aggregate(
+    episodes: list[EpisodeRecord], weights: dict[str, float], samples: list[DrivingSamples] | None = None
+) -> dict[str, Any]:
+    """Table III indicators, total score and plain-reading companions over test episodes
+    (and the driving scores, given the episodes' :class:`DrivingSamples`)."""
+    if not episodes:
+        raise ValueError("no episodes to aggregate")
+    steps = sum(e.steps for e in episodes)
+    collisions = sum(e.collided for e in episodes)
+    indicators = {"collision": collision_score(collisions, steps)}
+    for indicator in STEP_TERMS.values():
+        indicators[indicator] = float(np.mean([e.means[indicator] for e in episodes]))
+    result = {
+        "indicators": {k: indicators[k] for k in INDICATORS},
+        "total": total_score(indicators, weights),
+        "episodes": len(episodes),
+        "total_steps": steps,
+        "collisions": collisions,
+        "collisions_per_episode": collisions / len(episodes),
+        "success_rate": float(np.mean([e.success for e in episodes])),
+        "arrival_rate": float(np.mean([e.arrived for e in episodes])),
+        "mean_return": float(np.mean([e.episode_return for e in episodes])),
+        "mean_episode_steps": steps / len(episodes),
+        "mean_episode_time": float(np.mean([e.time for e in episodes])),
+        "mean_speed": float(np.mean([e.mean_speed for e in episodes])),
+    }
+    if samples is not None:
+        result["driving"] = driving_scores(episodes, samples)
+    return result
+
+
+def records_as_dicts(episodes: list[EpisodeRecord]) -> list[dict[str, Any]]:
+    out = []
+    for e in episodes:
+        d = asdict(e)
+        d["min_ttc"] = None if math.isinf(e.min_ttc) else e.min_ttc
+        out.append(d)
+    return out
+
+
+LABELS = {
+    "collision": "collision score (eq. 13)",
+    "lane_centering": "lane-centering",
+    "efficiency": "efficiency",
+    "comfort": "comfort",
+    "energy": "energy",
+}
+
+
+def markdown_table(result: dict[str, Any], title: str = "") -> str:
+    """The evaluate command's table."""
+    lines = [f"### {title}", ""] if title else []
+    lines += ["| indicator | value | weight |", "|---|---|---|"]
+    weights = result["weights"]
+    for key in INDICATORS:
+        lines.append(f"| {LABELS[key]} | {result['indicators'][key]:.4f} | {weights[key]:.4f} |")
+    lines.append(f"| **total (weighted)** | **{result['total']:.4f}** | |")
+    lines.append(f"| success rate (arrived, no collision) | {result['success_rate']:.2%} | |")
+    lines.append(f"| collisions per episode | {result['collisions_per_episode']:.3f} ({result['collisions']} in total) | |")
+    lines.append(f"| mean episode return | {result['mean_return']:.2f} | |")
+    lines.append(f"| mean episode length | {result['mean_episode_steps']:.1f} steps, {result['mean_episode_time']:.1f} s | |")
+    lines.append(f"| episodes / total steps | {result['episodes']} / {result['total_steps']} | |")
+    if "driving" in result:
+        lines += ["", "| driving score | value |", "|---|---|"]
+        lines += [f"| {label} | {format_value(result['driving'][key], unit)} |" for key, label, unit in DRIVING_LABELS]
+    return "\n".join(lines) + "\n"
+
+
+#: (key, label, unit) of the driving scores, in table order
+DRIVING_LABELS = (
+    ("abs_lane_offset", "mean abs. lane offset", "m"),
+    ("abs_heading_error_deg", "mean abs. heading error", "deg"),
+    ("out_of_lane_share", "time out of lane", "%"),
+    ("following_share", "time following a leader", "%"),
+    ("headway_median", "time headway, median", "s"),
+    ("headway_p10", "time headway, 10th percentile", "s"),
+    ("headway_below_1s_share", "headway under 1 s (of following time)", "%"),
+    ("speed_tracking_rmse", "speed-tracking error of the leader (RMS)", "m/s"),
+    ("ttc_p5", "TTC, 5th percentile", "s"),
+    ("ttc_median", "TTC, median", "s"),
+    ("ttc_below_3s_share", "time with TTC under 3 s", "%"),
+    ("lane_changes_per_episode", "lane changes per episode", ""),
+)
+
+
+def format_value(value: float | None, unit: str) -> str:
+    if value is None:
+        return "-"
+    if unit == "%":
+        return f"{100 * value:.1f}%"
+    return f"{value:.2f}{' ' + unit if unit else ''}"

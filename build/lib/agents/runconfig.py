@@ -1,0 +1,353 @@
+"""The run configuration: a frozen :class:`RunConfig`, built, checked, written and read here only.
+
+A run's configuration comes from the command line, the hyperparameter YAML of the
+algorithm (``agents/hyperparams/<algo>.yml``, keyed by ``default`` and by scenario name),
+the training env options (``agents/hyperparams/env.yml``, the reward shaping) and an
+optional ``--config`` file (YAML)::
+
+    algo: ppo                  # optional, must agree with --algo when both are given
+    hyperparams: {learning_rate: 1.0e-4}
+    env: {neighbours: 6, reward: {collision: -5.0}}
+    pretrain: {controller: lane-follower, steps: 30000}   # imitation warm start (agents.pretrain)
+
+Everything is checked for type and range before anything starts (unknown keys,
+hyperparameters and env options, a string where a number goes, a negative step count):
+a one-line :class:`~sumo_env.errors.ConfigError`. The run folder's ``config.yaml`` is the
+resolved :class:`RunConfig`, read back by ``--resume``, ``evaluate`` and the tools.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import functools
+import inspect
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents import seeds
+from agents.atomic import write_text
+from sumo_env.backends import BACKENDS
+from sumo_env.config import EnvConfig, check_keys, check_types, from_mapping
+from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.scenarios import Scenario, load_scenario
+
+HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
+ALGOS = ("ddpg", "ppo", "trpo")
+VEC_ENVS = ("hybrid", "subproc")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain")
+#: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
+EXTRA_KEYS = ("action_noise_sigma",)
+#: Env options a run config may not set: the run's own arguments decide them.
+RUN_ENV_KEYS = ("backend", "scenario")
+MAX_ENVS = seeds.MAX_ENVS
+MAX_TIMESTEPS = 10**10
+
+
+def algorithm_class(algo: str) -> type:
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        from agents.vecenv import with_parallel_rollouts
+
+        return with_parallel_rollouts(PPO)
+    if algo == "ddpg":
+        from stable_baselines3 import DDPG
+
+        return DDPG
+    if algo == "trpo":
+        from sb3_contrib import TRPO
+
+        from agents.vecenv import with_parallel_rollouts
+
+        return with_parallel_rollouts(TRPO)
+    raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
+
+
+def read_yaml(path: str | Path, what: str) -> dict[str, Any]:
+    """A YAML mapping, or a one-line :class:`ConfigError` (unreadable, not YAML, not a mapping, binary)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"{what} {path}: cannot be read ({exc.strerror or exc})") from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{what} {path}: not a text file") from exc
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{what} {path}: not valid YAML: {' '.join(str(exc).split())}") from exc
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{what} {path}: expected a mapping at the top level, got {type(data).__name__}")
+    return data
+
+
+# ------------------------------------------------------------------ hyperparameters
+_POSITIVE = ("learning_rate", "clip_range", "clip_range_vf", "max_grad_norm", "cg_damping", "target_kl")
+_NON_NEGATIVE = ("ent_coef", "vf_coef", "action_noise_sigma")
+_UNIT_OPEN_CLOSED = ("gamma", "tau")  # (0, 1]
+_UNIT = ("gae_lambda",)  # [0, 1]
+_COUNTS = ("n_steps", "batch_size", "n_epochs", "buffer_size", "cg_max_steps", "line_search_max_iter",
+           "n_critic_updates", "sub_sampling_factor", "stats_window_size", "train_freq")  # fmt: skip
+_FLAGS = ("normalize_advantage", "use_sde", "optimize_memory_usage")
+
+
+def check_hyperparams(algo: str, params: Mapping[str, Any]) -> None:
+    """Unknown hyperparameters (not in the algorithm's constructor), and values of the wrong type or range."""
+    cls = algorithm_class(algo)
+    accepted = _accepted(cls)
+    unknown = sorted(set(params) - accepted - set(EXTRA_KEYS))
+    if unknown:
+        raise ConfigError(f"unknown hyperparameter(s) {', '.join(unknown)} for {cls.__name__}")
+    for name, value in params.items():
+        _check_hyperparam(name, value)
+    if algo == "ppo" and params.get("batch_size", 64) < 2:
+        raise ConfigError("hyperparams.batch_size must be >= 2 for PPO (it normalises advantages over a minibatch)")
+
+
+@functools.cache
+def _accepted(cls: type) -> frozenset[str]:
+    return frozenset(inspect.signature(cls.__init__).parameters) - {"self", "env"}
+
+
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ConfigError(f"hyperparams.{name} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _check_hyperparam(name: str, value: Any) -> None:  # noqa: C901 - one flat table of rules
+    where = f"hyperparams.{name}"
+    if name in _FLAGS and not isinstance(value, bool):
+        raise ConfigError(f"{where} must be true or false, got {value!r}")
+    if name in _COUNTS:
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ConfigError(f"{where} must be an integer >= 1, got {value!r}")
+    elif name == "learning_starts":
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ConfigError(f"{where} must be an integer >= 0, got {value!r}")
+    elif name == "gradient_steps":
+        if isinstance(value, bool) or not isinstance(value, int) or not (value >= 1 or value == -1):
+            raise ConfigError(f"{where} must be an integer >= 1 (or -1: as many as env steps), got {value!r}")
+    elif name in _POSITIVE:
+        if value is None and name in ("clip_range_vf", "target_kl"):
+            return
+        if _number(name, value) <= 0:
+            raise ConfigError(f"{where} must be > 0, got {value!r}")
+    elif name in _NON_NEGATIVE:
+        if _number(name, value) < 0:
+            raise ConfigError(f"{where} must be >= 0, got {value!r}")
+    elif name in _UNIT_OPEN_CLOSED:
+        if not 0 < _number(name, value) <= 1:
+            raise ConfigError(f"{where} must be in (0, 1], got {value!r}")
+    elif name in _UNIT:
+        if not 0 <= _number(name, value) <= 1:
+            raise ConfigError(f"{where} must be in [0, 1], got {value!r}")
+    elif name == "policy":
+        if value not in ("MlpPolicy",):
+            raise ConfigError(f"{where} must be 'MlpPolicy' (the observation is a flat Box), got {value!r}")
+    elif name == "policy_kwargs":
+        _check_policy_kwargs(value)
+
+
+def _check_policy_kwargs(value: Any) -> None:
+    if not isinstance(value, Mapping):
+        raise ConfigError(f"hyperparams.policy_kwargs must be a mapping, got {value!r}")
+    arch = value.get("net_arch")
+    if arch is None:
+        return
+    layers = list(arch.values()) if isinstance(arch, Mapping) else [arch]
+    for layer in layers:
+        if not isinstance(layer, list) or not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in layer):
+            raise ConfigError(f"hyperparams.policy_kwargs.net_arch must be a list of layer sizes (integers >= 1), got {arch!r}")
+
+
+def default_hyperparams(algo: str, scenario: str) -> dict[str, Any]:
+    """The algorithm's defaults with the scenario's section (by scenario name) applied."""
+    table = read_yaml(HYPERPARAMS_DIR / f"{algo}.yml", "hyperparameter file")
+    params = copy.deepcopy(table.get("default", {}))
+    params.update(copy.deepcopy(table.get(scenario, {})))
+    return params
+
+
+def default_env_options(scenario: str) -> dict[str, Any]:
+    """Training env options from ``hyperparams/env.yml`` (default, then the scenario's section by name)."""
+    table = read_yaml(HYPERPARAMS_DIR / "env.yml", "env options file")
+    return merge(table.get("default", {}), table.get(scenario, {}))
+
+
+def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` updated by ``override``; nested mappings (such as ``reward``) are merged key by key."""
+    out = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+# ------------------------------------------------------------------ the warm start
+@dataclass(frozen=True)
+class PretrainConfig:
+    """The imitation warm start (:mod:`agents.pretrain`): behaviour cloning, then DAgger rounds."""
+
+    controller: str = "lane-follower"
+    """The demonstrator (a scripted controller of :mod:`sumo_env.controllers`)."""
+    steps: int = 30_000
+    """Env steps of demonstrations per round."""
+    epochs: int = 30
+    """Passes over all the data gathered so far, per round."""
+    batch_size: int = 256
+    learning_rate: float = 1.0e-3
+    log_std: float = -1.5
+    """PPO/TRPO: the exploration std after cloning is exp(log_std)."""
+    dagger_rounds: int = 3
+    """Rounds after the first in which the clone drives and the demonstrator labels (DAgger)."""
+
+    def __post_init__(self) -> None:
+        check_types(self, "pretrain")
+        if min(self.steps, self.epochs, self.batch_size) < 1 or self.dagger_rounds < 0:
+            raise ConfigError(
+                f"pretrain: steps, epochs, batch_size must be >= 1 and dagger_rounds >= 0, got "
+                f"{self.steps}, {self.epochs}, {self.batch_size}, {self.dagger_rounds}"
+            )
+        if self.dagger_rounds >= seeds.MAX_DEMO_ROUNDS:
+            raise ConfigError(f"pretrain.dagger_rounds must be < {seeds.MAX_DEMO_ROUNDS}, got {self.dagger_rounds}")
+        if not self.learning_rate > 0:
+            raise ConfigError(f"pretrain.learning_rate must be > 0, got {self.learning_rate}")
+        from sumo_env.controllers import CONTROLLERS
+
+        if self.controller not in CONTROLLERS:
+            raise ConfigError(f"pretrain.controller {self.controller!r} is not one of {', '.join(CONTROLLERS)}")
+
+
+# ------------------------------------------------------------------ the run
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that defines a training run (its ``config.yaml``)."""
+
+    algo: str
+    backend: str
+    scenario: str
+    """The scenario as :func:`~sumo_env.scenarios.load_scenario` resolves it again (a shipped name or an absolute path)."""
+    seed: int = 0
+    total_timesteps: int = 100_000
+    n_envs: int = 1
+    vec_env: str = "hybrid"
+    checkpoint_freq: int = 20_000
+    """Env steps between checkpoints (0: none)."""
+    hyperparams: dict[str, Any] = field(default_factory=dict)
+    env: dict[str, Any] = field(default_factory=dict)
+    """Env options of training and evaluation (EnvConfig fields but backend and scenario)."""
+    pretrain: PretrainConfig | None = None
+    versions: dict[str, Any] = field(default_factory=dict)
+    """Versions of the libraries the run was trained with."""
+
+    def __post_init__(self) -> None:
+        check_types(self)
+        if self.algo not in ALGOS:
+            raise ConfigError(f"unknown algorithm {self.algo!r}; known: {', '.join(ALGOS)}")
+        if self.backend not in BACKENDS:
+            raise ConfigError(f"unknown backend {self.backend!r}; known: {', '.join(BACKENDS)}")
+        seeds.check_run_seed(self.seed)
+        if not 0 <= self.total_timesteps <= MAX_TIMESTEPS:
+            raise ConfigError(f"--total-timesteps must be in [0, {MAX_TIMESTEPS:.0e}], got {self.total_timesteps}")
+        if not 1 <= self.n_envs <= MAX_ENVS:
+            raise ConfigError(f"--n-envs must be in [1, {MAX_ENVS}], got {self.n_envs}")
+        if self.vec_env not in VEC_ENVS:
+            raise ConfigError(f"--vec-env must be one of {', '.join(VEC_ENVS)}, got {self.vec_env!r}")
+        if self.checkpoint_freq < 0:
+            raise ConfigError(f"--checkpoint-freq must be >= 0 (0: no checkpoints), got {self.checkpoint_freq}")
+        check_hyperparams(self.algo, self.hyperparams)
+        fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
+        if fixed:
+            raise ConfigError(f"env option(s) {', '.join(fixed)} are set by --backend/--scenario, not in 'env'")
+        check_keys(EnvConfig, self.env, where="env")
+
+    @functools.cached_property
+    def scenario_object(self) -> Scenario:
+        """The run's :class:`~sumo_env.scenarios.Scenario` (loaded once)."""
+        return load_scenario(self.scenario)
+
+    def env_config(self, scenario: Scenario | None = None) -> EnvConfig:
+        """The env configuration of the run (every option checked), on ``scenario`` (default: the run's)."""
+        return from_mapping(EnvConfig, {**self.env, "backend": self.backend, "scenario": scenario or self.scenario_object})
+
+    def updated(self, **changes: Any) -> RunConfig:
+        """A copy with ``changes`` (checked again), keeping the resolved scenario."""
+        new = dataclasses.replace(self, **changes)
+        if "scenario_object" in self.__dict__ and "scenario" not in changes:
+            new.__dict__["scenario_object"] = self.__dict__["scenario_object"]
+        return new
+
+    def to_dict(self) -> dict[str, Any]:
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["pretrain"] = asdict(self.pretrain) if self.pretrain is not None else None
+        if out["pretrain"] is None:
+            del out["pretrain"]
+        return out
+
+    def write(self, run_dir: Path) -> None:
+        write_text(run_dir / "config.yaml", yaml.safe_dump(self.to_dict(), sort_keys=False))
+
+
+def build(
+    algo: str,
+    backend: str,
+    scenario: Scenario,
+    config_file: str | Path | Mapping[str, Any] | None = None,
+    **run: Any,
+) -> RunConfig:
+    """The resolved run configuration: defaults for ``scenario.name``, then ``config_file`` (a YAML path, or its
+    content as a mapping), then ``run`` (the CLI's values)."""
+    overrides: dict[str, Any] = {}
+    env_options: dict[str, Any] = {}
+    pretrain: PretrainConfig | None = None
+    if config_file is not None:
+        data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
+        if isinstance(config_file, Mapping):
+            config_file = "(given)"
+        unknown = sorted(str(k) for k in set(data) - set(CONFIG_FILE_KEYS))
+        if unknown:
+            raise ConfigError(
+                f"config file {config_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(CONFIG_FILE_KEYS)}"
+            )
+        if "algo" in data and data["algo"] != algo:
+            raise ConfigError(f"config file {config_file} is for algo {data['algo']!r} but --algo is {algo!r}")
+        for key in ("hyperparams", "env", "pretrain"):
+            if data.get(key) is not None and not isinstance(data[key], Mapping):
+                raise ConfigError(f"config file {config_file}: '{key}' must be a mapping, got {data[key]!r}")
+        overrides = dict(data.get("hyperparams") or {})
+        env_options = dict(data.get("env") or {})
+        if data.get("pretrain") is not None:
+            pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
+    if algo not in ALGOS:
+        raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
+    hyperparams = {**default_hyperparams(algo, scenario.name), **overrides}
+    env = merge(default_env_options(scenario.name), env_options)
+    config = RunConfig(
+        algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain, **run
+    )
+    config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
+    config.env_config()  # every env option checked for type and range now, not in a worker
+    return config
+
+
+def load(run_dir: Path) -> RunConfig:
+    """The :class:`RunConfig` of a run folder, or a one-line :class:`ConfigError`."""
+    path = run_dir / "config.yaml"
+    if not path.is_file():
+        raise ConfigError(f"{run_dir}: no config.yaml there (not a run folder?)")
+    data = read_yaml(path, "run config")
+    try:
+        return from_mapping(RunConfig, data, where="run config")
+    except TypeError as exc:  # a required key missing
+        raise ConfigError(f"{path}: not a complete run config ({exc})") from exc
+    except SumoEnvError as exc:
+        raise ConfigError(f"{path}: {exc}") from exc

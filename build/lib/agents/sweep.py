@@ -1,0 +1,251 @@
+"""``sweep``: a YAML grid of train + evaluate trials run as Ray Tune trials.
+
+With no ``--address`` a local Ray instance is started (and stopped) by the command itself;
+with ``--address`` it joins an existing cluster. Each trial trains one configuration with
+one seed (``agents.train``) and evaluates it (``agents.evaluate``) on test seeds. The sweep
+writes ``results.md`` / ``results.json`` (mean and 95% confidence interval over seeds per
+configuration, failed trials with their error) and ``best.yml``, usable as
+``train --config``. A trial that raises is reported as failed; the sweep completes.
+
+Grid file::
+
+    backend: sumo
+    scenario: roundabout
+    total_timesteps: 100000
+    episodes: 50              # test episodes per trial
+    seeds: [0, 1, 2]
+    algo: ppo                 # or a list under grid
+    grid:                     # every combination is one configuration
+      algo: [ppo, trpo]
+      hyperparams.learning_rate: [3.0e-4, 1.0e-3]
+      env.reward.collision: [-10.0, -20.0]
+
+Ray is an optional extra: ``pip install 'sumo-env[sweep]'``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import itertools
+import json
+import sys
+import traceback
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents import runconfig
+from agents.compare import mean_ci
+from agents.runconfig import ALGOS, read_yaml
+from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.scenarios import load_scenario
+
+GRID_KEYS = ("backend", "scenario", "total_timesteps", "episodes", "seeds", "algo", "grid", "hyperparams", "env", "pretrain")
+GRID_PREFIXES = ("algo", "hyperparams.", "env.", "pretrain.")
+METRICS = ("total", "collision", "success_rate", "mean_return")
+
+
+def load_grid(path: Path) -> dict[str, Any]:
+    data = read_yaml(path, "sweep file")
+    unknown = sorted(set(data) - set(GRID_KEYS))
+    if unknown:
+        raise ConfigError(f"sweep file {path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(GRID_KEYS)}")
+    grid = data.get("grid") or {}
+    for key, values in grid.items():
+        if not (key == "algo" or key.startswith(GRID_PREFIXES[1:])):
+            raise ConfigError(
+                f"sweep file {path}: grid key {key!r} must be 'algo', 'hyperparams.NAME', 'env.NAME' or 'pretrain.NAME'"
+            )
+        if not isinstance(values, list) or not values:
+            raise ConfigError(f"sweep file {path}: grid key {key!r} needs a non-empty list of values")
+    seeds = data.get("seeds", [0])
+    if not isinstance(seeds, list) or not all(isinstance(s, int) for s in seeds):
+        raise ConfigError(f"sweep file {path}: seeds must be a list of integers")
+    return {
+        "backend": data.get("backend", "sumo"),
+        "scenario": str(data.get("scenario", "roundabout")),
+        "total_timesteps": int(data.get("total_timesteps", 100_000)),
+        "episodes": int(data.get("episodes", 50)),
+        "seeds": seeds,
+        "algo": data.get("algo", "ppo"),
+        "hyperparams": dict(data.get("hyperparams") or {}),
+        "env": dict(data.get("env") or {}),
+        "pretrain": dict(data["pretrain"]) if data.get("pretrain") is not None else None,
+        "grid": grid,
+    }
+
+
+def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
+    """Every combination of the grid: {"name", "algo", "hyperparams", "env", "pretrain"}."""
+    keys = list(grid["grid"])
+    out = []
+    for values in itertools.product(*(grid["grid"][k] for k in keys)) if keys else [()]:
+        config = {"algo": grid["algo"], "hyperparams": copy.deepcopy(grid["hyperparams"]), "env": copy.deepcopy(grid["env"]),
+                  "pretrain": copy.deepcopy(grid.get("pretrain"))}  # fmt: skip
+        for key, value in zip(keys, values, strict=True):
+            if key == "algo":
+                config["algo"] = value
+            else:
+                section, *path = key.split(".")
+                if config[section] is None:  # a pretrain.NAME grid key without a pretrain section
+                    config[section] = {}
+                node = config[section]
+                for part in path[:-1]:
+                    node = node.setdefault(part, {})
+                node[path[-1]] = value
+        if config["algo"] not in ALGOS:
+            raise ConfigError(f"sweep: unknown algorithm {config['algo']!r}; known: {', '.join(ALGOS)}")
+        name = ",".join(f"{k}={v}" for k, v in zip(keys, values, strict=True)) or "base"
+        out.append({"name": name, **config})
+    return out
+
+
+def check_trials(grid: dict[str, Any], configs: list[dict[str, Any]]) -> None:
+    """Every grid point as train would resolve it, before anything starts: a typo is one error, not N failed trials."""
+    scenario = load_scenario(grid["scenario"])
+    for config in configs:
+        for seed in grid["seeds"]:
+            try:
+                runconfig.build(config["algo"], grid["backend"], scenario, _config_file(config), seed=seed,
+                                total_timesteps=grid["total_timesteps"])  # fmt: skip
+            except SumoEnvError as exc:
+                raise ConfigError(f"sweep: configuration {config['name']} (seed {seed}): {exc}") from exc
+
+
+def _config_file(trial: dict[str, Any]) -> dict[str, Any]:
+    """The train --config content of a trial (or of the best configuration)."""
+    out = {"algo": trial["algo"], "hyperparams": trial["hyperparams"], "env": trial["env"]}
+    if trial.get("pretrain") is not None:
+        out["pretrain"] = trial["pretrain"]
+    return out
+
+
+def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
+    """Train one configuration with one seed, evaluate it; returns the metrics (raises on failure)."""
+    from agents import evaluate, train
+
+    run = Path(trial["out"])
+    run.mkdir(parents=True, exist_ok=True)
+    config_file = run / "trial-config.yml"
+    config_file.write_text(yaml.safe_dump(_config_file(trial)))
+    args = train.build_parser().parse_args([
+        "--backend", trial["backend"], "--algo", trial["algo"], "--scenario", trial["scenario"],
+        "--total-timesteps", str(trial["total_timesteps"]), "--seed", str(trial["seed"]),
+        "--config", str(config_file), "--out", str(run), "--no-progress",
+    ])  # fmt: skip
+    train.train(args)
+    eval_args = evaluate.build_parser().parse_args(
+        [str(run), "--episodes", str(trial["episodes"]), "--no-progress", "--plots", "0"]
+    )
+    result = evaluate.evaluate(eval_args)
+    return {
+        "total": result["total"],
+        "collision": result["indicators"]["collision"],
+        "success_rate": result["success_rate"],
+        "mean_return": result["mean_return"],
+    }
+
+
+def _trainable(config: dict[str, Any]) -> dict[str, Any]:
+    try:
+        return {**run_trial(config["trial"]), "failed": False}
+    except Exception as exc:  # noqa: BLE001 - a failed trial is a result, reported in the table
+        return {"failed": True, "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:300],
+                "traceback": traceback.format_exc()[-2000:]}  # fmt: skip
+
+
+def sweep(grid_file: Path, out: Path, address: str | None = None, num_cpus: int | None = None) -> dict[str, Any]:
+    try:
+        import ray
+        from ray import tune
+    except ImportError as exc:
+        raise ConfigError("sweep needs Ray: pip install 'sumo-env[sweep]'") from exc
+    grid = load_grid(grid_file)
+    configs = configurations(grid)
+    check_trials(grid, configs)
+    out = out.resolve()
+    trials = [
+        {**c, "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"], "total_timesteps": grid["total_timesteps"],
+         "episodes": grid["episodes"], "out": str(out / "trials" / f"{i:02d}-s{seed}")}
+        for i, c in enumerate(configs) for seed in grid["seeds"]
+    ]  # fmt: skip
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=address, num_cpus=None if address else num_cpus, include_dashboard=False, log_to_driver=False)
+    try:
+        tuner = tune.Tuner(
+            tune.with_resources(_trainable, {"cpu": 1}),
+            param_space={"trial": tune.grid_search(trials)},
+            run_config=tune.RunConfig(storage_path=str(out / "ray"), name="sweep", verbose=1),
+        )
+        grid_results = tuner.fit()
+        rows = []
+        for result in grid_results:
+            trial = result.config["trial"]
+            metrics = dict(result.metrics or {})
+            if result.error is not None:
+                metrics = {"failed": True, "error": " ".join(str(result.error).split())[:300]}
+            rows.append({"name": trial["name"], "seed": trial["seed"], "trial": trial, **metrics})
+    finally:
+        if started_here:
+            ray.shutdown()
+    return summarise(rows, configs, out)
+
+
+def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Path) -> dict[str, Any]:
+    """results.md/json and best.yml from the trials' rows."""
+    table = []
+    for config in configs:
+        mine = [r for r in rows if r["name"] == config["name"]]
+        ok = [r for r in mine if not r.get("failed")]
+        entry: dict[str, Any] = {"name": config["name"], "seeds": len(mine), "failed": len(mine) - len(ok)}
+        for metric in METRICS:
+            entry[metric] = mean_ci([r[metric] for r in ok]) if ok else None
+        entry["errors"] = sorted({r.get("error", "") for r in mine if r.get("failed")})
+        table.append(entry)
+    scored = [e for e in table if e["total"] is not None]
+    best = max(scored, key=lambda e: e["total"][0]) if scored else None
+    out.mkdir(parents=True, exist_ok=True)
+    lines = ["| configuration | seeds | failed | total | collision | success | mean return |", "|---|---|---|---|---|---|---|"]
+    for e in table:
+        cells = [f"{e[m][0]:.4f} ± {e[m][1]:.4f}" if e[m] is not None else "-" for m in METRICS]
+        mark = "**" if best is not None and e is best else ""
+        lines.append(f"| {mark}{e['name']}{mark} | {e['seeds']} | {e['failed']} | " + " | ".join(cells) + " |")
+    failures = [f"- {r['name']} seed {r['seed']}: {r.get('error', '')}" for r in rows if r.get("failed")]
+    text = "\n".join(lines) + "\n\nMean ± 95% confidence interval over seeds (Student t).\n"
+    if failures:
+        text += "\nFailed trials:\n" + "\n".join(failures) + "\n"
+    (out / "results.md").write_text(text)
+    clean_rows = [{k: v for k, v in r.items() if k != "traceback"} for r in rows]
+    (out / "results.json").write_text(json.dumps({"configurations": table, "trials": clean_rows}, indent=2, default=str) + "\n")
+    summary: dict[str, Any] = {"table": table, "rows": rows, "markdown": text, "best": None}
+    if best is not None:
+        chosen = next(c for c in configs if c["name"] == best["name"])
+        best_config = _config_file(chosen)
+        (out / "best.yml").write_text(f"# best configuration of the sweep: {best['name']}\n" + yaml.safe_dump(best_config))
+        summary["best"] = best_config
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="sweep", description="Run a grid of train + evaluate trials on Ray Tune.")
+    p.add_argument("grid", type=Path, help="sweep YAML file")
+    p.add_argument("--address", help="join this Ray cluster (default: start a local instance)")
+    p.add_argument("--num-cpus", type=int, help="CPUs of the local Ray instance (default: all)")
+    p.add_argument("--out", type=Path, help="results folder (default runs/sweep-<grid name>)")
+    args = p.parse_args(argv)
+    out = args.out or Path("runs") / f"sweep-{args.grid.stem}"
+    try:
+        summary = sweep(args.grid, out, args.address, args.num_cpus)
+    except SumoEnvError as exc:
+        print(f"sweep: error: {exc}", file=sys.stderr)
+        return 2
+    print(summary["markdown"])
+    print(f"written: {out / 'results.md'}, {out / 'results.json'}" + (f", {out / 'best.yml'}" if summary["best"] else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,378 @@
+"""``train``: DDPG, PPO (stable-baselines3) or TRPO (sb3-contrib) on either backend.
+
+A run folder holds the resolved ``config.yaml`` (:class:`agents.runconfig.RunConfig`),
+``model.zip``, ``monitor.csv`` (every episode), ``checkpoints/``, TensorBoard logs in
+``tb/``, and ``curve.png`` with the episode at which the reward stabilises
+(``curve.json``, ``training.json``). Models and checkpoints are written atomically.
+``--resume DIR`` continues a run's step count from its newest valid model; Ctrl-C saves
+the model before exiting. An existing run folder is never overwritten unless ``--force``.
+
+Example::
+
+    train --backend sumo --algo trpo --scenario roundabout --total-timesteps 200000 --seed 0 --n-envs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import re
+import shutil
+import signal
+import sys
+import threading
+import time
+from collections import deque
+from pathlib import Path
+from typing import Any
+
+from agents import runconfig, seeds
+from agents.atomic import is_valid_zip, save_model, write_text
+from agents.envs import env_factory
+from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
+from sumo_env.backends import BACKENDS
+from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.scenarios import load_scenario
+
+#: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
+DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
+            "checkpoint_freq": 20_000}  # fmt: skip
+#: What a run folder holds; ``--force`` removes these (and only these) before training anew.
+RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json")
+RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="train", description="Train an agent on the roundabout driving task.")
+    p.add_argument("--backend", choices=BACKENDS, help="simulator (default sumo)")
+    p.add_argument("--algo", choices=ALGOS, help="algorithm (default ppo)")
+    p.add_argument("--scenario", help="a shipped scenario's name or a path (default roundabout)")
+    p.add_argument("--total-timesteps", type=int, default=100_000, help="env steps in all (with --resume: the new total)")
+    p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default 0)")
+    p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
+    p.add_argument(
+        "--vec-env",
+        choices=VEC_ENVS,
+        help="hybrid (default): env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at "
+        "once (faster); subproc: every env in a worker, lock-step",
+    )
+    p.add_argument("--config", type=Path, help="YAML with hyperparams/env/pretrain overrides")
+    p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
+    p.add_argument("--force", action="store_true", help="replace the run already in the run folder")
+    p.add_argument("--checkpoint-freq", type=int, help="env steps between checkpoints, 0 for none (default 20000)")
+    p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
+    p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def _value(args: argparse.Namespace, name: str) -> Any:
+    given = getattr(args, name)
+    return DEFAULTS[name] if given is None else given
+
+
+def run_dir_for(config: RunConfig) -> Path:
+    return Path("runs") / f"{config.scenario_object.name}-{config.backend}-{config.algo}-s{config.seed}"
+
+
+def _versions() -> dict[str, str]:
+    import gymnasium
+    import sb3_contrib
+    import stable_baselines3
+    import torch
+
+    import sumo_env
+
+    return {
+        "python": platform.python_version(),
+        "sumo_env": sumo_env.__version__,
+        "gymnasium": gymnasium.__version__,
+        "stable_baselines3": stable_baselines3.__version__,
+        "sb3_contrib": sb3_contrib.__version__,
+        "torch": str(torch.__version__),
+    }
+
+
+def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
+
+    from agents.vecenv import HybridVecEnv
+
+    n = config.n_envs
+    factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i) for i in range(n)]
+    if n == 1:
+        venv = DummyVecEnv(factories)
+    elif config.vec_env == "hybrid":
+        venv = HybridVecEnv(factories)
+    else:
+        venv = SubprocVecEnv(factories)
+    venv.seed(seed)
+    return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
+
+
+def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
+    cls = algorithm_class(config.algo)
+    params = dict(config.hyperparams)
+    policy = params.pop("policy", "MlpPolicy")
+    sigma = params.pop("action_noise_sigma", None)  # our one key beside SB3's (runconfig.EXTRA_KEYS)
+    if sigma is not None:
+        import numpy as np
+        from stable_baselines3.common.noise import NormalActionNoise
+
+        dim = venv.action_space.shape[0]
+        params["action_noise"] = NormalActionNoise(np.zeros(dim), sigma * np.ones(dim))
+    try:
+        return cls(policy, venv, seed=config.seed, tensorboard_log=str(run_dir / "tb"), device="cpu", verbose=0, **params)
+    except (AssertionError, TypeError, ValueError) as exc:  # a combination SB3 refuses (e.g. n_steps x n_envs < 2)
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise ConfigError(f"hyperparameters refused by {cls.__name__}: {reason}") from exc
+
+
+def _progress_callback(total: int, enabled: bool) -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Progress(BaseCallback):
+        """tqdm bar: steps, episodes, mean reward and success rate of the last 20 episodes."""
+
+        def _on_training_start(self) -> None:
+            from tqdm.auto import tqdm
+
+            interval = 0.5 if sys.stderr.isatty() else 10.0  # a log file gets a line every 10 s, not every step
+            self.bar = tqdm(total=total, initial=self.model.num_timesteps, unit="step", disable=not enabled, mininterval=interval)
+            self.rewards: deque[float] = deque(maxlen=20)
+            self.successes: deque[bool] = deque(maxlen=20)
+            self.episodes = 0
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.training_env.num_envs)
+            for info in self.locals.get("infos", []):
+                if "episode" in info:
+                    self.episodes += 1
+                    self.rewards.append(info["episode"]["r"])
+                    self.successes.append(bool(info.get("is_success", False)))
+            if self.rewards and self.n_calls % 50 == 0:
+                self.bar.set_postfix(
+                    refresh=False,
+                    episodes=self.episodes,
+                    reward=f"{sum(self.rewards) / len(self.rewards):.1f}",
+                    success=f"{sum(self.successes) / len(self.successes):.0%}",
+                )
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+
+    return Progress()
+
+
+def _checkpoint_callback(every_steps: int, folder: Path) -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Checkpoint(BaseCallback):
+        """``model_<steps>_steps.zip`` every ``every_steps`` env steps, written atomically."""
+
+        def _on_step(self) -> bool:
+            if self.n_calls % every_steps == 0:
+                save_model(self.model, folder / f"model_{self.num_timesteps}_steps.zip")
+            return True
+
+    return Checkpoint()
+
+
+def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
+    scenario = load_scenario(_value(args, "scenario"))
+    config = runconfig.build(
+        _value(args, "algo"), _value(args, "backend"), scenario, args.config,
+        seed=_value(args, "seed"), total_timesteps=args.total_timesteps, n_envs=_value(args, "n_envs"),
+        vec_env=_value(args, "vec_env"), checkpoint_freq=_value(args, "checkpoint_freq"),
+    )  # fmt: skip
+    run_dir = args.out if args.out is not None else run_dir_for(config)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ConfigError(f"run folder {run_dir} is a file")
+    if run_dir.is_dir() and any(run_dir.iterdir()):
+        is_run = any((run_dir / name).exists() for name in (*RUN_FILES, "checkpoints"))
+        if not is_run:
+            raise ConfigError(f"run folder {run_dir} holds other files: choose a new --out")
+        if not args.force:
+            raise ConfigError(
+                f"run folder {run_dir} holds a run already: continue it with --resume {run_dir}, "
+                "replace it with --force, or choose a new --out"
+            )
+        _clear_run(run_dir)
+    return config, run_dir
+
+
+def _clear_run(run_dir: Path) -> None:
+    for name in RUN_FILES:
+        (run_dir / name).unlink(missing_ok=True)
+    for path in run_dir.glob("part*.monitor.csv"):
+        path.unlink()
+    for name in RUN_FOLDERS:
+        shutil.rmtree(run_dir / name, ignore_errors=True)
+
+
+def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
+    """``--resume`` continues the run as it was configured: a flag that says otherwise is refused."""
+    stored = {"algo": config.algo, "backend": config.backend, "seed": config.seed, "n_envs": config.n_envs,
+              "vec_env": config.vec_env, "checkpoint_freq": config.checkpoint_freq}  # fmt: skip
+    for name, value in stored.items():
+        given = getattr(args, name)
+        if given is not None and given != value:
+            flag = "--" + name.replace("_", "-")
+            raise ConfigError(
+                f"--resume {args.resume}: {flag} {given} contradicts the run's {value} (resume continues as configured)"
+            )
+    if args.scenario is not None and load_scenario(args.scenario).spec != config.scenario:
+        raise ConfigError(f"--resume {args.resume}: --scenario {args.scenario} is not the run's scenario {config.scenario}")
+    for flag, given in (("--config", args.config), ("--out", args.out), ("--force", args.force or None)):
+        if given is not None:
+            raise ConfigError(f"--resume {args.resume}: {flag} cannot be combined with --resume")
+
+
+def latest_model(run_dir: Path) -> Path:
+    """The newest complete model of a run (final model or checkpoint, by step); a truncated one is skipped, saying so."""
+    candidates = [(_steps_of(p), p) for p in run_dir.glob("checkpoints/model_*_steps.zip")]
+    if (run_dir / "model.zip").exists():
+        summary = run_dir / "training.json"
+        try:
+            steps = json.loads(summary.read_text())["timesteps"] if summary.is_file() else -1
+        except (ValueError, KeyError, TypeError):
+            steps = -1
+        candidates.append((steps, run_dir / "model.zip"))
+    for _steps, path in sorted(candidates, key=lambda c: (c[0], c[1].name == "model.zip"), reverse=True):
+        if is_valid_zip(path):
+            return path
+        print(f"train: {path} is incomplete (a write cut short?): skipped", file=sys.stderr)
+    raise ConfigError(f"--resume {run_dir}: no complete model.zip or checkpoint to continue from")
+
+
+def _steps_of(path: Path) -> int:
+    match = re.search(r"model_(\d+)_steps", path.name)
+    return int(match.group(1)) if match else -1
+
+
+def train(args: argparse.Namespace) -> Path:
+    """Run (or resume) training; returns the run folder."""
+    import torch
+
+    if args.torch_threads < 1:
+        raise ConfigError(f"--torch-threads must be >= 1, got {args.torch_threads}")
+    torch.set_num_threads(args.torch_threads)
+    if args.resume is not None:
+        run_dir = args.resume
+        config = runconfig.load(run_dir)
+        _check_resume_flags(args, config)
+        config = config.updated(total_timesteps=args.total_timesteps)
+        part = len(list(run_dir.glob("part*.monitor.csv"))) + 1
+        model_path = latest_model(run_dir)
+    else:
+        config, run_dir = _prepare_new_run(args)
+        part, model_path = 0, None
+    seed = seeds.training_seed(config.seed, part)
+    config = config.updated(versions=_versions())
+    run_dir.mkdir(parents=True, exist_ok=True)
+    moved = None
+    if args.resume is not None and (run_dir / "monitor.csv").exists():
+        moved = run_dir / f"part{part}.monitor.csv"
+        (run_dir / "monitor.csv").rename(moved)
+    try:
+        venv = _make_vec_env(config, run_dir, seed)
+        cls = algorithm_class(config.algo)
+        if model_path is not None:
+            model = cls.load(model_path, env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"))
+            if model.num_timesteps >= config.total_timesteps:
+                raise ConfigError(f"--resume {run_dir}: the run has {model.num_timesteps} steps already; ask for more")
+        else:
+            model = _new_model(config, venv, run_dir)
+    except BaseException:
+        if "venv" in locals():
+            venv.close()
+        if moved is not None:  # a failed resume leaves the run as it found it
+            (run_dir / "monitor.csv").unlink(missing_ok=True)
+            moved.rename(run_dir / "monitor.csv")
+        raise
+    config.write(run_dir)
+    return _learn(config, run_dir, venv, model, seed, args)
+
+
+def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, args: argparse.Namespace) -> Path:
+    from stable_baselines3.common.callbacks import CallbackList
+
+    started = time.time()  # wall time includes the pretraining, as the monitor's episode times do
+    pretrained = None
+    resumed = args.resume is not None
+    interrupted = False
+    try:
+        if not resumed and config.pretrain is not None:
+            from agents.pretrain import pretrain
+
+            pretrained = pretrain(model, config, progress=not args.no_progress, env=_in_process_env(venv))
+        remaining = config.total_timesteps - model.num_timesteps
+        callbacks = [_progress_callback(config.total_timesteps, enabled=not args.no_progress)]
+        if config.checkpoint_freq > 0:
+            callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
+        if remaining > 0:
+            model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=not resumed, tb_log_name=config.algo)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        save_model(model, run_dir / "model.zip")
+        try:
+            venv.close()
+        except (EOFError, BrokenPipeError, ConnectionResetError):  # workers already gone after Ctrl-C
+            pass
+    from agents.curves import plot_training_curve
+
+    curve = plot_training_curve(run_dir, title=f"{config.algo.upper()} on {config.scenario_object.name} ({config.backend})")
+    summary = {"timesteps": int(model.num_timesteps), "wall_time_s": time.time() - started, "interrupted": interrupted, **curve}
+    if pretrained is not None:
+        summary["pretrain"] = pretrained
+    history = []
+    if (run_dir / "training.json").exists():
+        history = json.loads((run_dir / "training.json").read_text()).get("sessions", [])
+    write_text(run_dir / "training.json", json.dumps({**summary, "sessions": [*history, summary]}, indent=2) + "\n")
+    state = "interrupted: model saved" if interrupted else "done"
+    print(f"{state}: {model.num_timesteps} steps, {curve['episodes']} episodes, run folder {run_dir}/")
+    if curve["stable_from_episode"] is not None:
+        print(f"reward stable from episode {curve['stable_from_episode']} (curve: {run_dir / 'curve.png'})")
+    if interrupted:
+        raise KeyboardInterrupt
+    return run_dir
+
+
+def _in_process_env(venv: Any) -> Any:
+    """The training env that lives in this process, if any (libsumo allows one simulation per process)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.vecenv import HybridVecEnv
+
+    inner = getattr(venv, "venv", venv)  # under VecMonitor
+    if isinstance(inner, HybridVecEnv):
+        inner = inner.local
+    return inner.envs[0] if isinstance(inner, DummyVecEnv) else None
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    # Ctrl-C (and a polite kill) must reach us as KeyboardInterrupt, so the model is saved, even when
+    # we were started from a shell that ignores SIGINT for background jobs (nohup, CI)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, _interrupt)
+        signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        train(args)
+    except SumoEnvError as exc:
+        print(f"train: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

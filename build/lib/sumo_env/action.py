@@ -1,0 +1,87 @@
+"""The one place where an action becomes a physical command.
+
+The action is ``Box(-1, 1, (2,))`` = ``[throttle, steering]`` (the paper's continuous
+space):
+
+* ``throttle`` in [-1, 0] brakes linearly up to :data:`MAX_BRAKE`; in [0, 1] it
+  accelerates linearly up to :data:`MAX_ACCEL`. The env integrates speed itself and
+  clamps it to ``[0, max_speed]``.
+* ``steering`` is a *lateral-velocity command relative to the lane*, ``+1`` = the most
+  to the right (the paper: -1 maximum left, +1 maximum right): the ego moves sideways at
+  ``-steering * MAX_LATERAL_SPEED`` m/s (left positive). ``0`` keeps the current offset
+  from the lane centre while the lane curves, so a policy steers relative to the road,
+  the same on every backend. On SUMO this becomes a sublane move; on highway-env a small
+  controller turns it into a steering angle.
+
+An action that is not finite is refused (:class:`~sumo_env.errors.ActionError`);
+finite values outside [-1, 1] are clipped, as SB3 policies' Gaussian samples are.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sumo_env.errors import ActionError
+
+#: Acceleration at throttle +1 (m/s^2).
+MAX_ACCEL = 3.0
+#: Deceleration at throttle -1 (m/s^2), positive number.
+MAX_BRAKE = 6.0
+#: Lateral speed at |steering| = 1 (m/s).
+MAX_LATERAL_SPEED = 1.5
+
+
+@dataclass(frozen=True)
+class Command:
+    """A physical command for one control period, the backends' only input."""
+
+    acceleration: float
+    """Longitudinal acceleration (m/s^2), already clamped to [-MAX_BRAKE, MAX_ACCEL]."""
+    lateral_speed: float
+    """Lateral speed relative to the lane (m/s, + = left)."""
+    steering: float = 0.0
+    """The raw steering action in [-1, 1], for highway-env's native steering-angle mode only."""
+
+
+def validate(action: object) -> np.ndarray:
+    """Return ``action`` clipped to [-1, 1] as a float array of shape (2,), or raise :class:`ActionError`."""
+    if isinstance(action, np.ndarray) and action.shape == (2,):  # the common case, without numpy overhead
+        throttle, steering = float(action[0]), float(action[1])
+        if not (math.isfinite(throttle) and math.isfinite(steering)):
+            raise ActionError(f"action must be finite, got {[throttle, steering]} (NaN or infinity from the policy?)")
+        return np.array((min(1.0, max(-1.0, throttle)), min(1.0, max(-1.0, steering))))
+    try:
+        array = np.asarray(action, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise ActionError(f"action must be 2 numbers [throttle, steering], got {action!r}") from exc
+    if array.shape != (2,):
+        raise ActionError(f"action must have shape (2,) [throttle, steering], got shape {np.shape(action)}")
+    if not np.all(np.isfinite(array)):
+        raise ActionError(f"action must be finite, got {array.tolist()} (NaN or infinity from the policy?)")
+    return np.clip(array, -1.0, 1.0)
+
+
+def to_command(action: np.ndarray) -> Command:
+    """Map a validated, clipped action to a :class:`Command`."""
+    throttle, steering = float(action[0]), float(action[1])
+    acceleration = throttle * (MAX_ACCEL if throttle >= 0 else MAX_BRAKE)
+    return Command(acceleration=acceleration, lateral_speed=-steering * MAX_LATERAL_SPEED, steering=steering)
+
+
+def throttle_for(acceleration: float) -> float:
+    """Inverse of the throttle mapping: the throttle that asks for ``acceleration`` (clipped)."""
+    scale = MAX_ACCEL if acceleration >= 0 else MAX_BRAKE
+    return float(min(1.0, max(-1.0, acceleration / scale)))
+
+
+def steering_for(lateral_speed: float) -> float:
+    """Inverse of the steering mapping: the steering that asks for ``lateral_speed`` (left +)."""
+    return float(min(1.0, max(-1.0, -lateral_speed / MAX_LATERAL_SPEED)))
+
+
+def integrate_speed(speed: float, acceleration: float, dt: float, max_speed: float) -> float:
+    """Speed after ``dt`` seconds at ``acceleration``, clamped to [0, max_speed]."""
+    return min(max_speed, max(0.0, speed + acceleration * dt)) if math.isfinite(speed) else 0.0

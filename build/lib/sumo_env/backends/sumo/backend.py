@@ -1,0 +1,482 @@
+"""Drive a SUMO roundabout through libsumo (or traci) and report backend-neutral frames.
+
+Episode life cycle:
+
+1. A seeded ``reset`` (re)starts SUMO with ``--seed``, simulates the scenario's warm-up
+   and saves a small pool of traffic states (``saveState``), a few seconds apart
+   (:class:`~sumo_env.backends.pool.StatePool`, shared with the highway backend).
+2. Every ``reset`` loads one pool state (``loadState``, a few ms, no restart) chosen
+   by the env's seeded generator. SUMO's random generator is *not* restored with the
+   state, so human drivers behave differently each episode while a given seed still
+   replays the same sequence of episodes; and every few resets the newest state is
+   simulated on and saved over the oldest, so the traffic keeps evolving over training.
+3. The ego is inserted on a random entry with a random exit, its route planned by SUMO.
+   Its speed is set each simulation step from the commanded acceleration
+   (``setSpeed``), its lateral motion is a sublane move (``changeSublane``) relative to
+   the lane; SUMO's safe-speed and right-of-way checks are off unless
+   ``sumo_safety=True``.
+4. Each step reports collisions (junctions included), arrival, a lane that cannot
+   continue the route, and a teleport of the ego.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tempfile
+import weakref
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sumo_env.action import Command, integrate_speed
+from sumo_env.backends.base import WRONG_LANE_HORIZON
+from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
+from sumo_env.backends.sumo import demand
+from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
+from sumo_env.config import EnvConfig
+from sumo_env.errors import ConfigError, ScenarioError
+from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first
+from sumo_env.render import TopDownRenderer
+from sumo_env.scenarios import Scenario
+
+EGO = "ego"
+# traci constants (plain ints, identical in libsumo)
+VAR_SPEED, VAR_POSITION, VAR_ANGLE = 0x40, 0x42, 0x43
+VAR_LANE_ID, VAR_LANEPOSITION, VAR_SPEED_LAT, VAR_LANEPOSITION_LAT = 0x51, 0x56, 0x32, 0xB8
+VAR_DISTANCE = 0x84
+CMD_GET_VEHICLE_VARIABLE = 0xA4
+EGO_VARIABLES = (
+    VAR_POSITION,
+    VAR_SPEED,
+    VAR_ANGLE,
+    VAR_SPEED_LAT,
+    VAR_LANEPOSITION_LAT,
+    VAR_LANE_ID,
+    VAR_LANEPOSITION,
+    VAR_DISTANCE,
+)
+NEIGHBOUR_VARIABLES = (VAR_POSITION, VAR_SPEED, VAR_ANGLE, VAR_SPEED_LAT, VAR_LANEPOSITION_LAT)
+
+#: Speed mode with SUMO's checks off (only "disregard right of way in intersections" set).
+SPEED_MODE_UNSAFE = 32
+#: SUMO's default speed mode: safe speed, accel/decel bounds, right of way.
+SPEED_MODE_SAFE = 31
+#: No lane changes of SUMO's own; TraCI sublane requests ignore others (0) or respect their gaps (512).
+LANE_CHANGE_MODE_UNSAFE = 0
+LANE_CHANGE_MODE_SAFE = 512
+
+#: Give up inserting the ego after this many simulated seconds of a blocked entry.
+MAX_INSERTION_WAIT = 30.0
+#: Look-ahead (m) for the leader and junction foes used in the TTC.
+TTC_LOOKAHEAD = 60.0
+
+#: The backend that holds this process's one libsumo simulation.
+_LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
+
+
+class SumoBackend:
+    """A :class:`~sumo_env.backends.base.Backend` on SUMO (see module docstring)."""
+
+    def __init__(self, config: EnvConfig, scenario: Scenario):
+        self.config = config
+        self.scenario = scenario
+        self.network = RoundaboutNetwork(scenario.network, require_roundabout=scenario.roundabout)
+        self.reference_point = self.network.reference_point
+        self.ego_pairs = self._ego_pairs()
+        self._routes: dict[tuple[str, str], tuple[str, ...]] = {}
+        self._tmp = tempfile.TemporaryDirectory(prefix="sumo_env_")
+        tmp = Path(self._tmp.name)
+        if scenario.routes is None:
+            traffic = dataclasses.replace(
+                scenario.traffic, vehicles_per_hour=scenario.traffic.vehicles_per_hour * config.demand_scale
+            )
+            self._route_files = [demand.write_routes(tmp / "demand.rou.xml", self.network.od_pairs, traffic)]
+        else:
+            check_routes_file(scenario.routes)
+            ego_file = tmp / "ego.rou.xml"
+            ego_file.write_text(demand.ego_type_xml())
+            self._route_files = [ego_file, scenario.routes]
+        self.pool = StatePool(self, scenario.episode.warmup)
+        self._state_files = [tmp / f"state{i}.xml.gz" for i in range(self.pool.size)]
+        self._sim: Any = None
+        self._seed: int | None = None
+        self._t0 = 0.0
+        self._ego_min_gap = 0.0
+        self._route_length = 0.0
+        self._lane_cache: dict[str, tuple[float, float]] = {}
+        self._best_lane_cache: dict[str, tuple[float, bool]] = {}
+        self._episode: dict[str, Any] = {}
+        self._last: Frame | None = None
+        """The frame of the episode's last step; None when no episode is running."""
+        self._type_sizes: dict[str, tuple[float, float]] = {}
+        self._renderer: TopDownRenderer | None = None
+        self._view_centre = self.reference_point
+
+    # ------------------------------------------------------------------ set-up
+    def _ego_pairs(self) -> list[tuple[str, str]]:
+        """(entry, exit) pairs the ego may drive, each checked to have a route."""
+        wanted_entries = self.scenario.ego.entries or self.network.entries
+        wanted_exits = self.scenario.ego.exits or self.network.exits
+        for edge in (*wanted_entries, *wanted_exits):
+            if not self.network.net.hasEdge(edge):
+                raise ScenarioError(f"scenario {self.scenario.name}: ego edge {edge!r} is not in {self.network.path.name}")
+        explicit = bool(self.scenario.ego.entries and self.scenario.ego.exits)
+        pairs = []
+        for entry in wanted_entries:
+            for exit_ in wanted_exits:
+                if not explicit and self.network.is_u_turn(entry, exit_):
+                    continue
+                if explicit:
+                    self.network.route(entry, exit_)  # raises with the pair named
+                    pairs.append((entry, exit_))
+                elif (entry, exit_) in self.network.od_pairs:
+                    pairs.append((entry, exit_))
+        if not pairs:
+            raise ScenarioError(f"scenario {self.scenario.name}: no entry has a route to any exit")
+        return pairs
+
+    def _sumo_args(self, seed: int) -> list[str]:
+        args = [
+            "-n",
+            str(self.scenario.network),
+            "-r",
+            ",".join(str(p) for p in self._route_files),
+            "--step-length",
+            str(self.config.step_length),
+            "--lateral-resolution",
+            "0.8",
+            "--collision.action",
+            "warn",
+            "--collision.check-junctions",
+            "true",
+            "--collision.mingap-factor",
+            "0",
+            "--time-to-teleport",
+            "30",
+            "--seed",
+            str(seed),
+            "--save-state.rng",
+            "false",
+            "--save-state.precision",
+            "8",
+            "--no-step-log",
+            "true",
+            "--no-warnings",
+            "true",
+            "--duration-log.disable",
+            "true",
+        ]
+        return args
+
+    # -------------------------------------------------------------- state pool (PoolHost)
+    def restart(self, seed: int) -> None:
+        """(Re)start SUMO with ``--seed`` (a reload after the first start) and no traffic yet."""
+        global _LIBSUMO_OWNER
+        seed = seed % MAX_SIMULATOR_SEED
+        args = self._sumo_args(seed)
+        if self._sim is None:
+            if self.config.sumo_interface == "libsumo":
+                import libsumo
+
+                owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
+                if owner is not None and owner is not self:
+                    raise ConfigError(
+                        "libsumo runs one simulation per process and another env holds it: close that env first, "
+                        "use sumo_interface='traci', or run envs in subprocesses (SubprocVecEnv)"
+                    )
+                libsumo.start(["sumo", *args])
+                _LIBSUMO_OWNER = weakref.ref(self)
+                self._sim = libsumo
+            else:
+                import sumo as sumo_wheel
+                import traci
+
+                binary = "sumo-gui" if self.config.sumo_gui else "sumo"
+                exe = str(Path(sumo_wheel.SUMO_HOME) / "bin" / binary)
+                label = f"sumo_env_{id(self)}"
+                gui = ["--start", "true", "--quit-on-end", "true"] if self.config.sumo_gui else []
+                traci.start([exe, *args, *gui], label=label)
+                self._sim = traci.getConnection(label)
+        else:
+            self._sim.load(args)
+        self._seed = seed
+
+    def simulate(self, seconds: float) -> None:
+        step = self._sim.simulationStep
+        for _ in range(round(seconds / self.config.step_length)):
+            step()
+
+    def save(self, slot: int) -> None:
+        self._sim.simulation.saveState(str(self._state_files[slot]))
+
+    def load(self, slot: int) -> None:
+        self._sim.simulation.loadState(str(self._state_files[slot]))
+
+    # ---------------------------------------------------------------- episode
+    def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
+        self.pool.begin_episode(seed, rng)
+        sim = self._sim
+        self._t0 = sim.simulation.getTime()
+        if route is None:
+            entry, exit_ = self.ego_pairs[int(rng.integers(len(self.ego_pairs)))]
+        else:
+            entry, exit_ = route
+        edges = self._routes.get((entry, exit_))
+        if edges is None:
+            edges = self._routes[(entry, exit_)] = self.network.route(entry, exit_)
+        route_id = f"ego_{entry}_{exit_}"
+        if route_id not in sim.route.getIDList():  # known already from an earlier episode of this run
+            sim.route.add(route_id, list(edges))
+        sim.vehicle.add(
+            EGO,
+            route_id,
+            typeID=demand.EGO_TYPE,
+            depart="now",
+            departLane="best",
+            departPos="base",
+            departSpeed=str(self.scenario.ego.depart_speed),
+        )
+        for _ in range(round(MAX_INSERTION_WAIT / self.config.step_length)):
+            sim.simulationStep()
+            if EGO in sim.simulation.getDepartedIDList():
+                break
+        else:
+            raise ScenarioError(
+                f"scenario {self.scenario.name}: the ego could not enter {entry!r} within {MAX_INSERTION_WAIT} s "
+                "(entry blocked by traffic)"
+            )
+        safety = self.config.sumo_safety
+        sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
+        sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+        if self.config.sumo_gui:
+            sim.gui.trackVehicle("View #0", EGO)
+            sim.gui.setZoom("View #0", 800)
+        sim.vehicle.subscribe(EGO, EGO_VARIABLES)
+        sim.vehicle.subscribeContext(EGO, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
+        self._best_lane_cache.clear()
+        self._ego_min_gap = sim.vehicle.getMinGap(EGO)
+        self._route_length = sum(self.network.edge_length(e) for e in edges)
+        self._episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
+        self._last = self._frame(collided=False)
+        return self._last
+
+    def step(self, command: Command) -> Frame:
+        if self._last is None:
+            raise RuntimeError("step() after the episode ended: call reset()")
+        sim = self._sim
+        vehicle, simulation = sim.vehicle, sim.simulation
+        dt = self.config.step_length
+        speed0 = speed = self._last.ego.speed
+        collided = arrived = teleported = False
+        vehicle.changeSublane(EGO, command.lateral_speed * self.config.control_period)
+        for _ in range(self.config.substeps):
+            speed = integrate_speed(speed, command.acceleration, dt, self.config.max_speed)
+            vehicle.setSpeed(EGO, speed)
+            sim.simulationStep()
+            for collision in simulation.getCollisions():
+                if collision.collider == EGO or collision.victim == EGO:
+                    collided = True
+            if EGO in simulation.getArrivedIDList():
+                arrived = True
+            if EGO in simulation.getStartingTeleportIDList():
+                teleported = True
+            if collided or arrived or teleported:
+                break
+        if arrived or teleported:  # the ego has left the simulation: its last seen state stands
+            last = self._last
+            self._last = None
+            return Frame(
+                time=simulation.getTime() - self._t0,
+                ego=last.ego,
+                neighbours=last.neighbours,
+                ttc=math.inf,
+                collided=collided,
+                arrived=arrived,
+                teleported=teleported,
+                progress=self._route_length if arrived else last.progress,
+                route_length=self._route_length,
+            )
+        frame = self._frame(collided, speed0=speed0)
+        self._last = None if (collided or frame.wrong_lane) else frame
+        return frame
+
+    def _frame(self, collided: bool, speed0: float | None = None) -> Frame:
+        """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
+        sim = self._sim
+        ego = sim.vehicle.getSubscriptionResults(EGO)
+        context = sim.vehicle.getContextSubscriptionResults(EGO)
+        x, y = ego[VAR_POSITION]
+        speed = ego[VAR_SPEED]
+        lane = ego[VAR_LANE_ID]
+        lane_width, speed_limit = self._lane(lane)
+        lateral_speed = ego[VAR_SPEED_LAT]
+        lane_offset = ego[VAR_LANEPOSITION_LAT]
+        shift, continues = self._best_lane(lane)
+        heading = math.radians(90.0 - ego[VAR_ANGLE])
+        acceleration = 0.0 if speed0 is None else (speed - speed0) / self.config.control_period
+        ego_state = EgoState(
+            x=x,
+            y=y,
+            speed=speed,
+            heading=heading,
+            acceleration=acceleration,
+            lane_offset=lane_offset,
+            lane_width=lane_width,
+            lane_heading_difference=math.atan2(lateral_speed, speed) if speed > 1e-3 else 0.0,
+            route_lane_offset=lane_offset + shift * lane_width,
+            speed_limit=speed_limit,
+        )
+        wrong_lane = False
+        if not continues:
+            remaining = sim.lane.getLength(lane) - ego[VAR_LANEPOSITION]
+            wrong_lane = remaining < max(2.0, speed * WRONG_LANE_HORIZON)
+        return Frame(
+            time=sim.simulation.getTime() - self._t0,
+            ego=ego_state,
+            neighbours=self._neighbours(context, x, y),
+            ttc=self._ttc(context, speed),
+            collided=collided,
+            wrong_lane=wrong_lane,
+            progress=ego[VAR_DISTANCE],
+            route_length=self._route_length,
+        )
+
+    def _lane(self, lane: str) -> tuple[float, float]:
+        cached = self._lane_cache.get(lane)
+        if cached is None:
+            cached = (self._sim.lane.getWidth(lane), self._sim.lane.getMaxSpeed(lane))
+            self._lane_cache[lane] = cached
+        return cached
+
+    def _best_lane(self, lane: str) -> tuple[float, bool]:
+        """(lanes to shift left to reach a lane continuing the route, current lane continues)."""
+        cached = self._best_lane_cache.get(lane)
+        if cached is None:
+            best = self._sim.vehicle.getBestLanes(EGO)
+            ids = [b[0] for b in best]
+            if lane not in ids:  # internal junction lane: follows its connection
+                cached = (0.0, True)
+            else:
+                here = ids.index(lane)
+                continuing = [i for i, b in enumerate(best) if b[4]]
+                if best[here][4] or not continuing:
+                    cached = (0.0, bool(best[here][4]))
+                else:
+                    target = min(continuing, key=lambda i: abs(i - here))
+                    cached = (float(here - target), False)
+            self._best_lane_cache[lane] = cached
+        return cached
+
+    def _neighbours(self, context: dict[str, dict[int, Any]], x: float, y: float) -> tuple[Neighbour, ...]:
+        rows = []
+        for vid, v in context.items():
+            if vid == EGO:
+                continue
+            px, py = v[VAR_POSITION]
+            speed = v[VAR_SPEED]
+            heading = math.radians(90.0 - v[VAR_ANGLE])
+            lateral = v[VAR_SPEED_LAT]
+            rows.append(
+                (
+                    px,
+                    py,
+                    speed * math.cos(heading),
+                    speed * math.sin(heading),
+                    math.atan2(lateral, speed) if speed > 1e-3 else 0.0,
+                    v[VAR_LANEPOSITION_LAT],
+                    math.hypot(px - x, py - y),
+                )
+            )
+        rows.sort(key=nearest_first)
+        return tuple(rows)
+
+    def _speed_of(self, context: dict[str, dict[int, Any]], vid: str) -> float:
+        seen = context.get(vid)
+        return float(seen[VAR_SPEED]) if seen is not None else float(self._sim.vehicle.getSpeed(vid))
+
+    def _ttc(self, context: dict[str, dict[int, Any]], speed: float) -> float:
+        """Min of the leader's TTC and the junction foes' (time until both occupy the conflict area)."""
+        vehicle = self._sim.vehicle
+        ttc = math.inf
+        leader = vehicle.getLeader(EGO, TTC_LOOKAHEAD)
+        if leader and leader[0]:
+            gap = leader[1] + self._ego_min_gap
+            closing = speed - self._speed_of(context, leader[0])
+            if closing > 1e-6:
+                ttc = max(0.0, gap) / closing
+        if speed > 0.1:
+            for foe in vehicle.getJunctionFoes(EGO, TTC_LOOKAHEAD):
+                foe_id, ego_dist, foe_dist, ego_exit, foe_exit = foe[:5]
+                if ego_dist < 0 and ego_exit < 0:
+                    continue
+                foe_speed = self._speed_of(context, foe_id)
+                ego_in, ego_out = max(0.0, ego_dist) / speed, max(0.0, ego_exit) / speed
+                if foe_speed > 0.1:
+                    foe_in, foe_out = max(0.0, foe_dist) / foe_speed, max(0.0, foe_exit) / foe_speed
+                elif foe_dist <= 0 <= foe_exit:  # standing inside the conflict area
+                    foe_in, foe_out = 0.0, math.inf
+                else:
+                    continue
+                if ego_in <= foe_out and foe_in <= ego_out:
+                    ttc = min(ttc, max(ego_in, foe_in))
+        return ttc
+
+    def episode_info(self) -> dict[str, Any]:
+        return dict(self._episode)
+
+    # ---------------------------------------------------------------- rendering
+    def road_geometry(self) -> RoadGeometry:
+        net = self.network.net
+        lanes = [(np.array(lane.getShape()), float(lane.getWidth())) for edge in net.getEdges() for lane in edge.getLanes()]
+        areas = [np.array(node.getShape()) for node in net.getNodes() if len(node.getShape()) >= 3]
+        return RoadGeometry(lanes=lanes, areas=areas)
+
+    def render(self, size: int, view_radius: float) -> np.ndarray:
+        """This project's top-down image (:mod:`sumo_env.render`): the network, every vehicle, the target exit."""
+        if self._sim is None:
+            raise RuntimeError("render() before reset()")
+        if self._renderer is None or (self._renderer.size, self._renderer.view_radius) != (size, view_radius):
+            self._renderer = TopDownRenderer(self.road_geometry(), size, view_radius)
+        boxes = self._vehicle_boxes()
+        ego = next((b for b in boxes if b.ego), None)  # the ego's box centre (SUMO reports its front bumper)
+        if ego is not None:
+            self._view_centre = (ego.x, ego.y)  # kept for the image after the ego has left (arrival)
+        return self._renderer.draw(boxes, centre=self._view_centre, target=self._target_shape())
+
+    def show(self, size: int, view_radius: float) -> None:
+        """Human mode: sumo-gui tracks the ego by itself."""
+
+    def _vehicle_boxes(self) -> list[VehicleBox]:
+        vehicle = self._sim.vehicle
+        boxes = []
+        for vid in vehicle.getIDList():
+            x, y = vehicle.getPosition(vid)  # SUMO's position is the front bumper's centre
+            heading = math.radians(90.0 - vehicle.getAngle(vid))
+            type_id = vehicle.getTypeID(vid)
+            size = self._type_sizes.get(type_id)
+            if size is None:
+                size = self._type_sizes[type_id] = (vehicle.getLength(vid), vehicle.getWidth(vid))
+            length, width = size
+            cx, cy = x - 0.5 * length * math.cos(heading), y - 0.5 * length * math.sin(heading)
+            boxes.append(VehicleBox(cx, cy, heading, length, width, ego=vid == EGO))
+        return boxes
+
+    def _target_shape(self) -> np.ndarray | None:
+        exit_edge = self._episode.get("exit")
+        if not exit_edge:
+            return None
+        return np.array(self.network.net.getEdge(exit_edge).getLanes()[0].getShape())
+
+    def close(self) -> None:
+        global _LIBSUMO_OWNER
+        if _LIBSUMO_OWNER is not None and _LIBSUMO_OWNER() is self:
+            _LIBSUMO_OWNER = None
+        if self._sim is not None:
+            try:
+                self._sim.close()
+            except Exception:  # noqa: BLE001 - closing a dead connection is not an error
+                pass
+            self._sim = None
+        self._tmp.cleanup()

@@ -1,0 +1,157 @@
+"""What a SUMO network offers the driving task, derived from its structure alone.
+
+Roundabouts come from ``sumolib`` (an explicit ``<roundabout>`` element or netconvert's
+guess); entries and exits are the edges that join a ring node from outside the ring,
+never read from edge names, so a network drawn in netedit works as one built from
+plain XML.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.sax
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from xml.etree import ElementTree
+
+import sumolib
+
+from sumo_env.errors import ScenarioError
+
+PASSENGER = "passenger"
+
+
+@dataclass(frozen=True)
+class Ring:
+    """One roundabout: its nodes, ring edges and the edges that enter and leave it."""
+
+    nodes: tuple[str, ...]
+    edges: tuple[str, ...]
+    entries: tuple[str, ...]
+    exits: tuple[str, ...]
+    centre: tuple[float, float]
+    radius: float
+    lanes: int
+
+
+class RoundaboutNetwork:
+    """A parsed SUMO network with at least one roundabout (or, with ``require_roundabout=False``,
+    a corridor such as a highway or a merge, whose entries and exits are its fringe edges)."""
+
+    def __init__(self, path: str | Path, require_roundabout: bool = True):
+        self.path = Path(path)
+        if not self.path.is_file():
+            raise ScenarioError(f"network file {self.path} does not exist")
+        try:
+            self.net = sumolib.net.readNet(str(self.path), withInternal=False)
+        except (xml.sax.SAXException, ValueError, KeyError, AttributeError, IndexError) as exc:
+            raise ScenarioError(f"network file {self.path} does not parse: {_one_line(exc)}") from exc
+        if not self.net.getEdges():
+            raise ScenarioError(f"network file {self.path} has no edges (is it a SUMO .net.xml?)")
+        self.rings = tuple(self._ring(r) for r in self.net.getRoundabouts())
+        if not self.rings and require_roundabout:
+            raise ScenarioError(f"network {self.path} has no roundabout (no <roundabout> element, and netconvert found none)")
+        drivable = [e for e in self.net.getEdges() if _drivable(e)]
+        self._fringe_in = tuple(e.getID() for e in drivable if not any(_drivable(i) for i in e.getFromNode().getIncoming()))
+        self._fringe_out = tuple(e.getID() for e in drivable if not any(_drivable(o) for o in e.getToNode().getOutgoing()))
+
+    def _ring(self, roundabout: sumolib.net.roundabout.Roundabout) -> Ring:
+        ring_edges = set(roundabout.getEdges())
+        node_ids = tuple(roundabout.getNodes())
+        entries: list[str] = []
+        exits: list[str] = []
+        for node_id in node_ids:
+            node = self.net.getNode(node_id)
+            entries += [e.getID() for e in node.getIncoming() if e.getID() not in ring_edges and _drivable(e)]
+            exits += [e.getID() for e in node.getOutgoing() if e.getID() not in ring_edges and _drivable(e)]
+        coords = [self.net.getNode(n).getCoord() for n in node_ids]
+        cx = sum(c[0] for c in coords) / len(coords)
+        cy = sum(c[1] for c in coords) / len(coords)
+        radius = sum(math.hypot(c[0] - cx, c[1] - cy) for c in coords) / len(coords)
+        lanes = max(self.net.getEdge(e).getLaneNumber() for e in ring_edges)
+        return Ring(node_ids, tuple(sorted(ring_edges)), tuple(entries), tuple(exits), (cx, cy), radius, lanes)
+
+    @property
+    def entries(self) -> tuple[str, ...]:
+        """Every edge that enters a roundabout (on a corridor: every edge where traffic comes in)."""
+        return tuple(e for r in self.rings for e in r.entries) if self.rings else self._fringe_in
+
+    @property
+    def exits(self) -> tuple[str, ...]:
+        """Every edge that leaves a roundabout (on a corridor: every edge where traffic leaves)."""
+        return tuple(e for r in self.rings for e in r.exits) if self.rings else self._fringe_out
+
+    @property
+    def reference_point(self) -> tuple[float, float]:
+        """The origin of the ego's observed position: the first roundabout's centre, else the network's."""
+        if self.rings:
+            return self.rings[0].centre
+        (xmin, ymin), (xmax, ymax) = self.net.getBBoxXY()
+        return ((xmin + xmax) / 2, (ymin + ymax) / 2)
+
+    def route(self, entry: str, exit_: str) -> tuple[str, ...]:
+        """Edges from ``entry`` to ``exit_`` (shortest path), or :class:`ScenarioError`."""
+        for edge in (entry, exit_):
+            if not self.net.hasEdge(edge):
+                raise ScenarioError(f"network {self.path.name} has no edge {edge!r}")
+        path, _cost = self.net.getShortestPath(self.net.getEdge(entry), self.net.getEdge(exit_), vClass=PASSENGER)
+        if not path:
+            raise ScenarioError(f"network {self.path.name}: no route from entry {entry!r} to exit {exit_!r}")
+        return tuple(e.getID() for e in path)
+
+    def is_u_turn(self, entry: str, exit_: str) -> bool:
+        """True when ``exit_`` leads back to where ``entry`` came from (same arm)."""
+        a, b = self.net.getEdge(entry), self.net.getEdge(exit_)
+        return a.getFromNode().getID() == b.getToNode().getID()
+
+    @cached_property
+    def od_pairs(self) -> tuple[tuple[str, str], ...]:
+        """Every (entry, exit) pair with a route, U-turns excluded: the human demand's pairs."""
+        pairs = []
+        for entry in self.entries:
+            for exit_ in self.exits:
+                if self.is_u_turn(entry, exit_):
+                    continue
+                path, _ = self.net.getShortestPath(self.net.getEdge(entry), self.net.getEdge(exit_), vClass=PASSENGER)
+                if path:
+                    pairs.append((entry, exit_))
+        return tuple(pairs)
+
+    def edge_length(self, edge: str) -> float:
+        return float(self.net.getEdge(edge).getLength())
+
+
+def _drivable(edge: sumolib.net.edge.Edge) -> bool:
+    return bool(edge.allows(PASSENGER))
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+#: Lane-change models SUMO accepts when the sublane model is on (--lateral-resolution).
+SUBLANE_LANE_CHANGE_MODELS = ("SL2015",)
+
+
+def check_routes_file(path: str | Path) -> list[str]:
+    """The vType ids of a route file, or :class:`ScenarioError` for one the sublane model refuses.
+
+    SUMO refuses an explicit ``laneChangeModel`` other than SL2015 once ``--lateral-resolution``
+    is set, which the ego's lateral control needs; a vType without one gets SL2015.
+    """
+    path = Path(path)
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError) as exc:
+        raise ScenarioError(f"routes file {path} does not parse: {_one_line(exc)}") from exc
+    types = []
+    for vtype in root.iter("vType"):
+        model = vtype.get("laneChangeModel")
+        if model is not None and model not in SUBLANE_LANE_CHANGE_MODELS:
+            raise ScenarioError(
+                f"routes file {path}: vType {vtype.get('id')!r} uses laneChangeModel={model!r}, which SUMO's sublane "
+                'model refuses; use laneChangeModel="SL2015" or leave it out'
+            )
+        types.append(str(vtype.get("id")))
+    return types

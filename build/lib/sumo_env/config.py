@@ -1,0 +1,271 @@
+"""Typed, frozen configuration of the driving environment.
+
+Every option has a docstring; unknown keys are an error (:func:`from_mapping`), never
+silently dropped. Variants are made with :func:`dataclasses.replace`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import sys
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
+
+from sumo_env.errors import ConfigError
+
+if TYPE_CHECKING:
+    from sumo_env.scenarios import Scenario
+
+T = TypeVar("T")
+
+COORDINATES = ("ego", "relative", "absolute")
+SUMO_INTERFACES = ("libsumo", "traci")
+STEERING_MODES = ("lateral", "angle")
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Weights and clips of the paper's integrated reward (equations 1-12)."""
+
+    safe: float = 0.6
+    """Weight of R_safe in R_total (eq. 12)."""
+    efficient: float = 0.25
+    """Weight of R_efficient in R_total (eq. 12)."""
+    comfort: float = 0.1
+    """Weight of R_comfort in R_total (eq. 12)."""
+    energy: float = 0.05
+    """Weight of R_energy in R_total (eq. 12)."""
+    arrive: float = 1.0
+    """Weight of R_arrive in R_total (eq. 12)."""
+    collision: float = 0.0
+    """Extra reward on the step of a collision (the paper has none: 0). Use a negative value to penalise."""
+    offset: float = 0.0
+    """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
+    paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""
+    ttc_weight: float = 0.7
+    """Share of R_TTC in R_safe (eq. 3)."""
+    lane_centering_weight: float = 0.3
+    """Share of R_LC in R_safe (eq. 3)."""
+    ttc_threshold: float = 3.0
+    """The 3 s of eq. 2: R_TTC = 1 - ttc_threshold / TTC."""
+    ttc_floor: float = -5.0
+    """Lower clip of R_TTC (eq. 2 tends to minus infinity as TTC -> 0); -5 is reached at TTC = 0.5 s."""
+
+    def __post_init__(self) -> None:
+        check_types(self, "reward")
+        if not self.ttc_threshold > 0:
+            raise ConfigError(f"reward.ttc_threshold must be > 0, got {self.ttc_threshold}")
+        if self.ttc_floor > 0:
+            raise ConfigError(f"reward.ttc_floor must be <= 0, got {self.ttc_floor}")
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Options of ``sumo_env/Roundabout-v0``, given as ``gym.make`` keyword arguments."""
+
+    backend: str = "sumo"
+    """Simulator: "sumo" (libsumo/traci) or "highway" (highway-env)."""
+    scenario: str | Scenario = "roundabout"
+    """A shipped scenario's name, a scenario folder, a scenario .toml or a .net.xml path, or a resolved
+    :class:`~sumo_env.scenarios.Scenario`; resolved once, here (:func:`~sumo_env.scenarios.load_scenario`)."""
+    neighbours: int = 8
+    """Number of nearest vehicles observed (rows after the ego row)."""
+    control_period: float = 0.5
+    """Seconds of simulated time per env step (a multiple of step_length)."""
+    step_length: float = 0.1
+    """Simulator integration step in seconds."""
+    sumo_safety: bool = False
+    """Let SUMO's own safe-speed and right-of-way checks override the ego (off: a bad policy can crash)."""
+    coordinates: str = "ego"
+    """Neighbour rows: "ego" (relative, rotated into the ego's heading), "relative" (world axes) or "absolute"."""
+    sensing_radius: float = 60.0
+    """Vehicles farther than this (m) from the ego are not observed."""
+    position_scale: float = 150.0
+    """Positions are divided by this (m) and clipped to [-1, 1]."""
+    speed_scale: float = 20.0
+    """Velocities are divided by this (m/s) and clipped to [-1, 1]."""
+    max_speed: float = 20.0
+    """The ego's maximum achievable speed v_max (m/s): the env clamps to it; used in eq. 5 and VSP_max."""
+    demand_scale: float = 1.0
+    """Multiplies the scenario's human demand (veh/h per entry->exit pair), on both backends."""
+    max_episode_time: float | None = None
+    """Simulated seconds before truncation; None takes the scenario's value."""
+    sumo_interface: str = "libsumo"
+    """SUMO backend only: "libsumo" (embedded, fast) or "traci" (socket; also serves sumo-gui)."""
+    sumo_gui: bool = False
+    """SUMO backend only: run sumo-gui (needs sumo_interface="traci" and a display)."""
+    steering_mode: str = "lateral"
+    """"lateral": steering is a lateral speed relative to the lane (both backends, the default);
+    "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway backend only)."""
+    render_size: int = 600
+    """Width and height (pixels) of render_mode="rgb_array" frames."""
+    render_view_radius: float = 60.0
+    """Half the width (m) of the area an rgb_array frame shows around the ego."""
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    """Reward weights and clips (a mapping of RewardConfig fields is accepted)."""
+
+    def __post_init__(self) -> None:
+        check_types(self, skip=("scenario",))
+        from sumo_env.scenarios import load_scenario  # scenarios builds on this module
+
+        object.__setattr__(self, "scenario", load_scenario(self.scenario))
+        if self.backend not in ("sumo", "highway"):
+            raise ConfigError(f"unknown backend {self.backend!r}: choose 'sumo' or 'highway'")
+        if self.coordinates not in COORDINATES:
+            raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
+        if self.sumo_interface not in SUMO_INTERFACES:
+            raise ConfigError(f"sumo_interface must be one of {SUMO_INTERFACES}, got {self.sumo_interface!r}")
+        self._check_backend_options()
+        if self.sumo_gui and self.sumo_interface != "traci":
+            raise ConfigError("sumo_gui=True needs sumo_interface='traci' (sumo-gui is unreliable through libsumo)")
+        if not (isinstance(self.neighbours, int) and 0 <= self.neighbours <= 64):
+            raise ConfigError(f"neighbours must be an integer in [0, 64], got {self.neighbours!r}")
+        if not self.step_length > 0:
+            raise ConfigError(f"step_length must be > 0, got {self.step_length}")
+        ratio = self.control_period / self.step_length
+        if self.control_period <= 0 or not math.isclose(ratio, round(ratio), abs_tol=1e-6):
+            raise ConfigError(
+                f"control_period ({self.control_period}) must be a positive multiple of step_length ({self.step_length})"
+            )
+        if not self.demand_scale >= 0:
+            raise ConfigError(f"demand_scale must be >= 0, got {self.demand_scale}")
+        if not (isinstance(self.render_size, int) and 32 <= self.render_size <= 4096):
+            raise ConfigError(f"render_size must be an integer in [32, 4096], got {self.render_size!r}")
+        for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed", "render_view_radius"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
+
+    def _check_backend_options(self) -> None:
+        """Options that only one backend understands are refused on the other, naming both."""
+        if self.steering_mode not in STEERING_MODES:
+            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
+        only = {"sumo": {"sumo_interface": "libsumo", "sumo_gui": False}, "highway": {"steering_mode": "lateral"}}
+        for owner, options in only.items():
+            for name, default in options.items():
+                if self.backend != owner and getattr(self, name) != default:
+                    raise ConfigError(
+                        f"option {name}={getattr(self, name)!r} is only supported by backend {owner!r}, "
+                        f"not by backend {self.backend!r}"
+                    )
+
+    @property
+    def substeps(self) -> int:
+        """Simulator steps per env step."""
+        return round(self.control_period / self.step_length)
+
+
+def from_mapping(cls: type[T], values: Mapping[str, Any], where: str = "") -> T:
+    """Build dataclass ``cls`` from ``values``, refusing unknown keys with a one-line message."""
+    if not isinstance(values, Mapping):
+        raise ConfigError(f"{where or cls.__name__} must be a mapping of options, got {type(values).__name__}")
+    check_keys(cls, values, where)
+    return cls(**values)
+
+
+def replace(config: T, **changes: Any) -> T:
+    """:func:`dataclasses.replace` with the same unknown-key check as :func:`from_mapping`."""
+    check_keys(type(config), changes)
+    return dataclasses.replace(config, **changes)  # type: ignore[type-var]
+
+
+def check_keys(cls: type, values: Mapping[str, Any], where: str = "") -> None:
+    """Raise :class:`ConfigError` naming every key of ``values`` that ``cls`` has no field for."""
+    known = [f.name for f in fields(cls)]
+    unknown = sorted(str(k) for k in set(values) - set(known))
+    if unknown:
+        prefix = f"{where}." if where else ""
+        raise ConfigError(
+            f"unknown option{'s' if len(unknown) > 1 else ''} {', '.join(prefix + k for k in unknown)} "
+            f"for {cls.__name__}; known: {', '.join(known)}"
+        )
+
+
+def check_types(obj: Any, where: str = "", skip: tuple[str, ...] = ()) -> None:
+    """Check (and normalise) every field of the frozen dataclass ``obj`` against its annotation.
+
+    Called from ``__post_init__``, so a config is typed however it is built (keywords, a
+    mapping, YAML, TOML). Numbers: ``int`` fields take integers only (never ``True``),
+    ``float`` fields integers or floats, made ``float``, and neither takes NaN or infinity;
+    ``bool`` takes ``True``/``False`` only (never ``"no"`` or ``1``); ``str`` a string;
+    ``tuple[str, ...]`` a list or tuple of strings; ``X | None`` also ``None``; a nested
+    dataclass an instance or a mapping of its fields. Raises a one-line :class:`ConfigError`.
+    """
+    prefix = f"{where}." if where else ""
+    for f in fields(obj):
+        if f.name in skip:
+            continue
+        value = getattr(obj, f.name)
+        checked = _checked(value, _annotation(type(obj), f.name), prefix + f.name)
+        if checked is not value:
+            object.__setattr__(obj, f.name, checked)
+
+
+@functools.cache
+def _annotation(cls: type, name: str) -> Any:
+    """The evaluated annotation of field ``name`` (annotations are strings under ``from __future__ import annotations``)."""
+    hint = next(f.type for f in fields(cls) if f.name == name)
+    return eval(hint, vars(sys.modules[cls.__module__])) if isinstance(hint, str) else hint  # noqa: S307 - our own source
+
+
+def _checked(value: Any, hint: Any, name: str) -> Any:
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        options = typing.get_args(hint)
+        if value is None and type(None) in options:
+            return None
+        errors = []
+        for option in options:
+            if option is type(None):
+                continue
+            try:
+                return _checked(value, option, name)
+            except ConfigError as exc:
+                errors.append(str(exc))
+        raise ConfigError(errors[0] if len(errors) == 1 else f"{name}: got {value!r}, which is none of {hint}")
+    if hint in (bool, int, float, str):
+        return _checked_scalar(value, hint, name)
+    if origin is dict or hint is dict:
+        if isinstance(value, Mapping):
+            return dict(value)
+        raise ConfigError(f"{name} must be a mapping, got {value!r}")
+    if origin is tuple:
+        if isinstance(value, list | tuple):
+            (item,) = {a for a in typing.get_args(hint) if a is not Ellipsis}
+            return tuple(_checked(v, item, f"{name}[{i}]") for i, v in enumerate(value))
+        raise ConfigError(f"{name} must be a list, got {value!r}")
+    if dataclasses.is_dataclass(hint):
+        if isinstance(value, hint):
+            return value
+        if isinstance(value, Mapping):
+            return from_mapping(hint, value, where=name)
+        raise ConfigError(f"{name} must be a mapping of {hint.__name__} options, got {value!r}")
+    return value
+
+
+def _checked_scalar(value: Any, hint: type, name: str) -> Any:
+    if hint is bool:
+        if isinstance(value, bool | np.bool_):
+            return bool(value)
+        raise ConfigError(f"{name} must be true or false, got {value!r}")
+    if hint is int:
+        if isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_):
+            return int(value)
+        raise ConfigError(f"{name} must be an integer, got {value!r}")
+    if hint is float:
+        if isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool | np.bool_):
+            if not math.isfinite(float(value)):
+                raise ConfigError(f"{name} must be a finite number, got {value!r}")
+            return float(value)
+        raise ConfigError(f"{name} must be a number, got {value!r}")
+    if hint is str:
+        if isinstance(value, str):
+            return value
+        raise ConfigError(f"{name} must be a string, got {value!r}")
+    return value

@@ -1,0 +1,175 @@
+"""The Gymnasium environment: one fixed ``step()`` over any backend."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from sumo_env import action as action_map
+from sumo_env import observation, reward
+from sumo_env.backends import configure_rendering, make_backend
+from sumo_env.backends.base import Backend
+from sumo_env.config import EnvConfig, from_mapping
+from sumo_env.errors import ConfigError
+from sumo_env.frame import Frame, leader
+from sumo_env.render import info_text, overlay_text
+from sumo_env.scenarios import Scenario
+
+RESET_OPTIONS = ("route",)
+
+
+class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Automated driving through a roundabout among human drivers (Yuan et al., the paper).
+
+    **Observation** ``Box(-1, 1, (1 + neighbours, 7), float32)``: Table I features
+    (presence, x, y, vx, vy, lane_heading_difference, lane_distance) of the ego, then of
+    the nearest vehicles; scaling and frames in :mod:`sumo_env.observation`.
+
+    **Action** ``Box(-1, 1, (2,), float32)`` = [throttle/brake, steering]; throttle maps to
+    an acceleration in [-6, 3] m/s^2, steering to a lateral speed relative to the lane
+    (+1 = 1.5 m/s to the right); see :mod:`sumo_env.action`. NaN or infinite actions raise
+    :class:`~sumo_env.errors.ActionError`.
+
+    **Reward** eq. 12 of the paper: ``0.6 R_safe + 0.25 R_efficient + 0.1 R_comfort
+    + 0.05 R_energy + R_arrive``; every term is in ``info["rewards"]``, weights in
+    ``reward=`` (:class:`~sumo_env.config.RewardConfig`), documented choices in
+    :mod:`sumo_env.reward`.
+
+    **Termination**: collision (reported on the step it happens), arrival at the target
+    exit, or running out of a lane that cannot continue the route. **Truncation**: the
+    scenario's ``max_time`` (or ``max_episode_time``), or SUMO teleporting the stuck ego.
+
+    **Arguments** (``gym.make`` keywords): every field of
+    :class:`~sumo_env.config.EnvConfig` (backend, scenario, neighbours, control_period,
+    sumo_safety, coordinates, ...). ``backend`` may also be a
+    :class:`~sumo_env.backends.base.Backend` object (tests use a fake one). Unknown
+    keywords raise :class:`~sumo_env.errors.ConfigError`.
+
+    **Reset options**: ``{"route": (entry_edge, exit_edge)}`` fixes the ego's route.
+
+    **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``lane_width``, ``heading_error``
+    (rad, to the lane), ``leader_gap`` / ``leader_speed`` (vehicle ahead in the lane, None if
+    none; :func:`sumo_env.frame.leader`), ``speed``, ``speed_limit``,
+    ``acceleration``, ``vsp``, ``collided``, ``arrived``, ``wrong_lane``, ``teleported``,
+    ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
+    backend's episode facts (``entry``, ``exit``, ``route``...).
+
+    **Rendering**: ``render_mode="rgb_array"`` returns top-down frames (``render_size``
+    pixels square, ``render_view_radius`` metres around the ego) on both backends, with no
+    display: this project's renderer on SUMO, highway-env's own on highway-env;
+    ``"human"`` opens sumo-gui following the ego (SUMO, through traci) or highway-env's
+    pygame window (highway); both need a display.
+    ``None`` (the default) creates nothing and costs nothing.
+
+    **Version history**: v0 - first release.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 2}
+
+    def __init__(self, render_mode: str | None = None, backend: str | Backend = "sumo", **options: Any):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(f"render_mode {render_mode!r} is not supported; use None, 'rgb_array' or 'human'")
+        self.render_mode = render_mode
+        if isinstance(backend, str):
+            self.config = configure_rendering(from_mapping(EnvConfig, {"backend": backend, **options}), render_mode)
+            self.backend: Backend = make_backend(self.config, self.config.scenario)
+        else:  # a Backend object (tests use a fake one)
+            if render_mode == "human":
+                raise ConfigError("render_mode='human' needs a backend given by name (a Backend object has no window)")
+            self.config = from_mapping(EnvConfig, options)
+            self.backend = backend
+        self.scenario: Scenario = self.backend.scenario if hasattr(self.backend, "scenario") else self.config.scenario
+        self.observation_space = observation.observation_space(self.config)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.max_time = self.config.max_episode_time or self.scenario.episode.max_time
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_period}
+        self._previous_action: np.ndarray | None = None
+        self._frame: Frame | None = None
+        self._last_frame: Frame | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:
+            raise ConfigError(f"unknown reset option(s) {', '.join(unknown)}; known: {', '.join(RESET_OPTIONS)}")
+        frame = self.backend.reset(seed, self.np_random, route=options.get("route"))
+        self._frame = self._last_frame = frame
+        self._previous_action = None
+        info = self._step_info(frame, None, None)
+        info.update(self.backend.episode_info())
+        self._show()
+        return self._observe(frame), info
+
+    def step(self, action: np.ndarray):
+        if self._frame is None:
+            raise RuntimeError("call reset() before step()")
+        applied = action_map.validate(action)
+        frame = self.backend.step(action_map.to_command(applied))
+        previous = applied if self._previous_action is None else self._previous_action
+        change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
+        self._previous_action = applied
+        vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
+        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed)
+        terminated = frame.collided or frame.arrived or frame.wrong_lane
+        truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
+        self._frame = self._last_frame = frame
+        info = self._step_info(frame, terms, vsp)
+        info["action"] = applied
+        if terminated or truncated:
+            self._frame = None
+        self._show()
+        return self._observe(frame), float(terms["total"]), terminated, truncated, info
+
+    def _show(self) -> None:
+        """Human mode: the backend refreshes its window after every reset and step."""
+        if self.render_mode == "human":
+            self.backend.show(self.config.render_size, self.config.render_view_radius)
+
+    def _observe(self, frame: Frame) -> np.ndarray:
+        return observation.observe(frame, self.config, self.backend.reference_point)
+
+    @staticmethod
+    def _step_info(frame: Frame, terms: dict[str, float] | None, vsp: float | None) -> dict[str, Any]:
+        ego = frame.ego
+        ahead = leader(frame)
+        return {
+            "rewards": terms or {},
+            "ttc": frame.ttc,
+            "lane_offset": ego.lane_offset,
+            "lane_width": ego.lane_width,
+            "heading_error": ego.lane_heading_difference,
+            "leader_gap": ahead[0] if ahead is not None else None,
+            "leader_speed": ahead[1] if ahead is not None else None,
+            "speed": ego.speed,
+            "speed_limit": ego.speed_limit,
+            "acceleration": ego.acceleration,
+            "vsp": vsp if vsp is not None else 0.0,
+            "collided": frame.collided,
+            "arrived": frame.arrived,
+            "wrong_lane": frame.wrong_lane,
+            "teleported": frame.teleported,
+            "time": frame.time,
+            "progress": frame.progress,
+            "route_length": frame.route_length,
+            "x": ego.x,
+            "y": ego.y,
+            "is_success": bool(frame.arrived and not frame.collided),
+        }
+
+    def render(self) -> np.ndarray | None:
+        """rgb_array: the backend's top-down image around the ego, with time, speed and TTC; human: None."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._last_frame is None:
+            raise RuntimeError("call reset() before render()")
+        frame = self._last_frame
+        image = self.backend.render(self.config.render_size, self.config.render_view_radius)
+        return overlay_text(image, info_text(frame.ego.speed, frame.ttc, frame.time))
+
+    def close(self) -> None:
+        self.backend.close()
+        super().close()

@@ -1,0 +1,19 @@
+"""Errors raised for bad input. Each carries a one-line message saying what and where."""
+
+from __future__ import annotations
+
+
+class SumoEnvError(ValueError):
+    """Base class: bad input to the toolkit (never a bug inside it)."""
+
+
+class ConfigError(SumoEnvError):
+    """An unknown option, or an option with a value out of range."""
+
+
+class ScenarioError(SumoEnvError):
+    """A scenario that cannot be found, parsed or driven (no roundabout, unreachable exit...)."""
+
+
+class ActionError(SumoEnvError):
+    """An action that is not a finite vector of the action space's shape."""

@@ -1,0 +1,144 @@
+"""Backend-neutral snapshots of the driving scene.
+
+A backend turns its simulator state into a :class:`Frame` once per env step; the
+observation, reward and metrics are pure functions of frames, so they are the same
+code on every backend and can be tested on hand-made frames.
+
+Conventions (both backends): x/y in metres in the network's world frame, headings in
+radians counter-clockwise from +x, lateral quantities positive to the *left* of the
+direction of travel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+#: Columns of :attr:`Frame.neighbours`, one tuple per vehicle, nearest first.
+NEIGHBOUR_COLUMNS = ("x", "y", "vx", "vy", "lane_heading_difference", "lane_offset", "distance")
+
+Neighbour = tuple[float, float, float, float, float, float, float]
+
+
+def nearest_first(row: Neighbour) -> tuple[float, float, float]:
+    """Sort key of neighbour rows: distance, ties broken by position.
+
+    Cars side by side at the same distance from the ego happen on multi-lane roads; the
+    position makes their order independent of the order a simulator hands vehicles over."""
+    return (row[6], row[0], row[1])
+
+
+# Immutable records built on every step: NamedTuples, several times cheaper to create
+# than frozen dataclasses on this hot path.
+class EgoState(NamedTuple):
+    """Kinematics of the automated vehicle, relative to its lane where it says so."""
+
+    x: float
+    """World x of the front-centre reference point (m)."""
+    y: float
+    """World y (m)."""
+    speed: float
+    """Speed along the heading (m/s, >= 0)."""
+    heading: float
+    """Heading (rad, counter-clockwise from +x)."""
+    acceleration: float
+    """Longitudinal acceleration over the last control period (m/s^2)."""
+    lane_offset: float
+    """Signed offset of the vehicle's centre from its current lane's centre line (m, + = left)."""
+    lane_width: float
+    """Width of the current lane (m)."""
+    lane_heading_difference: float
+    """Heading relative to the lane direction (rad, + = pointing left of the lane)."""
+    route_lane_offset: float
+    """Signed offset from the centre of the nearest lane that continues the ego's route (m).
+    Equals ``lane_offset`` on a lane that continues the route."""
+    speed_limit: float
+    """Legal speed on the current lane (m/s)."""
+
+    @property
+    def vx(self) -> float:
+        return self.speed * math.cos(self.heading)
+
+    @property
+    def vy(self) -> float:
+        return self.speed * math.sin(self.heading)
+
+
+class Frame(NamedTuple):
+    """One observation of the scene, produced by a backend after each env step."""
+
+    time: float
+    """Simulated seconds since the episode started."""
+    ego: EgoState
+    neighbours: tuple[Neighbour, ...] = ()
+    """Vehicles within the sensing radius, nearest first; fields :data:`NEIGHBOUR_COLUMNS` (world frame)."""
+    ttc: float = math.inf
+    """Time to collision with the most pressing conflict (leader or junction foe), inf if none (s)."""
+    collided: bool = False
+    """The ego collided during the last control period."""
+    arrived: bool = False
+    """The ego reached the end of its route (the target exit) during the last control period."""
+    wrong_lane: bool = False
+    """The ego is about to run out of a lane that does not continue its route."""
+    teleported: bool = False
+    """The simulator removed the ego for being stuck (SUMO teleport): the episode is cut."""
+    progress: float = 0.0
+    """Distance driven along the route since the start of the episode (m)."""
+    route_length: float = 0.0
+    """Length of the ego's route (m)."""
+
+
+#: Bumper-to-bumper correction of :func:`leader` gaps: both backends place vehicles so that the
+#: distance between the ego's and the leader's reference points spans one car length (5 m).
+CAR_LENGTH = 5.0
+
+
+def leader(frame: Frame) -> tuple[float, float] | None:
+    """(gap in m, speed along the ego's heading in m/s) of the vehicle ahead in the ego's lane, or None.
+
+    "Ahead in the lane": the nearest neighbour with a positive distance along the ego's
+    heading and a lateral distance under half the ego's lane width (a straight corridor;
+    on a ring it looks along the tangent), not driving towards the ego (a car moving at
+    more than 1 m/s against the ego's heading is oncoming traffic, e.g. on the other lane of
+    an arm seen across a curve, not a leader). Backend-neutral, from the frame alone.
+    """
+    ego = frame.ego
+    c, s = math.cos(ego.heading), math.sin(ego.heading)
+    half = ego.lane_width / 2
+    best: tuple[float, float] | None = None
+    for row in frame.neighbours:
+        dx, dy = row[0] - ego.x, row[1] - ego.y
+        lon = dx * c + dy * s
+        along = row[2] * c + row[3] * s
+        if along < -1.0:
+            continue
+        if lon > 0 and abs(-dx * s + dy * c) < half and (best is None or lon < best[0]):
+            best = (lon, along)
+    if best is None:
+        return None
+    return max(0.0, best[0] - CAR_LENGTH), best[1]
+
+
+@dataclass(frozen=True)
+class RoadGeometry:
+    """The road network as drawn and plotted, in world metres (a backend's :meth:`road_geometry`)."""
+
+    lanes: list[tuple[np.ndarray, float]]
+    """(centre polyline (n, 2), width) per lane."""
+    areas: list[np.ndarray] = field(default_factory=list)
+    """Filled polygons (junction areas), each (n, 2)."""
+
+
+@dataclass(frozen=True)
+class VehicleBox:
+    """One vehicle to draw: centre, heading (rad, CCW from +x), size."""
+
+    x: float
+    y: float
+    heading: float
+    length: float = 5.0
+    width: float = 1.8
+    ego: bool = False

@@ -1,0 +1,12 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- roundabout: ring radius 20.0 m, 4 arms of 100.0 m; ring drawn counter-clockwise (right-hand traffic) -->
+<nodes>
+    <node id="r0" x="20.00" y="0.00" type="priority"/>
+    <node id="a0" x="120.00" y="0.00" type="dead_end"/>
+    <node id="r1" x="0.00" y="20.00" type="priority"/>
+    <node id="a1" x="0.00" y="120.00" type="dead_end"/>
+    <node id="r2" x="-20.00" y="0.00" type="priority"/>
+    <node id="a2" x="-120.00" y="0.00" type="dead_end"/>
+    <node id="r3" x="-0.00" y="-20.00" type="priority"/>
+    <node id="a3" x="-0.00" y="-120.00" type="dead_end"/>
+</nodes>

@@ -1,0 +1,102 @@
+"""Table I features of the paper, scaled to [-1, 1].
+
+The observation is a ``(1 + neighbours, 7)`` float32 array; each row is
+``presence, x, y, vx, vy, lane_heading_difference, lane_distance`` (:data:`FEATURES`).
+Row 0 is the ego, rows 1.. the nearest vehicles within the sensing radius, nearest
+first; absent rows are all zeros (presence 0).
+
+Scaling (every value then clipped to [-1, 1], so ``observation_space`` is exact):
+
+============================  =====================================================
+x, y                          metres / ``position_scale``
+vx, vy                        m/s / ``speed_scale``
+lane_heading_difference       radians / pi
+lane_distance                 metres / lane width of the ego's lane
+============================  =====================================================
+
+Frames (``coordinates`` option):
+
+* **ego row**: x, y are the ego's position relative to the scenario's reference point
+  (the roundabout centre) in world axes. vx, vy are world-frame velocities, except in
+  ``"ego"`` coordinates, where they are the speed along and across the ego's lane
+  (longitudinal, lateral; lateral + = left). lane_distance is measured to the nearest
+  lane that continues the ego's route (see :attr:`EgoState.route_lane_offset`), so it
+  also tells the agent which way to go for its exit.
+* **neighbour rows**: ``"ego"``: position and velocity relative to the ego, rotated
+  into the ego's heading (x forward, y left); ``"relative"``: relative, world axes;
+  ``"absolute"``: like the ego row. lane_heading_difference and lane_distance are each
+  vehicle's own, relative to its own lane.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from gymnasium import spaces
+
+from sumo_env.config import EnvConfig
+from sumo_env.frame import Frame
+
+FEATURES = ("presence", "x", "y", "vx", "vy", "lane_heading_difference", "lane_distance")
+
+
+def observation_space(config: EnvConfig) -> spaces.Box:
+    """The exact space of :func:`observe` for ``config``."""
+    return spaces.Box(-1.0, 1.0, shape=(1 + config.neighbours, len(FEATURES)), dtype=np.float32)
+
+
+def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:
+    """Table I observation of ``frame`` (see module docstring)."""
+    # Plain Python on at most a few dozen numbers: several times faster than numpy here.
+    ego = frame.ego
+    inv_pos, inv_speed, inv_width = 1.0 / config.position_scale, 1.0 / config.speed_scale, 1.0 / ego.lane_width
+    inv_pi = 1.0 / math.pi
+    coordinates = config.coordinates
+    ego_vx, ego_vy = ego.vx, ego.vy
+    if coordinates == "ego":
+        first_vx, first_vy = ego.speed, ego.speed * math.tan(ego.lane_heading_difference)
+    else:
+        first_vx, first_vy = ego_vx, ego_vy
+    rows = [
+        [
+            1.0,
+            _clip((ego.x - reference[0]) * inv_pos),
+            _clip((ego.y - reference[1]) * inv_pos),
+            _clip(first_vx * inv_speed),
+            _clip(first_vy * inv_speed),
+            _clip(ego.lane_heading_difference * inv_pi),
+            _clip(ego.route_lane_offset * inv_width),
+        ]
+    ]
+    if coordinates == "absolute":
+        ox, oy, ovx, ovy = reference[0], reference[1], 0.0, 0.0
+    else:
+        ox, oy, ovx, ovy = ego.x, ego.y, ego_vx, ego_vy
+    rotate = coordinates == "ego"
+    c, s = math.cos(ego.heading), math.sin(ego.heading)
+    for x, y, vx, vy, heading_difference, lane_offset, _distance in frame.neighbours[: config.neighbours]:
+        dx, dy, dvx, dvy = x - ox, y - oy, vx - ovx, vy - ovy
+        if rotate:
+            dx, dy = c * dx + s * dy, c * dy - s * dx
+            dvx, dvy = c * dvx + s * dvy, c * dvy - s * dvx
+        rows.append(
+            [
+                1.0,
+                _clip(dx * inv_pos),
+                _clip(dy * inv_pos),
+                _clip(dvx * inv_speed),
+                _clip(dvy * inv_speed),
+                _clip(heading_difference * inv_pi),
+                _clip(lane_offset * inv_width),
+            ]
+        )
+    rows.extend(_ABSENT for _ in range(config.neighbours + 1 - len(rows)))
+    return np.array(rows, dtype=np.float32)
+
+
+_ABSENT = [0.0] * len(FEATURES)
+
+
+def _clip(value: float) -> float:
+    return -1.0 if value < -1.0 else (1.0 if value > 1.0 else value)
