@@ -15,7 +15,9 @@ from sumo_env import action as action_map
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
 
-NOMINAL_LANE_WIDTH = 3.5
+#: Lane widths the scripted drivers assume to turn ``lane_distance`` (lane widths) back into metres: the
+#: observation has no lane width; SUMO's networks here are built with 3.5 m lanes, highway-env's are 4 m.
+LANE_WIDTHS = {"sumo": 3.5, "highway": 4.0}
 VEHICLE_LENGTH = 5.0
 
 
@@ -37,10 +39,12 @@ class LaneFollower:
         centering_time: float = 1.0,
         corridor: float = 2.5,
         yield_time: float = 3.0,
+        lane_width: float | None = None,
     ):
         if config.coordinates != "ego":
             raise ConfigError(f"LaneFollower needs coordinates='ego', got {config.coordinates!r}")
         self.config = config
+        self.lane_width = lane_width if lane_width is not None else LANE_WIDTHS[config.backend]
         self.target_speed = target_speed
         self.time_gap = time_gap
         self.centering_time = centering_time
@@ -78,7 +82,7 @@ class LaneFollower:
             return np.stack([self.predict(o)[0] for o in obs]), None
         speed = float(obs[0, 3]) * self.config.speed_scale
         accel = (self.desired_speed(obs) - speed) / max(self.config.control_period, 0.5)
-        offset = float(obs[0, 6]) * NOMINAL_LANE_WIDTH
+        offset = float(obs[0, 6]) * self.lane_width
         lateral_speed = -offset / self.centering_time
         act = np.array([action_map.throttle_for(accel), action_map.steering_for(lateral_speed)], dtype=np.float32)
         return act, None

@@ -18,9 +18,9 @@ from typing import NamedTuple
 import numpy as np
 
 #: Columns of :attr:`Frame.neighbours`, one tuple per vehicle, nearest first.
-NEIGHBOUR_COLUMNS = ("x", "y", "vx", "vy", "lane_heading_difference", "lane_offset", "distance")
+NEIGHBOUR_COLUMNS = ("x", "y", "vx", "vy", "lane_heading_difference", "lane_offset", "distance", "heading")
 
-Neighbour = tuple[float, float, float, float, float, float, float]
+Neighbour = tuple[float, float, float, float, float, float, float, float]
 
 
 def nearest_first(row: Neighbour) -> tuple[float, float, float]:
@@ -120,6 +120,44 @@ def leader(frame: Frame) -> tuple[float, float] | None:
     if best is None:
         return None
     return max(0.0, best[0] - CAR_LENGTH), best[1]
+
+
+#: A vehicle counts as in the ego's path when its centre line is this close (m) to the ego's: two 1.8 m
+#: wide cars plus 0.2 m, so a car in the next lane of a 3.5 m wide road is not in it.
+PATH_HALF_WIDTH = 2.0
+#: ... and it heads the same way, within this angle of the ego's heading (rad): a car waiting at an entry
+#: the ego drives past is not in its path, a leader that just took the exit while the ego stays on the ring is.
+PATH_MAX_HEADING = math.radians(45.0)
+
+
+def path_ttc(ego: EgoState, neighbours: tuple[Neighbour, ...], lookahead: float = 60.0) -> float:
+    """Time to collision with the nearest vehicle physically in the ego's path (s; inf if none closes in).
+
+    Backend-neutral, from the frame's own rows: a vehicle ahead of the ego (up to
+    ``lookahead`` m), within :data:`PATH_HALF_WIDTH` of the ego's line of travel and
+    heading within :data:`PATH_MAX_HEADING` of it, at bumper gap ``lon - CAR_LENGTH`` and
+    closing speed ``ego speed - its speed along the ego's heading``; 0 once the bodies touch.
+    It closes the simulators' blind spots: SUMO's leader query follows the ego's lanes, so a
+    car that moves onto the other lane of a diverging junction (exit vs. ring) while still in
+    front of the ego stops being its leader, and it is no junction foe either.
+    """
+    c, s = math.cos(ego.heading), math.sin(ego.heading)
+    best = math.inf
+    for row in neighbours:
+        dx, dy = row[0] - ego.x, row[1] - ego.y
+        lon = dx * c + dy * s
+        if not 0.0 < lon <= lookahead or abs(-dx * s + dy * c) >= PATH_HALF_WIDTH:
+            continue
+        if abs((row[7] - ego.heading + math.pi) % (2 * math.pi) - math.pi) > PATH_MAX_HEADING:
+            continue
+        along = row[2] * c + row[3] * s
+        gap = lon - CAR_LENGTH
+        if gap <= 0.0:
+            return 0.0
+        closing = ego.speed - along
+        if closing > 1e-6:
+            best = min(best, gap / closing)
+    return best
 
 
 @dataclass(frozen=True)

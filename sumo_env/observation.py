@@ -75,7 +75,8 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
         ox, oy, ovx, ovy = ego.x, ego.y, ego_vx, ego_vy
     rotate = coordinates == "ego"
     c, s = math.cos(ego.heading), math.sin(ego.heading)
-    for x, y, vx, vy, heading_difference, lane_offset, _distance in frame.neighbours[: config.neighbours]:
+    for row in frame.neighbours[: config.neighbours]:
+        x, y, vx, vy, heading_difference, lane_offset = row[:6]
         dx, dy, dvx, dvy = x - ox, y - oy, vx - ovx, vy - ovy
         if rotate:
             dx, dy = c * dx + s * dy, c * dy - s * dx

@@ -71,7 +71,7 @@ class FakeBackend:
             collided = gap <= 0
             if self.speed > self.leader_speed:
                 ttc = max(0.0, gap) / (self.speed - self.leader_speed)
-            neighbours = ((self.leader_x, 0.0, self.leader_speed, 0.0, 0.0, 0.0, self.leader_x - self.x),)
+            neighbours = ((self.leader_x, 0.0, self.leader_speed, 0.0, 0.0, 0.0, self.leader_x - self.x, 0.0),)
         ego = EgoState(
             x=self.x,
             y=self.offset,

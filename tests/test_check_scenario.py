@@ -115,14 +115,16 @@ def test_user_route_file_is_used(tmp_path):
     assert obs[1:, 0].sum() >= 1  # the user's flow is on the road
 
 
-@pytest.mark.parametrize("scenario, entry", [("highway", "road0"), ("merge", "ramp")])
-def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry):
+@pytest.mark.parametrize(
+    "scenario, entry, speed", [("highway-v0", "road0", 20.0), ("onramp", "ramp", 7.0), ("merge-v0", "main0", 15.0)]
+)
+def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry, speed):
     proc = _check(scenario)
     assert proc.returncode == 0, proc.stderr
     assert f"corridor entry {entry}:" in proc.stdout
     env = gym.make(sumo_env.ENV_ID, scenario=scenario)
     try:
-        policy = LaneFollower(env.unwrapped.config)
+        policy = LaneFollower(env.unwrapped.config, target_speed=speed)  # highway-v0: 600 m in 40 s
         obs, info = env.reset(seed=0)
         assert info["entry"] == entry
         done = False

@@ -78,7 +78,7 @@ def test_lane_follower_drives_and_reports_progress(env):
 def test_unknown_scenario_on_highway_names_the_backend():
     with pytest.raises(
         ScenarioError,
-        match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table.*highway, merge, roundabout",
+        match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table.*highway-v0, merge-v0, onramp, roundabout, roundabout2",
     ):
         gym.make(sumo_env.ENV_ID, backend="highway", scenario="tiny")
 
@@ -107,7 +107,7 @@ def test_highway_native_steering_angle_mode():
         env.close()
 
 
-@pytest.mark.parametrize("scenario", ["highway", "merge", "roundabout2"])
+@pytest.mark.parametrize("scenario", ["highway-v0", "merge-v0", "onramp", "roundabout2"])
 def test_other_highway_scenarios_run(scenario):
     env = gym.make(sumo_env.ENV_ID, backend="highway", scenario=scenario)
     try:

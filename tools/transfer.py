@@ -1,7 +1,7 @@
 """Transfer study (the paper's Table IV, with objective scores) and the cross-simulator matrix.
 
 Evaluates each given roundabout-trained model, and the scripted lane follower as a
-reference, on the roundabout, highway and merge scenarios of both backends, with the
+reference, on the roundabout, highway-v0 and merge-v0 scenarios (the paper's transfer tasks as highway-env defines them) of both backends, with the
 driving scores of :mod:`agents.metrics` in place of the paper's expert ratings
 (lane-keeping, car-following, lane changes/merging, success). From the roundabout cells it
 builds the cross-simulator matrix: rows = where a model was trained, columns = the
@@ -30,7 +30,7 @@ from agents import evaluate
 from agents.metrics import DRIVING_LABELS, format_value
 from sumo_env.backends import BACKENDS
 
-SCENARIOS = ("roundabout", "highway", "merge")
+SCENARIOS = ("roundabout", "highway-v0", "merge-v0")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
 #: driving scores in the transfer table (the full set is in transfer.json and each cell's eval.md)
 TABLE_KEYS = ("abs_lane_offset", "abs_heading_error_deg", "out_of_lane_share", "headway_median", "headway_below_1s_share",
@@ -181,7 +181,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def report(cells: dict[str, dict[str, Any]], episodes: int, out: Path) -> None:
     """transfer.md (tables and figure links) and the figures."""
-    text = "## Transfer: roundabout-trained models on roundabout, highway and merge\n\n" + transfer_table(cells, episodes)
+    text = "## Transfer: roundabout-trained models on roundabout, highway-v0 and merge-v0\n\n" + transfer_table(cells, episodes)
     text += "\n## Cross-simulator matrix\n\n" + cross_matrix(cells)
     images = plot(cells, out)
     text += "\n" + "\n".join(f"![{img.stem}]({img.name})" for img in images) + "\n"

@@ -20,7 +20,7 @@ from sumo_env.backends.highway.traffic import SPAWN_CLEARANCE, Traffic
 from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError
-from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, nearest_first
+from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, nearest_first, path_ttc
 from sumo_env.scenarios import Scenario
 
 #: Miss distance under which two vehicles' closest approach counts as a conflict (m).
@@ -43,13 +43,14 @@ class HighwayBackend:
         self.scenario = scenario
         self.task = scenario.highway
         self.dt = config.step_length
-        self.traffic = Traffic(self.task, scenario.traffic.vehicles_per_hour * config.demand_scale)
+        self.traffic = Traffic(self.task, scenario.traffic.vehicles_per_hour * config.demand_scale, scenario.traffic.speed_factor)
         warmup = self.task.warmup if self.task.warmup is not None else scenario.episode.warmup
         self.pool = StatePool(self, warmup)
         self._rng = np.random.default_rng(0)
         self._lanes: list[Any] = []
         self._states: list[Road | None] = [None] * self.pool.size
         self._working: Road | None = None
+        self.crashed_humans = 0
         ego_entries = self.task.ego_entries or self.task.entries
         self._routes = [(edge(e), x) for e in ego_entries for x in self.traffic.exits_from(edge(e))]
         self._road: Road | None = None
@@ -69,15 +70,20 @@ class HighwayBackend:
         self._lanes = lanes_of(road)
         self.traffic.place_initial(road, self._rng, round(self.task.initial_density * self.config.demand_scale))
         self._working = road
+        self.crashed_humans = 0
+        """Human drivers that crashed in :meth:`simulate` (traffic without the ego) since the last restart."""
 
     def simulate(self, seconds: float) -> None:
+        """Human traffic only (the pool's warm-up and refresh); crashes among humans are counted."""
         road = self._working
+        before = self.traffic.crashed_humans
         for _ in range(round(seconds / self.dt)):
             self.traffic.spawn(road, self._rng, self.dt)
             road.act()
             road.step(self.dt)
             self.traffic.no_reversing(road)
             self.traffic.retire(road, keep=None)
+        self.crashed_humans += self.traffic.crashed_humans - before
 
     def save(self, slot: int) -> None:
         self._states[slot] = self._copy(self._working)
@@ -187,6 +193,7 @@ class HighwayBackend:
         ends_soon = lane.length - s < max(2.0, speed * WRONG_LANE_HORIZON)
         wrong_lane = (not position.continues and ends_soon) or off_road
         neighbours, ttc = neighbours_and_ttc(self._road, ego, position, self.config.sensing_radius)
+        ttc = min(ttc, path_ttc(ego_state, neighbours))
         return Frame(
             time=self._time, ego=ego_state, neighbours=neighbours, ttc=0.0 if collided else ttc,
             collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived),
@@ -249,7 +256,7 @@ def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius
         s_v, lat_v = lane.local_coordinates(v.position)
         rows.append((
             float(v.position[0]), -float(v.position[1]), vvx, -vvy,
-            -float(lane.local_angle(v.heading, s_v)), -float(lat_v), distance,
+            -float(lane.local_angle(v.heading, s_v)), -float(lat_v), distance, -float(v.heading),
         ))  # fmt: skip
         if v is front:
             s_e = route_lane.local_coordinates(ego.position)[0]

@@ -4,35 +4,226 @@ Each entry spawns vehicles at the scenario's volume (veh/h per entry->exit pair,
 env's ``demand_scale``) to a random exit; a vehicle leaves at the end of its exit edge,
 when it leaves the road or when it crashes among humans. On straight roads the road can be
 filled at random first (``initial_density``).
+
+The drivers are :class:`HumanDriver`, highway-env's ``IDMVehicle`` with one change: the
+vehicle it follows. highway-env's IDM looks for its leader on its own lane segment only
+(``Road.neighbour_vehicles`` with ``neighbour_vehicles_connected_lanes`` off), so a car
+just past a segment boundary, e.g. the ego waiting where an entry lane meets the ring, is
+invisible to the driver behind it, who runs into it. Turning highway-env's connected-lane
+search on does not fix it well: it looks into every next segment, also the ones off the
+driver's route, and has drivers brake for cars on another branch. A ``HumanDriver`` looks
+ahead along its own route (its lane, then the next lanes of its planned route, up to
+:data:`LOOKAHEAD` metres) and follows the nearest vehicle whose body reaches into them, the
+ego included. And it gives way where an entry joins a roundabout's ring, as SUMO's drivers
+do at its junctions (highway-env's drivers merge blindly): on an entry lane it stops before
+the ring unless every vehicle coming round the ring reaches the merge point more than
+:data:`CRITICAL_GAP` seconds after it could clear it.
 """
 
 from __future__ import annotations
 
+import math
+import weakref
 from typing import Any
 
 import numpy as np
-from highway_env.road.road import Road
+from highway_env.road.road import Road, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
+from highway_env.vehicle.kinematics import Vehicle
 
-from sumo_env.backends.highway.road import Edge, edge
+from sumo_env.backends.highway.road import RING_NODES, Edge, edge
+from sumo_env.errors import ScenarioError
 from sumo_env.scenarios import HighwayConfig
 
 #: Spawn only when no vehicle is this close to the spawn point (m).
 SPAWN_CLEARANCE = 15.0
-#: Drivers' desired speed before highway-env's IDM caps it at each lane's limit (m/s), times the speed factor.
+#: A driver's desired speed on a lane without a limit (m/s), times its speed factor.
 DESIRED_SPEED = 20.0
 #: Humans leave this close (m) to the end of their destination edge.
 EXIT_MARGIN = 5.0
+#: How far ahead along its route (m) a human driver looks for the vehicle to follow.
+LOOKAHEAD = 50.0
+#: A vehicle is in a lane when its body reaches within this margin (m) of the lane's edge: a car parallel to
+#: the lane as highway-env's own test has it (centre within half the width + 1 m), and a car at an angle
+#: as soon as its nose or tail crosses the edge (a car stopped where an entry meets the ring sticks into it).
+BODY_MARGIN = 0.1
+
+
+#: Gap acceptance at a roundabout entry (s): a ring vehicle that reaches the merge point sooner after
+#: the driver than this makes it wait.
+CRITICAL_GAP = 3.0
+#: Ring vehicles up to this far (m) before the merge point are looked at.
+YIELD_LOOKBACK = 40.0
+#: A driver waiting at an entry stops with its centre this far (m) before the yield point.
+STOP_MARGIN = 1.0
+
+
+class _StopLine:
+    """What a driver who must give way follows: a standing object at the yield point."""
+
+    speed = 0.0
+    velocity = np.zeros(2)
+    LENGTH = 0.0
+
+
+STOP_LINE = _StopLine()
+
+
+class HumanDriver(IDMVehicle):
+    """highway-env's IDM/MOBIL driver that follows the nearest vehicle ahead along its own route (module docstring)."""
+
+    #: (network, lane index, next edge) -> lane id taken on the next edge; the geometry never changes.
+    _next_ids: weakref.WeakKeyDictionary[RoadNetwork, dict[tuple, int]] = weakref.WeakKeyDictionary()
+    #: (network, entry lane index) -> (position s of its yield point, [(ring lane arriving at its end, distance from
+    #: that lane's end to the merge point)]).
+    _yields: weakref.WeakKeyDictionary[RoadNetwork, dict[tuple, tuple[float, list[tuple[Any, float]]]]] = (
+        weakref.WeakKeyDictionary()
+    )
+
+    def act(self, action: dict | str | None = None) -> None:
+        """IDMVehicle.act with the leader found along the route (:meth:`leader_on_route`)."""
+        if self.crashed:
+            return
+        command: dict[str, float] = {}
+        limit = self.lane.speed_limit if self.lane is not None else None
+        self.target_speed = getattr(self, "speed_factor", 1.0) * (limit if limit is not None else DESIRED_SPEED)
+        self.follow_road()
+        if self.enable_lane_change:
+            self.change_lane_policy()
+        command["steering"] = float(np.clip(self.steering_control(self.target_lane_index), -self.MAX_STEERING_ANGLE,
+                                            self.MAX_STEERING_ANGLE))  # fmt: skip
+        front, self._front_gap = self.leader_on_route(self.lane_index)
+        self._front = front
+        acceleration = self.acceleration(ego_vehicle=self, front_vehicle=front)
+        if self.lane_index != self.target_lane_index:  # changing lane: mind the leaders of both lanes
+            target_front, target_gap = self.leader_on_route(self.target_lane_index)
+            self._front, self._front_gap = target_front, target_gap
+            acceleration = min(acceleration, self.acceleration(ego_vehicle=self, front_vehicle=target_front))
+        command["acceleration"] = float(np.clip(acceleration, -self.ACC_MAX, self.ACC_MAX))
+        Vehicle.act(self, command)  # as IDMVehicle.act: skip ControlledVehicle.act, which would override it
+
+    def lane_distance_to(self, vehicle: Any, lane: Any = None) -> float:
+        """The gap IDM uses: along the route to the leader found by :meth:`leader_on_route`, else highway-env's."""
+        if lane is None and vehicle is getattr(self, "_front", None) and vehicle is not None:
+            return self._front_gap
+        return super().lane_distance_to(vehicle, lane)
+
+    def leader_on_route(self, lane_index: tuple) -> tuple[Any, float]:
+        """(the nearest vehicle ahead on ``lane_index`` and the next lanes of the route, distance along them in m)."""
+        network = self.road.network
+        s = network.get_lane(lane_index).local_coordinates(self.position)[0]
+        lanes = self._lanes_ahead(network, lane_index, s)
+        best, best_s = None, np.inf
+        px, py = float(self.position[0]), float(self.position[1])
+        hx, hy = math.cos(self.heading), math.sin(self.heading)
+        for v in self.road.vehicles:
+            if v is self:
+                continue
+            dx, dy = float(v.position[0]) - px, float(v.position[1]) - py
+            if dx * dx + dy * dy > LOOKAHEAD * LOOKAHEAD or dx * hx + dy * hy < -self.LENGTH:
+                continue  # too far, or behind: never a leader (cheap test before the lane projections)
+            for lane, offset in lanes:
+                s_v, lat_v = lane.local_coordinates(v.position)
+                if not _in_lane(lane, v, s_v, lat_v):
+                    continue
+                s_v += offset
+                if s <= s_v < best_s:
+                    best, best_s = v, s_v
+                break
+        stop = self._yield_point(network, lane_index, s)
+        if stop is not None and stop - s < best_s - s:
+            return STOP_LINE, float(stop - s)
+        return best, float(best_s - s)
+
+    def _yield_point(self, network: RoadNetwork, lane_index: tuple, s: float) -> float | None:
+        """On an entry lane whose merge with the ring is not free: where to stop (a gap in ``s`` coordinates)."""
+        if not (lane_index[1] in RING_NODES and lane_index[0] not in RING_NODES):
+            return None
+        line, ring_lanes = self._entry_geometry(network, lane_index)
+        lane = network.get_lane(lane_index)
+        if s > line:  # past the yield point: committed
+            return None
+        speed = max(float(self.speed), 1.0)
+        clear_time = (lane.length - s) / speed + self.LENGTH / speed  # to reach the merge point and clear it
+        for v in self.road.vehicles:
+            if v is self:
+                continue
+            for ring, before in ring_lanes:
+                s_v, lat_v = ring.local_coordinates(v.position)
+                to_go = before + ring.length - s_v  # along the ring to the merge point
+                if not (-v.LENGTH <= to_go <= YIELD_LOOKBACK and -v.LENGTH <= s_v) or not _in_lane(ring, v, s_v, lat_v):
+                    continue
+                arrival = to_go / max(float(v.speed), 0.1)
+                if arrival < clear_time + CRITICAL_GAP:
+                    return line + self.DISTANCE_WANTED - STOP_MARGIN
+                break
+        return None
+
+    def _entry_geometry(self, network: RoadNetwork, lane_index: tuple) -> tuple[float, list[tuple[Any, float]]]:
+        """(the yield point: the last position on the entry lane whose car body stays clear of the ring,
+        the ring lanes of the two segments before the entry's merge node, each with its distance to it)."""
+        cache = self._yields.setdefault(network, {})
+        if lane_index not in cache:
+            lane = network.get_lane(lane_index)
+            node = lane_index[1]
+            last = [(start, ln) for start, tos in network.graph.items() if start in RING_NODES
+                    for end, lanes in tos.items() if end == node for ln in lanes]  # fmt: skip
+            ring_lanes = [(ln, 0.0) for _start, ln in last]
+            for start, ln in last:
+                ring_lanes += [(before, ln.length) for s0, tos in network.graph.items() if s0 in RING_NODES
+                               for end, lanes in tos.items() if end == start for before in lanes]  # fmt: skip
+            line = 0.0
+            for s in np.arange(lane.length, 0.0, -0.5):
+                point = lane.position(float(s), 0.0)
+                clear = all(abs(ring.local_coordinates(point)[1]) > ring.width_at(0.0) / 2 + self.LENGTH / 2 + STOP_MARGIN
+                            for ring, _before in ring_lanes)  # fmt: skip
+                if clear:
+                    line = float(s)
+                    break
+            cache[lane_index] = (line, ring_lanes)
+        return cache[lane_index]
+
+    def _lanes_ahead(self, network: RoadNetwork, lane_index: tuple, s: float) -> list[tuple[Any, float]]:
+        """``[(lane, offset of its start in the first lane's coordinates)]``: the lane, then the route's next ones
+        that start within :data:`LOOKAHEAD` of ``s`` (the driver's position on the first)."""
+        lane = network.get_lane(lane_index)
+        out = [(lane, 0.0)]
+        route = [r[:2] for r in (self.route or [])]
+        edges = route[route.index(lane_index[:2]) + 1 :] if lane_index[:2] in route else []
+        offset, current = lane.length, lane_index
+        for next_edge in edges:
+            if offset - s > LOOKAHEAD:
+                break
+            current = (next_edge[0], next_edge[1], self._next_id(network, current, next_edge))
+            nxt = network.get_lane(current)
+            out.append((nxt, offset))
+            offset += nxt.length
+        return out
+
+    def _next_id(self, network: RoadNetwork, lane_index: tuple, edge: tuple[str, str]) -> int:
+        cache = self._next_ids.setdefault(network, {})
+        key = (lane_index, edge)
+        if key not in cache:
+            here, ahead = network.graph[lane_index[0]][lane_index[1]], network.graph[edge[0]][edge[1]]
+            if len(here) == len(ahead):
+                cache[key] = lane_index[2]
+            else:
+                end = network.get_lane(lane_index).position(network.get_lane(lane_index).length, 0.0)
+                cache[key] = min(range(len(ahead)), key=lambda i: float(np.linalg.norm(ahead[i].position(0.0, 0.0) - end)))
+        return cache[key]
 
 
 class Traffic:
     """The human demand of one scenario on highway-env (module docstring)."""
 
-    def __init__(self, task: HighwayConfig, vehicles_per_hour: float):
+    def __init__(self, task: HighwayConfig, vehicles_per_hour: float, speed_factor: str = "normc(1,0.1,0.8,1.2)"):
         self.task = task
+        self.speed_factor = parse_speed_factor(speed_factor)
         self.rate = vehicles_per_hour / 3600.0
         self.entries: list[Edge] = [edge(e) for e in (task.human_entries or task.entries)]
         self.u_turns = {tuple(u.split("-")) for u in task.u_turns}
+        self.crashed_humans = 0
+        """Human drivers removed after crashing (into each other or the ego), since the counter was reset."""
 
     def exits_from(self, entry: Edge) -> list[str]:
         """Destinations a vehicle entering at ``entry`` may have (no U-turns)."""
@@ -52,7 +243,7 @@ class Traffic:
             spot = lane.position(0.0, 0.0)
             if any(np.linalg.norm(v.position - spot) < SPAWN_CLEARANCE for v in road.vehicles):
                 continue
-            add_human(road, rng, (entry[0], entry[1], lane_id), 0.0, exits[int(rng.integers(len(exits)))])
+            add_human(road, rng, (entry[0], entry[1], lane_id), 0.0, exits[int(rng.integers(len(exits)))], self.speed_factor)
 
     def place_initial(self, road: Road, rng: np.random.Generator, count: int) -> None:
         """Straight roads: ``count`` vehicles spread along the first edge around the ego's start."""
@@ -64,11 +255,10 @@ class Traffic:
             spot = lanes[lane_id].position(s, 0.0)
             if any(np.linalg.norm(v.position - spot) < SPAWN_CLEARANCE for v in road.vehicles):
                 continue
-            add_human(road, rng, (entry[0], entry[1], lane_id), s, self.task.exits[0])
+            add_human(road, rng, (entry[0], entry[1], lane_id), s, self.task.exits[0], self.speed_factor)
 
-    @staticmethod
-    def retire(road: Road, keep: Any) -> None:
-        """Remove humans that reached their exit, left the road, or crashed among themselves (never ``keep``)."""
+    def retire(self, road: Road, keep: Any) -> None:
+        """Remove humans that reached their exit, left the road, or crashed (never ``keep``)."""
         kept = []
         for v in road.vehicles:
             if v is keep:
@@ -79,6 +269,8 @@ class Traffic:
             done = v.lane_index[1] == getattr(v, "destination_node", None) and s > lane.length - EXIT_MARGIN
             if not (done or v.crashed):
                 kept.append(v)
+            elif v.crashed:
+                self.crashed_humans += 1
         road.vehicles[:] = kept
 
     @staticmethod
@@ -89,12 +281,44 @@ class Traffic:
                 v.speed = 0.0
 
 
-def add_human(road: Road, rng: np.random.Generator, lane_index: tuple, s: float, destination: str) -> None:
-    """One IDM/MOBIL driver at ``s`` on ``lane_index``, bound for ``destination``, behaviour randomised."""
+def _in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
+    """Whether ``vehicle`` (at lane coordinates ``s``, ``lateral``) reaches into ``lane`` with its body."""
+    length = vehicle.LENGTH
+    if not -length <= s < lane.length + length:
+        return False
+    angle = float(lane.local_angle(vehicle.heading, s))
+    reach = abs(length / 2 * np.sin(angle)) + abs(vehicle.WIDTH / 2 * np.cos(angle))  # half its extent across the lane
+    return abs(lateral) - reach < lane.width_at(s) / 2 + BODY_MARGIN
+
+
+def parse_speed_factor(text: str) -> tuple[float, float, float, float]:
+    """SUMO's ``normc(mean,deviation,min,max)`` (or a plain number) -> (mean, deviation, min, max)."""
+    body = text.replace(" ", "")
+    try:
+        if body.startswith("normc(") and body.endswith(")"):
+            mean, dev, low, high = (float(v) for v in body[6:-1].split(","))
+        else:
+            mean = low = high = float(body)
+            dev = 0.0
+    except ValueError:
+        raise ScenarioError(
+            f"traffic.speed_factor {text!r}: the highway backend draws speed factors from 'normc(mean,dev,min,max)' or a number"
+        ) from None
+    if not (0 < low <= mean <= high and dev >= 0):
+        raise ScenarioError(f"traffic.speed_factor {text!r}: needs 0 < min <= mean <= max and deviation >= 0")
+    return mean, dev, low, high
+
+
+def add_human(
+    road: Road, rng: np.random.Generator, lane_index: tuple, s: float, destination: str,
+    speed_factor: tuple[float, float, float, float] = (1.0, 0.1, 0.8, 1.2),
+) -> None:  # fmt: skip
+    """One :class:`HumanDriver` at ``s`` on ``lane_index``, bound for ``destination``, behaviour randomised."""
     lane = road.network.get_lane(lane_index)
-    speed_factor = float(np.clip(rng.normal(1.0, 0.1), 0.8, 1.2))
-    vehicle = IDMVehicle.make_on_lane(road, lane_index, longitudinal=s, speed=0.8 * lane.speed_limit)
-    vehicle.target_speed = speed_factor * DESIRED_SPEED  # IDM caps it at each lane's speed limit
+    mean, dev, low, high = speed_factor
+    vehicle = HumanDriver.make_on_lane(road, lane_index, longitudinal=s, speed=0.8 * lane.speed_limit)
+    vehicle.speed_factor = float(np.clip(rng.normal(mean, dev), low, high))
+    vehicle.target_speed = vehicle.speed_factor * lane.speed_limit
     vehicle.plan_route_to(destination)
     vehicle.randomize_behavior()
     vehicle.destination_node = destination

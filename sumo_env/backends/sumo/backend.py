@@ -37,7 +37,7 @@ from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError
-from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first
+from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first, path_ttc
 from sumo_env.render import TopDownRenderer
 from sumo_env.scenarios import Scenario
 
@@ -112,6 +112,7 @@ class SumoBackend:
         """The frame of the episode's last step; None when no episode is running."""
         self._type_sizes: dict[str, tuple[float, float]] = {}
         self._renderer: TopDownRenderer | None = None
+        self._crashed_humans: set[str] = set()
         self._view_centre = self.reference_point
 
     # ------------------------------------------------------------------ set-up
@@ -202,11 +203,20 @@ class SumoBackend:
         else:
             self._sim.load(args)
         self._seed = seed
+        self._crashed_humans: set[str] = set()
 
     def simulate(self, seconds: float) -> None:
-        step = self._sim.simulationStep
+        """Human traffic only (the pool's warm-up and refresh); collisions among humans are counted."""
+        step, collisions = self._sim.simulationStep, self._sim.simulation.getCollisions
         for _ in range(round(seconds / self.config.step_length)):
             step()
+            for collision in collisions():  # SUMO repeats a collision every step the cars overlap: count cars
+                self._crashed_humans.update((collision.collider, collision.victim))
+
+    @property
+    def crashed_humans(self) -> int:
+        """Human drivers involved in a collision in :meth:`simulate` (traffic without the ego) since the last restart."""
+        return len(self._crashed_humans)
 
     def save(self, slot: int) -> None:
         self._sim.simulation.saveState(str(self._state_files[slot]))
@@ -332,11 +342,12 @@ class SumoBackend:
         if not continues:
             remaining = sim.lane.getLength(lane) - ego[VAR_LANEPOSITION]
             wrong_lane = remaining < max(2.0, speed * WRONG_LANE_HORIZON)
+        neighbours = self._neighbours(context, x, y)
         return Frame(
             time=sim.simulation.getTime() - self._t0,
             ego=ego_state,
-            neighbours=self._neighbours(context, x, y),
-            ttc=self._ttc(context, speed),
+            neighbours=neighbours,
+            ttc=0.0 if collided else min(self._ttc(context, speed), path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
             collided=collided,
             wrong_lane=wrong_lane,
             progress=ego[VAR_DISTANCE],
@@ -387,6 +398,7 @@ class SumoBackend:
                     math.atan2(lateral, speed) if speed > 1e-3 else 0.0,
                     v[VAR_LANEPOSITION_LAT],
                     math.hypot(px - x, py - y),
+                    heading,
                 )
             )
         rows.sort(key=nearest_first)

@@ -4,13 +4,13 @@
 <netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
-        <node-files value="merge.nod.xml"/>
-        <edge-files value="merge.edg.xml"/>
-        <connection-files value="merge.con.xml"/>
+        <node-files value="onramp.nod.xml"/>
+        <edge-files value="onramp.edg.xml"/>
+        <connection-files value="onramp.con.xml"/>
     </input>
 
     <output>
-        <output-file value="merge.net.xml"/>
+        <output-file value="onramp.net.xml"/>
     </output>
 
     <processing>
