@@ -78,7 +78,8 @@ def test_lane_follower_drives_and_reports_progress(env):
 def test_unknown_scenario_on_highway_names_the_backend():
     with pytest.raises(
         ScenarioError,
-        match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table.*highway-v0, merge-v0, onramp, roundabout, roundabout2",
+        match=r"not available on backend .highway.: its scenario.toml has no \[highway\] table"
+        r".*highway-v0, merge-v0, onramp, roundabout, roundabout2",
     ):
         gym.make(sumo_env.ENV_ID, backend="highway", scenario="tiny")
 

@@ -1,7 +1,8 @@
 """Transfer study (the paper's Table IV, with objective scores) and the cross-simulator matrix.
 
 Evaluates each given roundabout-trained model, and the scripted lane follower as a
-reference, on the roundabout, highway-v0 and merge-v0 scenarios (the paper's transfer tasks as highway-env defines them) of both backends, with the
+reference, on the roundabout, highway-v0 and merge-v0 scenarios (the paper's transfer tasks
+as highway-env defines them) of both backends, with the
 driving scores of :mod:`agents.metrics` in place of the paper's expert ratings
 (lane-keeping, car-following, lane changes/merging, success). From the roundabout cells it
 builds the cross-simulator matrix: rows = where a model was trained, columns = the
