@@ -1,14 +1,26 @@
-"""``evaluate``: test a trained model (or a scripted controller) the way the paper does (section IV-B).
+"""``evaluate``: test a trained model, a scripted baseline, or every baseline, on test seeds.
 
 Runs ``--episodes`` test episodes (50 by default) on seeds disjoint from every training,
-demonstration and validation seed (:mod:`agents.seeds`), then writes ``eval.json`` (indicators, total,
-success rate, every episode) and ``eval.md`` (the table) and prints the table.
+demonstration and validation seed (:mod:`agents.seeds`), then writes ``eval.json``
+(every score and every episode) and ``eval.md`` (the table) and prints the table: the
+headline first (success rate and the driving score of :mod:`agents.scores`), then the
+paper's Table III (eq. 13 and the AHP-weighted total, exactly), then the rest.
+
+* ``--baselines`` evaluates every scripted baseline (:data:`sumo_env.controllers.BASELINES`)
+  on the same test seeds and prints them in one table (``compare``'s).
+* ``--seeds 0 1 2`` evaluates on several test families (a run's own seed is its family).
+* ``--demand 0.5,1,1.5`` evaluates at several traffic levels on the same seeds and plots
+  success and driving score against demand (``robustness.png``).
 
 Examples::
 
-    evaluate runs/roundabout-sumo-trpo-s0 --episodes 50
+    evaluate runs/roundabout-sumo-trpo-s0 --episodes 100
     evaluate runs/roundabout-sumo-trpo-s0 --backend highway
     evaluate --controller lane-follower --scenario roundabout
+    evaluate --baselines --scenario roundabout --episodes 100 --seeds 0 1 2
+    evaluate runs/roundabout-sumo-trpo-s0 --demand 0.5,1,1.5
+
+Ctrl-C writes the episodes finished so far (marked ``interrupted``) and exits 130.
 """
 
 from __future__ import annotations
@@ -28,21 +40,27 @@ from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
-from sumo_env.controllers import CONTROLLERS, make_controller
+from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import Scenario, load_scenario
 
+#: demand_scale values ``--demand`` accepts.
+MAX_DEMAND = 5.0
+
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="evaluate", description="Evaluate a model with the paper's test methodology.")
+    p = argparse.ArgumentParser(prog="evaluate", description="Evaluate a model or baseline on test episodes.")
     p.add_argument("model", nargs="?", type=Path, help="run folder or model .zip")
     p.add_argument("--controller", choices=sorted(CONTROLLERS), help="evaluate a scripted controller instead of a model")
+    p.add_argument("--baselines", action="store_true", help="evaluate every baseline: " + ", ".join(BASELINES))
     p.add_argument("--algo", choices=ALGOS, help="algorithm of a bare model .zip (read from config.yaml otherwise)")
     p.add_argument("--backend", choices=BACKENDS, help="default: the run's backend")
     p.add_argument("--scenario", help="default: the run's scenario")
     p.add_argument("--episodes", type=int, default=50)
     p.add_argument("--seed", type=int, help="test-seed family (default: the run's seed); never a training seed")
+    p.add_argument("--seeds", type=int, nargs="+", help="several test-seed families, one evaluation each")
     p.add_argument("--split", choices=seeds.SPLITS, default="test", help="test episodes (default) or validation episodes")
+    p.add_argument("--demand", help="comma-separated demand scales (e.g. 0.5,1,1.5): one evaluation each, same seeds")
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
     p.add_argument("--stochastic", action="store_true", help="sample actions instead of the deterministic policy")
     p.add_argument("--out", type=Path, help="output folder (default: <run>/eval/<scenario>-<backend>)")
@@ -73,6 +91,23 @@ def _load_run(path: Path, algo: str | None) -> tuple[Path, dict[str, Any]]:
     return model_path, config
 
 
+def load_model(model_path: Path, algo: str, env: Any) -> Any:
+    """An SB3 model, checked against ``env``'s spaces; a file that is no model is a one-line error."""
+    import torch
+
+    torch.set_num_threads(1)
+    try:
+        model = algorithm_class(algo).load(model_path, device="cpu")
+    except Exception as exc:  # noqa: BLE001 - SB3 raises anything from zipfile, pickle or torch on a bad file
+        raise ConfigError(f"{model_path}: not a readable {algo.upper()} model ({type(exc).__name__}: {_one_line(exc)})") from exc
+    check_spaces(model, env, model_path)
+    return model
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())[:200] or type(exc).__name__
+
+
 def check_spaces(model: Any, env: Any, model_path: Path) -> None:
     """A clear error when the model was trained on other observation or action spaces than ``env`` has."""
     for kind in ("observation", "action"):
@@ -87,82 +122,164 @@ def check_spaces(model: Any, env: Any, model_path: Path) -> None:
             )
 
 
+def parse_demands(text: str | None) -> list[float | None]:
+    """``"0.5,1,1.5"`` -> [0.5, 1.0, 1.5]; None -> [None] (the scenario's own demand)."""
+    if text is None:
+        return [None]
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(f"--demand takes comma-separated numbers, got {text!r}") from None
+    if not values or not all(0 <= v <= MAX_DEMAND for v in values):
+        raise ConfigError(f"--demand values must be in [0, {MAX_DEMAND:g}], got {text!r}")
+    return values
+
+
+class Evaluation:
+    """What to evaluate and where: one model or controller, its env, and the test seeds."""
+
+    def __init__(self, args: argparse.Namespace, controller: str | None = None):
+        self.args = args
+        self.controller = controller if controller is not None else args.controller
+        self.config: dict[str, Any] = {}
+        if args.model is not None and self.controller is None:
+            self.model_path, self.config = _load_run(args.model, args.algo)
+            self.backend = args.backend or self.config.get("backend", "sumo")
+            self.scenario: Scenario = load_scenario(args.scenario or self.config.get("scenario", "roundabout"))
+            self.env_options = dict(self.config.get("env") or {})
+            self.family = int(self.config.get("seed", 0))
+            self.label = args.label or self.config["algo"]
+        else:
+            self.backend = args.backend or "sumo"
+            self.scenario = load_scenario(args.scenario or "roundabout")
+            self.env_options = env_options_for(self.controller)
+            self.family = 0
+            self.label = (args.label if controller is None else None) or self.controller
+        if args.seed is not None:
+            self.family = args.seed
+
+    def run(self, family: int, demand: float | None, out: Path) -> dict[str, Any]:
+        args = self.args
+        weights, weights_source = load_weights(args.weights)
+        seeds.check_run_seed(family, "--seed (the test family)")
+        seeds.episode_seed(args.split, family, args.episodes - 1)  # the whole family fits
+        options = dict(self.env_options)
+        if demand is not None:
+            options["demand_scale"] = demand
+        env = make_env(self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None)
+        interrupted = False
+        try:
+            if self.controller is None:
+                policy = load_model(self.model_path, self.config["algo"], env)
+            else:
+                policy = make_controller(self.controller, env)
+            try:
+                episodes, samples, media = _run_episodes(
+                    env, policy, lambda k: seeds.episode_seed(args.split, family, k), args.episodes,
+                    deterministic=not args.stochastic, progress=not args.no_progress, out=out, video=args.video,
+                    plots=args.plots, title=f"{self.label} on {self.scenario.name} ({self.backend})",
+                )  # fmt: skip
+            except _Interrupted as stop:
+                episodes, samples, media, interrupted = stop.episodes, stop.samples, stop.media, True
+        finally:
+            env.close()
+        if not episodes:
+            raise KeyboardInterrupt
+        result = aggregate(episodes, weights, samples)
+        result.update(
+            {
+                "label": self.label,
+                "algo": self.label,
+                "controller": self.controller,
+                "privileged": bool(self.controller is not None and is_privileged(self.controller)),
+                "model": str(args.model) if self.controller is None else None,
+                "train_backend": self.config.get("backend"),
+                "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,
+                "train_seed": self.config.get("seed"),
+                "backend": self.backend,
+                "scenario": self.scenario.name,
+                "seed": family,
+                "split": args.split,
+                "demand_scale": demand if demand is not None else float(options.get("demand_scale", 1.0)),
+                "weights": weights,
+                "weights_source": weights_source,
+                "deterministic": not args.stochastic,
+                "interrupted": interrupted,
+                "media": [str(p.relative_to(out)) for p in media],
+                "episode_records": records_as_dicts(episodes),
+            }
+        )
+        out.mkdir(parents=True, exist_ok=True)
+        write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
+        what = f"{result['episodes']} {args.split} episodes" + (" (interrupted)" if interrupted else "")
+        demand_text = f", demand x{demand:g}" if demand is not None else ""
+        table = markdown_table(result, f"{self.label} on {self.scenario.name} ({self.backend}{demand_text}), {what}")
+        write_text(out / "eval.md", table)
+        print(table)
+        print(f"written: {out / 'eval.json'}, {out / 'eval.md'}")
+        if interrupted:
+            raise KeyboardInterrupt
+        return result
+
+    def default_out(self) -> Path:
+        name = f"{self.scenario.name}-{self.backend}" + ("-validation" if self.args.split == "validation" else "")
+        if self.controller is None:
+            run = self.args.model if self.args.model.is_dir() else self.args.model.parent
+            return run / "eval" / name
+        return Path("runs") / "baselines" / name / self.controller
+
+
 def evaluate(args: argparse.Namespace) -> dict[str, Any]:
-    if (args.model is None) == (args.controller is None):
-        raise ConfigError("give a run folder / model file, or --controller NAME (one of them)")
+    """One evaluation (a model or ``--controller``, one family, one demand); returns its result."""
+    _check_args(args)
+    evaluation = Evaluation(args)
+    out = args.out or evaluation.default_out()
+    return evaluation.run(evaluation.family, parse_demands(args.demand)[0], out)
+
+
+def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
+    """Every (model or baseline) x test family x demand of the arguments; one folder each."""
+    _check_args(args)
+    demands = parse_demands(args.demand)
+    names: list[str | None] = list(BASELINES) if args.baselines else [args.controller]
+    if args.baselines and (args.backend or "sumo") != "sumo":
+        names.remove("sumo-driver")  # SUMO's own driver has no highway-env counterpart
+    results = []
+    for name in names:
+        evaluation = Evaluation(args, controller=name) if args.baselines else Evaluation(args)
+        families = args.seeds if args.seeds is not None else [evaluation.family]
+        root = args.out or (evaluation.default_out().parent if args.baselines else evaluation.default_out())
+        for family in families:
+            for demand in demands:
+                out = root
+                if args.baselines:
+                    out = out / name
+                if len(families) > 1 or args.seeds is not None:
+                    out = out / f"s{family}"
+                if args.demand is not None:
+                    out = out / f"demand-{demand:g}"
+                results.append(evaluation.run(family, demand, out))
+    return results
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    given = sum(x is not None and x is not False for x in (args.model, args.controller, args.baselines or None))
+    if given != 1:
+        raise ConfigError("give a run folder / model file, --controller NAME or --baselines (one of them)")
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
-    weights, weights_source = load_weights(args.weights)
-    if args.model is not None:
-        model_path, config = _load_run(args.model, args.algo)
-        backend = args.backend or config.get("backend", "sumo")
-        scenario = load_scenario(args.scenario or config.get("scenario", "roundabout"))
-        env_options = dict(config.get("env") or {})
-        seed = args.seed if args.seed is not None else int(config.get("seed", 0))
-        label = config["algo"]
-    else:
-        backend, scenario, env_options = args.backend or "sumo", load_scenario(args.scenario or "roundabout"), {}
-        seed = args.seed or 0
-        label = args.controller
-    seeds.check_run_seed(seed, "--seed (the test family)")
-    seeds.episode_seed(args.split, seed, args.episodes - 1)  # the whole family fits
-    label = args.label or label
     if args.video < 0 or args.plots < 0:
         raise ConfigError("--video and --plots take a number of episodes >= 0")
-    out = args.out or _default_out(args, scenario, backend)
-    env = make_env(backend, scenario, env_options, render_mode="rgb_array" if args.video else None)
-    try:
-        if args.model is not None:
-            import torch
-
-            torch.set_num_threads(1)
-            model = algorithm_class(config["algo"]).load(model_path, device="cpu")
-            check_spaces(model, env, model_path)
-        else:
-            model = make_controller(args.controller, env.unwrapped.config)
-        episodes, samples, media = _run_episodes(
-            env, model, lambda k: seeds.episode_seed(args.split, seed, k), args.episodes, deterministic=not args.stochastic,
-            progress=not args.no_progress, out=out, video=args.video, plots=args.plots,
-            title=f"{label} on {scenario.name} ({backend})",
-        )  # fmt: skip
-    finally:
-        env.close()
-    result = aggregate(episodes, weights, samples)
-    result.update(
-        {
-            "label": label,
-            "algo": label,
-            "model": str(args.model) if args.model is not None else None,
-            "train_backend": config.get("backend") if args.model is not None else None,
-            "train_scenario": load_scenario(config["scenario"]).name if args.model is not None and "scenario" in config else None,
-            "train_seed": config.get("seed") if args.model is not None else None,
-            "backend": backend,
-            "scenario": scenario.name,
-            "seed": seed,
-            "split": args.split,
-            "weights": weights,
-            "weights_source": weights_source,
-            "deterministic": not args.stochastic,
-            "media": [str(p.relative_to(out)) for p in media],
-            "episode_records": records_as_dicts(episodes),
-        }
-    )
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
-    title = f"{label} on {scenario.name} ({backend}), {result['episodes']} {args.split} episodes"
-    table = markdown_table(result, title)
-    write_text(out / "eval.md", table)
-    print(table)
-    print(f"written: {out / 'eval.json'}, {out / 'eval.md'}")
-    return result
+    if args.seed is not None and args.seeds is not None:
+        raise ConfigError("give --seed or --seeds, not both")
+    for family in args.seeds or []:
+        seeds.check_run_seed(family, "--seeds (test families)")
+    load_weights(args.weights)  # a bad weights file fails now, not after the first evaluation
 
 
-def _default_out(args: argparse.Namespace, scenario: Scenario, backend: str) -> Path:
-    name = f"{scenario.name}-{backend}" + ("-validation" if args.split == "validation" else "")
-    if args.model is not None:
-        run = args.model if args.model.is_dir() else args.model.parent
-        return run / "eval" / name
-    return Path("runs") / f"controller-{args.controller}" / "eval" / name
+class _Interrupted(Exception):
+    def __init__(self, episodes: list, samples: list, media: list):
+        self.episodes, self.samples, self.media = episodes, samples, media
 
 
 def _run_episodes(
@@ -173,43 +290,93 @@ def _run_episodes(
 
     from agents import plots as plotting
 
-    episodes, samples, media = [], [], []
+    episodes: list = []
+    samples: list = []
+    media: list[Path] = []
     bar = tqdm(range(n), unit="episode", disable=not progress, mininterval=0.5 if sys.stderr.isatty() else 10.0)
-    for k in bar:
-        obs, info = env.reset(seed=episode_seed(k))
-        recorder = EpisodeRecorder(episode_seed(k), info, trace=k < plots)
-        images = [env.render()] if k < video else None
-        done = False
-        while not done:
-            action, _ = policy.predict(obs, deterministic=deterministic)
-            obs, reward, terminated, truncated, info = env.step(action)
-            recorder.add(reward, info, terminated, truncated)
+    try:
+        for k in bar:
+            obs, info = env.reset(seed=episode_seed(k))
+            recorder = EpisodeRecorder(episode_seed(k), info, trace=k < plots)
+            images = [env.render()] if k < video else None
+            done = False
+            while not done:
+                action, _ = policy.predict(obs, deterministic=deterministic)
+                obs, reward, terminated, truncated, info = env.step(action)
+                recorder.add(reward, info, terminated, truncated)
+                if images is not None:
+                    images.append(env.render())
+                done = terminated or truncated
+            episodes.append(recorder.finish())
+            samples.append(recorder.samples)
+            if images is not None or recorder.trace is not None:
+                (out / "media").mkdir(parents=True, exist_ok=True)
             if images is not None:
-                images.append(env.render())
-            done = terminated or truncated
-        episodes.append(recorder.finish())
-        samples.append(recorder.samples)
-        if images is not None or recorder.trace is not None:
-            (out / "media").mkdir(parents=True, exist_ok=True)
-        if images is not None:
-            media.append(plotting.write_gif(images, out / "media" / f"episode{k}.gif", fps=env.metadata["render_fps"]))
-        if recorder.trace is not None:
-            name = f"{title}, test episode {k} ({info.get('time', 0):.0f} s)"
-            road = env.unwrapped.backend.road_geometry()
-            media.append(plotting.plot_trajectory(recorder.trace, road, out / "media" / f"episode{k}-trajectory.png", name))
-            media.append(plotting.plot_series(recorder.trace, out / "media" / f"episode{k}-series.png", name))
-        successes = sum(e.success for e in episodes)
-        bar.set_postfix(success=f"{successes}/{len(episodes)}", collisions=sum(e.collided for e in episodes), refresh=False)
+                media.append(plotting.write_gif(images, out / "media" / f"episode{k}.gif", fps=env.metadata["render_fps"]))
+            if recorder.trace is not None:
+                name = f"{title}, test episode {k} ({info.get('time', 0):.0f} s)"
+                road = env.unwrapped.backend.road_geometry()
+                media.append(plotting.plot_trajectory(recorder.trace, road, out / "media" / f"episode{k}-trajectory.png", name))
+                media.append(plotting.plot_series(recorder.trace, out / "media" / f"episode{k}-series.png", name))
+            successes = sum(e.success for e in episodes)
+            bar.set_postfix(success=f"{successes}/{len(episodes)}", collisions=sum(e.collided for e in episodes), refresh=False)
+    except KeyboardInterrupt:
+        bar.close()
+        raise _Interrupted(episodes, samples, media) from None
     return episodes, samples, media
+
+
+def robustness_plot(results: list[dict[str, Any]], out: Path) -> Path:
+    """Success rate and driving score against demand, one line per model or baseline (mean over test families)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    labels = list(dict.fromkeys(r["label"] for r in results))
+    for label in labels:
+        mine = [r for r in results if r["label"] == label]
+        demands = sorted({r["demand_scale"] for r in mine})
+        for ax, key in zip(axes, ("success_rate", "driving_score"), strict=True):
+            values = [np.mean([r[key] for r in mine if r["demand_scale"] == d]) for d in demands]
+            style = "--" if mine[0].get("privileged") else "-"
+            ax.plot(demands, values, style, marker="o", label=label + (" (privileged)" if mine[0].get("privileged") else ""))
+    for ax, name in zip(axes, ("success rate", "driving score"), strict=True):
+        ax.set_xlabel("demand (x the scenario's traffic)")
+        ax.set_ylabel(name)
+        ax.set_ylim(0, 1.02)
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=8)
+    first = results[0]
+    fig.suptitle(f"Robustness to traffic: {first['scenario']} ({first['backend']}), {first['episodes']} episodes per point")
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        evaluate(args)
+        if not args.baselines and args.seeds is None and args.demand is None:
+            evaluate(args)
+            return 0
+        results = evaluate_all(args)
+        from agents import compare
+
+        if len(results) > 1:
+            print(compare.markdown(compare.table_from_results(results)))
+            if args.demand is not None:
+                target = (args.out or Path("runs") / "robustness") / "robustness.png"
+                print(f"written: {robustness_plot(results, target)}")
     except SumoEnvError as exc:
         print(f"evaluate: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("evaluate: interrupted: the episodes finished so far are written", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -7,11 +7,19 @@ episodes (each episode weighs the same) and computes the collision-rate score of
 
     collision score = 1 - 1000 * collisions / total_steps, clipped to [0, 1]
 
-which is one minus the collisions per thousand steps (ARCHITECTURE.md); collisions per
-episode and the success rate (arrived without collision) are reported beside it.
+which is one minus the collisions per thousand control steps; collisions per episode and
+the success rate (arrived without collision) are reported beside it.
 
-Beside the paper's indicators, :func:`aggregate` reports objective **driving scores**
-(``result["driving"]``), the repeatable stand-in for the paper's expert ratings of its
+The headline is the **driving score** (:mod:`agents.scores`: route completion times
+multipliers for at-fault collisions and leaving the road, times a weighted average of the
+paper's indicators) with the **success rate**; beside them collisions split by fault and
+per hour and per 1,000 km of driving (eq. 13 counts per 0.5 s control step, so another
+control period gives the same driving another score), and the efficiency read three ways:
+against each lane's own limit (the paper's eq. 4, junction lanes included), against the
+arm's limit (the highest on the route), and as the mean travel speed and time per route.
+
+Beside them, :func:`aggregate` reports objective **behaviour scores**
+(``result["behaviour"]``), the repeatable stand-in for the paper's expert ratings of its
 transfer study (Table IV), computed on any scenario and backend from the same ``info``:
 
 * lane-keeping: mean absolute lane offset (m), mean absolute heading error to the lane
@@ -37,6 +45,7 @@ from typing import Any
 
 import numpy as np
 
+from agents import scores
 from agents.ahp import INDICATORS, total_score
 
 #: info["rewards"] term -> indicator
@@ -58,8 +67,30 @@ class EpisodeRecord:
     means: dict[str, float] = field(default_factory=dict)
     mean_speed: float = 0.0
     min_ttc: float = math.inf
-    driving: dict[str, float] = field(default_factory=dict)
+    at_fault_collision: bool = False
+    """The ego caused its collision (:func:`sumo_env.frame.collision_at_fault`)."""
+    off_road: bool = False
+    distance: float = 0.0
+    """Metres driven along the route."""
+    route_length: float = 0.0
+    route_completion: float = 0.0
+    """Share of the route driven (1 on arrival)."""
+    ttc_within_bound: float = 1.0
+    """Share of steps with TTC >= :data:`agents.scores.TTC_BOUND`."""
+    arm_limit: float = 0.0
+    """The highest speed limit met on the route (the arms'), m/s."""
+    driving_score: float = 0.0
+    """The headline score of the episode (:mod:`agents.scores`)."""
+    behaviour: dict[str, float] = field(default_factory=dict)
     """Per-episode lane-keeping means and lane-change count (see the module docstring)."""
+
+    @property
+    def not_at_fault_collision(self) -> bool:
+        return self.collided and not self.at_fault_collision
+
+    def subscores(self) -> dict[str, float]:
+        """The driving score's weighted sub-scores."""
+        return {**self.means, "ttc_within_bound": self.ttc_within_bound}
 
 
 TRACE_KEYS = ("time", "x", "y", "speed", "speed_limit", "acceleration", "lane_offset", "ttc")
@@ -72,8 +103,8 @@ CLOSE_HEADWAY = 3.0
 LANE_CHANGE_JUMP = 0.6  # lane widths
 
 
-class DrivingSamples:
-    """Per-step samples behind the driving scores of one episode."""
+class BehaviourSamples:
+    """Per-step samples behind the behaviour scores of one episode."""
 
     def __init__(self) -> None:
         self.steps = 0
@@ -116,8 +147,8 @@ class DrivingSamples:
         }
 
 
-def driving_scores(episodes: list[EpisodeRecord], samples: list[DrivingSamples]) -> dict[str, Any]:
-    """The driving scores of the module docstring over test episodes (per-step pools for the distributions)."""
+def behaviour_scores(episodes: list[EpisodeRecord], samples: list[BehaviourSamples]) -> dict[str, Any]:
+    """The behaviour scores of the module docstring over test episodes (per-step pools for the distributions)."""
     steps = sum(e.steps for e in episodes)
     headway = np.concatenate([s.headway for s in samples]) if samples else np.zeros(0)
     speed_error = np.concatenate([s.speed_error for s in samples]) if samples else np.zeros(0)
@@ -127,8 +158,8 @@ def driving_scores(episodes: list[EpisodeRecord], samples: list[DrivingSamples])
         return float(np.percentile(values, q)) if len(values) else None
 
     return {
-        "abs_lane_offset": float(np.mean([e.driving["abs_lane_offset"] for e in episodes])),
-        "abs_heading_error_deg": float(np.mean([e.driving["abs_heading_error_deg"] for e in episodes])),
+        "abs_lane_offset": float(np.mean([e.behaviour["abs_lane_offset"] for e in episodes])),
+        "abs_heading_error_deg": float(np.mean([e.behaviour["abs_heading_error_deg"] for e in episodes])),
         "out_of_lane_share": sum(s.out_of_lane for s in samples) / max(1, steps),
         "following_share": len(headway) / max(1, steps),
         "headway_median": pct(headway, 50),
@@ -138,7 +169,7 @@ def driving_scores(episodes: list[EpisodeRecord], samples: list[DrivingSamples])
         "ttc_p5": pct(ttc, 5),
         "ttc_median": pct(ttc, 50),
         "ttc_below_3s_share": sum(s.low_ttc for s in samples) / max(1, steps),
-        "lane_changes_per_episode": float(np.mean([e.driving["lane_changes"] for e in episodes])),
+        "lane_changes_per_episode": float(np.mean([e.behaviour["lane_changes"] for e in episodes])),
         "samples": {"headway": headway.round(3).tolist(), "ttc": ttc.round(3).tolist()},
     }
 
@@ -150,7 +181,8 @@ class EpisodeRecorder:
         self.record = EpisodeRecord(seed=seed, entry=str(reset_info.get("entry", "")), exit=str(reset_info.get("exit", "")))
         self._sums = dict.fromkeys(STEP_TERMS.values(), 0.0)
         self._speed = 0.0
-        self.samples = DrivingSamples()
+        self._ttc_within_bound = 0
+        self.samples = BehaviourSamples()
         self.trace: dict[str, Any] | None = None
         if trace:
             self.trace = {k: [float(reset_info.get(k, 0.0))] for k in TRACE_KEYS}
@@ -165,9 +197,16 @@ class EpisodeRecorder:
         self._speed += float(info["speed"])
         self.samples.add(info)
         r.min_ttc = min(r.min_ttc, float(info["ttc"]))
+        self._ttc_within_bound += float(info["ttc"]) >= scores.TTC_BOUND
+        if info["collided"] and not r.collided:
+            r.at_fault_collision = bool(info.get("collision_at_fault", True))
         r.collided |= bool(info["collided"])
         r.arrived |= bool(info["arrived"])
+        r.off_road |= bool(info.get("off_road", False))
         r.time = float(info["time"])
+        r.distance = float(info.get("progress", 0.0))
+        r.route_length = float(info.get("route_length", 0.0))
+        r.arm_limit = max(r.arm_limit, float(info.get("speed_limit", 0.0)))
         if self.trace is not None:
             for k in TRACE_KEYS:
                 self.trace[k].append(float(info[k]))
@@ -182,7 +221,13 @@ class EpisodeRecorder:
         n = max(1, r.steps)
         r.means = {k: v / n for k, v in self._sums.items()}
         r.mean_speed = self._speed / n
-        r.driving = self.samples.episode_scores()
+        r.ttc_within_bound = self._ttc_within_bound / n
+        if r.arrived and not r.collided:
+            r.route_completion = 1.0
+        elif r.route_length > 0:
+            r.route_completion = min(1.0, max(0.0, r.distance / r.route_length))
+        r.driving_score = scores.driving_score(r.route_completion, r.at_fault_collision, r.off_road, r.subscores())
+        r.behaviour = self.samples.episode_scores()
         return r
 
 
@@ -194,10 +239,10 @@ def collision_score(collisions: int, total_steps: int) -> float:
 
 
 def aggregate(
-    episodes: list[EpisodeRecord], weights: dict[str, float], samples: list[DrivingSamples] | None = None
+    episodes: list[EpisodeRecord], weights: dict[str, float], samples: list[BehaviourSamples] | None = None
 ) -> dict[str, Any]:
     """Table III indicators, total score and plain-reading companions over test episodes
-    (and the driving scores, given the episodes' :class:`DrivingSamples`)."""
+    (and the behaviour scores, given the episodes' :class:`BehaviourSamples`)."""
     if not episodes:
         raise ValueError("no episodes to aggregate")
     steps = sum(e.steps for e in episodes)
@@ -218,10 +263,37 @@ def aggregate(
         "mean_episode_steps": steps / len(episodes),
         "mean_episode_time": float(np.mean([e.time for e in episodes])),
         "mean_speed": float(np.mean([e.mean_speed for e in episodes])),
+        **headline(episodes),
     }
     if samples is not None:
-        result["driving"] = driving_scores(episodes, samples)
+        result["behaviour"] = behaviour_scores(episodes, samples)
     return result
+
+
+def headline(episodes: list[EpisodeRecord]) -> dict[str, Any]:
+    """The driving score and its companions over test episodes (module docstring)."""
+    hours = sum(e.time for e in episodes) / 3600.0
+    kilometres = sum(e.distance for e in episodes) / 1000.0
+    collisions = sum(e.collided for e in episodes)
+    at_fault = sum(e.at_fault_collision for e in episodes)
+    arrived = [e for e in episodes if e.arrived and not e.collided]
+    per_route: dict[str, list[EpisodeRecord]] = {}
+    for e in arrived:
+        per_route.setdefault(f"{e.entry}->{e.exit}", []).append(e)
+    return {
+        "driving_score": float(np.mean([e.driving_score for e in episodes])),
+        "route_completion": float(np.mean([e.route_completion for e in episodes])),
+        "collisions_at_fault": at_fault,
+        "collisions_not_at_fault": collisions - at_fault,
+        "off_road_episodes": sum(e.off_road for e in episodes),
+        "collisions_per_hour": collisions / hours if hours > 0 else 0.0,
+        "collisions_per_1000_km": collisions / kilometres * 1000.0 if kilometres > 0 else 0.0,
+        "subscores": {k: float(np.mean([e.subscores()[k] for e in episodes])) for k in scores.WEIGHTS},
+        "efficiency_arm_limit": float(np.mean([e.mean_speed / e.arm_limit for e in episodes if e.arm_limit > 0] or [0.0])),
+        "mean_travel_speed": float(np.mean([e.route_length / e.time for e in arrived if e.time > 0] or [0.0])),
+        "mean_travel_time": float(np.mean([e.time for e in arrived] or [0.0])),
+        "travel_times": {route: float(np.mean([e.time for e in group])) for route, group in sorted(per_route.items())},
+    }
 
 
 def records_as_dicts(episodes: list[EpisodeRecord]) -> list[dict[str, Any]]:
@@ -243,26 +315,42 @@ LABELS = {
 
 
 def markdown_table(result: dict[str, Any], title: str = "") -> str:
-    """The evaluate command's table."""
+    """The evaluate command's table: the headline first, then the paper's Table III, then the rest."""
     lines = [f"### {title}", ""] if title else []
-    lines += ["| indicator | value | weight |", "|---|---|---|"]
+    n = result["episodes"]
+    lines += ["| headline | value |", "|---|---|"]
+    lines.append(f"| **success rate** (arrived, no collision) | **{result['success_rate']:.1%}** |")
+    lines.append(f"| **driving score** (route completion x no at-fault collision x on road x quality) | "
+                 f"**{result['driving_score']:.4f}** |")  # fmt: skip
+    lines.append(f"| route completion | {result['route_completion']:.1%} |")
+    lines.append(f"| collisions: at fault / not at fault | {result['collisions_at_fault']} / {result['collisions_not_at_fault']} "
+                 f"in {n} episodes |")  # fmt: skip
+    per_hour, per_km = result["collisions_per_hour"], result["collisions_per_1000_km"]
+    lines.append(f"| collisions per hour / per 1,000 km | {per_hour:.2f} / {per_km:.1f} |")
     weights = result["weights"]
+    lines += ["", "| paper, Table III | value | weight |", "|---|---|---|"]
     for key in INDICATORS:
         lines.append(f"| {LABELS[key]} | {result['indicators'][key]:.4f} | {weights[key]:.4f} |")
     lines.append(f"| **total (weighted)** | **{result['total']:.4f}** | |")
-    lines.append(f"| success rate (arrived, no collision) | {result['success_rate']:.2%} | |")
-    lines.append(f"| collisions per episode | {result['collisions_per_episode']:.3f} ({result['collisions']} in total) | |")
-    lines.append(f"| mean episode return | {result['mean_return']:.2f} | |")
-    lines.append(f"| mean episode length | {result['mean_episode_steps']:.1f} steps, {result['mean_episode_time']:.1f} s | |")
-    lines.append(f"| episodes / total steps | {result['episodes']} / {result['total_steps']} | |")
-    if "driving" in result:
-        lines += ["", "| driving score | value |", "|---|---|"]
-        lines += [f"| {label} | {format_value(result['driving'][key], unit)} |" for key, label, unit in DRIVING_LABELS]
+    lines += ["", "| more | value |", "|---|---|"]
+    sub = result["subscores"]
+    lines.append(f"| TTC within bound (>= {scores.TTC_BOUND:g} s), share of steps | {sub['ttc_within_bound']:.4f} |")
+    lines.append(f"| efficiency against each lane's limit (eq. 4, the paper's) / against the arm's limit | "
+                 f"{result['indicators']['efficiency']:.4f} / {result['efficiency_arm_limit']:.4f} |")  # fmt: skip
+    lines.append(f"| mean travel speed / time of the arrived episodes | {result['mean_travel_speed']:.2f} m/s / "
+                 f"{result['mean_travel_time']:.1f} s |")  # fmt: skip
+    lines.append(f"| collisions per episode | {result['collisions_per_episode']:.3f} ({result['collisions']} in total) |")
+    lines.append(f"| mean episode return (training reward) | {result['mean_return']:.2f} |")
+    lines.append(f"| mean episode length | {result['mean_episode_steps']:.1f} steps, {result['mean_episode_time']:.1f} s |")
+    lines.append(f"| episodes / total steps | {n} / {result['total_steps']} |")
+    if "behaviour" in result:
+        lines += ["", "| behaviour score | value |", "|---|---|"]
+        lines += [f"| {label} | {format_value(result['behaviour'][key], unit)} |" for key, label, unit in BEHAVIOUR_LABELS]
     return "\n".join(lines) + "\n"
 
 
-#: (key, label, unit) of the driving scores, in table order
-DRIVING_LABELS = (
+#: (key, label, unit) of the behaviour scores, in table order
+BEHAVIOUR_LABELS = (
     ("abs_lane_offset", "mean abs. lane offset", "m"),
     ("abs_heading_error_deg", "mean abs. heading error", "deg"),
     ("out_of_lane_share", "time out of lane", "%"),

@@ -143,7 +143,7 @@ def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = No
         env = make_env(config.backend, config.scenario_object, config.env)
     rounds = []
     try:
-        controller = make_controller(cfg.controller, env.unwrapped.config)
+        controller = make_controller(cfg.controller, env)
         data: dict[str, np.ndarray] = {}
         bar = tqdm(total=cfg.dagger_rounds + 1, unit="round", desc=f"cloning {cfg.controller}", disable=not progress)
         for k in range(cfg.dagger_rounds + 1):

@@ -34,17 +34,17 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
-from agents import runconfig
-from agents.compare import mean_ci
+from agents import runconfig, stats
 from agents.runconfig import ALGOS, read_yaml
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import load_scenario
 
 GRID_KEYS = ("backend", "scenario", "total_timesteps", "episodes", "seeds", "algo", "grid", "hyperparams", "env", "pretrain")
 GRID_PREFIXES = ("algo", "hyperparams.", "env.", "pretrain.")
-METRICS = ("total", "collision", "success_rate", "mean_return")
+METRICS = ("driving_score", "success_rate", "total", "collision", "mean_return")
 
 
 def load_grid(path: Path) -> dict[str, Any]:
@@ -141,6 +141,7 @@ def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     )
     result = evaluate.evaluate(eval_args)
     return {
+        "driving_score": result["driving_score"],
         "total": result["total"],
         "collision": result["indicators"]["collision"],
         "success_rate": result["success_rate"],
@@ -202,19 +203,20 @@ def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Pa
         ok = [r for r in mine if not r.get("failed")]
         entry: dict[str, Any] = {"name": config["name"], "seeds": len(mine), "failed": len(mine) - len(ok)}
         for metric in METRICS:
-            entry[metric] = mean_ci([r[metric] for r in ok]) if ok else None
+            entry[metric] = stats.bootstrap_ci([np.array([r[metric]]) for r in ok]) if ok else None
         entry["errors"] = sorted({r.get("error", "") for r in mine if r.get("failed")})
         table.append(entry)
-    scored = [e for e in table if e["total"] is not None]
-    best = max(scored, key=lambda e: e["total"][0]) if scored else None
+    scored = [e for e in table if e["driving_score"] is not None]
+    best = max(scored, key=lambda e: e["driving_score"][0]) if scored else None
     out.mkdir(parents=True, exist_ok=True)
-    lines = ["| configuration | seeds | failed | total | collision | success | mean return |", "|---|---|---|---|---|---|---|"]
+    lines = ["| configuration | seeds | failed | driving score | success | Table III total | collision (eq. 13) | mean return |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for e in table:
-        cells = [f"{e[m][0]:.4f} ± {e[m][1]:.4f}" if e[m] is not None else "-" for m in METRICS]
+        cells = [f"{e[m][0]:.4f} [{e[m][1]:.4f}, {e[m][2]:.4f}]" if e[m] is not None else "-" for m in METRICS]
         mark = "**" if best is not None and e is best else ""
         lines.append(f"| {mark}{e['name']}{mark} | {e['seeds']} | {e['failed']} | " + " | ".join(cells) + " |")
     failures = [f"- {r['name']} seed {r['seed']}: {r.get('error', '')}" for r in rows if r.get("failed")]
-    text = "\n".join(lines) + "\n\nMean ± 95% confidence interval over seeds (Student t).\n"
+    text = "\n".join(lines) + "\n\nMean over seeds with a 95% bootstrap interval over seeds (agents.stats).\n"
     if failures:
         text += "\nFailed trials:\n" + "\n".join(failures) + "\n"
     (out / "results.md").write_text(text)

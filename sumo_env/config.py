@@ -101,6 +101,9 @@ class EnvConfig:
     """SUMO backend only: "libsumo" (embedded, fast) or "traci" (socket; also serves sumo-gui)."""
     sumo_gui: bool = False
     """SUMO backend only: run sumo-gui (needs sumo_interface="traci" and a display)."""
+    autopilot: bool = False
+    """SUMO backend only: SUMO's own car-following, lane-choice and right-of-way model drives the ego (a human
+    driver's vType); the actions are ignored. The human reference baseline ("sumo-driver")."""
     steering_mode: str = "lateral"
     """"lateral": steering is a lateral speed relative to the lane (both backends, the default);
     "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway backend only)."""
@@ -146,7 +149,10 @@ class EnvConfig:
         """Options that only one backend understands are refused on the other, naming both."""
         if self.steering_mode not in STEERING_MODES:
             raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
-        only = {"sumo": {"sumo_interface": "libsumo", "sumo_gui": False}, "highway": {"steering_mode": "lateral"}}
+        only = {
+            "sumo": {"sumo_interface": "libsumo", "sumo_gui": False, "autopilot": False},
+            "highway": {"steering_mode": "lateral"},
+        }
         for owner, options in only.items():
             for name, default in options.items():
                 if self.backend != owner and getattr(self, name) != default:

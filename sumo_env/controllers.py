@@ -1,8 +1,27 @@
-"""Scripted drivers that act from observations alone, so they run on every backend.
+"""Scripted drivers: the baselines every comparison needs, and the demonstrators of the warm start.
 
 They expose SB3's ``predict(obs, deterministic=True) -> (action, None)``, so evaluation
-code treats them like trained models. Both read the observation as
-:mod:`sumo_env.observation` documents it and need ``coordinates="ego"``.
+code treats them like trained models, and read the observation as
+:mod:`sumo_env.observation` documents it (``coordinates="ego"``).
+
+=======================  ==========================================================  ==========
+name                     what it does                                                privileged
+=======================  ==========================================================  ==========
+``standstill``           always full brake: never moves (scores 0 on the driving     no
+                         score, 0.86 on the paper's Table III total)
+``lane-follower``        keeps the route lane's centre at 7 m/s, a time gap to the   no
+                         car ahead, yields to converging traffic
+``lane-follower-tuned``  the same at 10 m/s (its best speed on the SUMO roundabout)  no
+``speed-limit``          the lane follower at each lane's speed limit                yes: reads the limit,
+                                                                                     which Table I lacks
+``sumo-driver``          SUMO's own car-following and right-of-way model drives the  yes: all of SUMO's
+                         ego on its route (SUMO only; the human reference)           state
+``reckless``             full throttle, no steering (tests)                          no
+=======================  ==========================================================  ==========
+
+A privileged driver reads the env itself (its last :class:`~sumo_env.frame.Frame`), so it
+is a reference to compare with, never a result a policy acting from the observation could
+be expected to match by imitation alone.
 """
 
 from __future__ import annotations
@@ -30,6 +49,8 @@ class LaneFollower:
     a time-to-collision check on vehicles converging on the ego's path (the ring traffic
     an entering car must yield to).
     """
+
+    privileged = False
 
     def __init__(
         self,
@@ -88,25 +109,89 @@ class LaneFollower:
         return act, None
 
 
-class Reckless:
-    """Full throttle, no steering: with SUMO's safety off it ends in a collision."""
+class SpeedLimitDriver(LaneFollower):
+    """The lane follower driving at the speed limit of the lane it is on (privileged: it reads the limit)."""
+
+    privileged = True
+
+    def __init__(self, config: EnvConfig, env: Any):
+        super().__init__(config)
+        self.env = env
+
+    def desired_speed(self, obs: np.ndarray) -> float:
+        frame = self.env.unwrapped.last_frame
+        self.target_speed = frame.ego.speed_limit if frame is not None else self.target_speed
+        return super().desired_speed(obs)
+
+
+class _Constant:
+    """A driver that always sends the same action."""
+
+    privileged = False
+    action = (0.0, 0.0)
 
     def predict(
         self, obs: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
     ) -> tuple[np.ndarray, None]:
         obs = np.asarray(obs)
         shape = (obs.shape[0], 2) if obs.ndim == 3 else (2,)
-        act = np.zeros(shape, dtype=np.float32)
-        act[..., 0] = 1.0
-        return act, None
+        return np.broadcast_to(np.asarray(self.action, dtype=np.float32), shape).copy(), None
 
 
-CONTROLLERS = {"lane-follower": LaneFollower, "reckless": Reckless}
+class Standstill(_Constant):
+    """Full brake, always: the car never moves (the trivial baseline that games Table III)."""
+
+    action = (-1.0, 0.0)
 
 
-def make_controller(name: str, config: EnvConfig) -> Any:
-    """A scripted controller by name (``lane-follower`` or ``reckless``)."""
+class Reckless(_Constant):
+    """Full throttle, no steering: with SUMO's safety off it ends in a collision."""
+
+    action = (1.0, 0.0)
+
+
+class SimulatorDriver(_Constant):
+    """SUMO's own driver model drives the ego (the env's ``autopilot``); the actions sent are ignored."""
+
+    privileged = True
+    env_options = {"autopilot": True}
+
+
+CONTROLLERS: dict[str, Any] = {
+    "standstill": Standstill,
+    "lane-follower": LaneFollower,
+    "lane-follower-tuned": LaneFollower,
+    "speed-limit": SpeedLimitDriver,
+    "sumo-driver": SimulatorDriver,
+    "reckless": Reckless,
+}
+#: The baselines of ``evaluate --baselines``, in table order.
+BASELINES = ("standstill", "lane-follower", "lane-follower-tuned", "speed-limit", "sumo-driver")
+#: The lane follower's speed in "lane-follower-tuned" (m/s): the best of 6-12 m/s by driving score on the
+#: SUMO roundabout's validation episodes (docs/results.md has the sweep).
+TUNED_SPEED = 10.0
+
+
+def env_options_for(name: str) -> dict[str, Any]:
+    """Env options a controller needs (``sumo-driver``: ``autopilot=True``)."""
+    return dict(getattr(CONTROLLERS.get(name), "env_options", {}))
+
+
+def is_privileged(name: str) -> bool:
+    return bool(getattr(CONTROLLERS[name], "privileged", False))
+
+
+def make_controller(name: str, env: Any) -> Any:
+    """A scripted controller by name (:data:`CONTROLLERS`) for the gymnasium ``env`` it will drive."""
     if name not in CONTROLLERS:
         raise ConfigError(f"unknown controller {name!r}; known: {', '.join(CONTROLLERS)}")
-    cls = CONTROLLERS[name]
-    return cls(config) if cls is LaneFollower else cls()
+    config: EnvConfig = env.unwrapped.config
+    if name == "lane-follower":
+        return LaneFollower(config)
+    if name == "lane-follower-tuned":
+        return LaneFollower(config, target_speed=TUNED_SPEED)
+    if name == "speed-limit":
+        return SpeedLimitDriver(config, env)
+    if name == "sumo-driver" and not config.autopilot:
+        raise ConfigError("controller 'sumo-driver' needs an env made with autopilot=True (SUMO drives the ego)")
+    return CONTROLLERS[name]()

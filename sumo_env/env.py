@@ -14,7 +14,7 @@ from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping
 from sumo_env.errors import ConfigError
-from sumo_env.frame import Frame, leader
+from sumo_env.frame import Frame, collision_at_fault, leader
 from sumo_env.render import info_text, overlay_text
 from sumo_env.scenarios import Scenario
 
@@ -53,7 +53,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``lane_width``, ``heading_error``
     (rad, to the lane), ``leader_gap`` / ``leader_speed`` (vehicle ahead in the lane, None if
     none; :func:`sumo_env.frame.leader`), ``speed``, ``speed_limit``,
-    ``acceleration``, ``vsp``, ``collided``, ``arrived``, ``wrong_lane``, ``teleported``,
+    ``acceleration``, ``vsp``, ``collided``, ``collision_at_fault`` (None without a collision;
+    :func:`sumo_env.frame.collision_at_fault`), ``arrived``, ``wrong_lane``, ``off_road``, ``teleported``,
     ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
     backend's episode facts (``entry``, ``exit``, ``route``...).
 
@@ -124,6 +125,11 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._show()
         return self._observe(frame), float(terms["total"]), terminated, truncated, info
 
+    @property
+    def last_frame(self) -> Frame | None:
+        """The backend's frame after the last reset or step (what privileged baselines read)."""
+        return self._last_frame
+
     def _show(self) -> None:
         """Human mode: the backend refreshes its window after every reset and step."""
         if self.render_mode == "human":
@@ -149,8 +155,10 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             "acceleration": ego.acceleration,
             "vsp": vsp if vsp is not None else 0.0,
             "collided": frame.collided,
+            "collision_at_fault": collision_at_fault(frame),
             "arrived": frame.arrived,
             "wrong_lane": frame.wrong_lane,
+            "off_road": frame.off_road,
             "teleported": frame.teleported,
             "time": frame.time,
             "progress": frame.progress,

@@ -82,7 +82,9 @@ class Frame(NamedTuple):
     arrived: bool = False
     """The ego reached the end of its route (the target exit) during the last control period."""
     wrong_lane: bool = False
-    """The ego is about to run out of a lane that does not continue its route."""
+    """The ego is about to run out of a lane that does not continue its route (or has left the road)."""
+    off_road: bool = False
+    """The ego has left the drivable road (more than a lane width from its route's lanes)."""
     teleported: bool = False
     """The simulator removed the ego for being stuck (SUMO teleport): the episode is cut."""
     progress: float = 0.0
@@ -120,6 +122,32 @@ def leader(frame: Frame) -> tuple[float, float] | None:
     if best is None:
         return None
     return max(0.0, best[0] - CAR_LENGTH), best[1]
+
+
+#: Below this speed (m/s) the ego counts as standing: a vehicle that runs into it is at fault.
+STANDING_SPEED = 0.5
+
+
+def collision_at_fault(frame: Frame) -> bool | None:
+    """On a collision frame: whether the ego caused it (None when the frame has no collision).
+
+    The rule of nuPlan's closed-loop metrics, from the frame alone (both backends): the
+    ego is *not* at fault when it was standing (under :data:`STANDING_SPEED`), or when the
+    other vehicle, the nearest one, drove into it: the ego is ahead of it along the other's
+    heading while the other is not ahead of the ego along the ego's heading (rear-ended,
+    or hit in the side by a car that did not give way). Otherwise (the ego ran into a car
+    ahead, or into the side of a car it should have let pass) it is at fault.
+    """
+    if not frame.collided:
+        return None
+    ego = frame.ego
+    if ego.speed < STANDING_SPEED or not frame.neighbours:
+        return ego.speed >= STANDING_SPEED
+    other = frame.neighbours[0]
+    dx, dy = ego.x - other[0], ego.y - other[1]
+    ego_ahead_of_other = dx * math.cos(other[7]) + dy * math.sin(other[7]) > 0.0
+    other_ahead_of_ego = -dx * math.cos(ego.heading) - dy * math.sin(ego.heading) > 0.0
+    return not (ego_ahead_of_other and not other_ahead_of_ego)
 
 
 #: A vehicle counts as in the ego's path when its centre line is this close (m) to the ego's: two 1.8 m

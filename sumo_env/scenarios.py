@@ -61,6 +61,7 @@ MAX_VEHICLES_PER_HOUR = 10_000.0
 MAX_EPISODE_TIME = 3600.0
 MAX_WARMUP = 3600.0
 MAX_DEPART_SPEED = 70.0
+RESTORE_MODES = ("load_state", "replay")
 #: The highway-env roads a ``[highway]`` table can build.
 HIGHWAY_ROADS = ("roundabout", "highway", "merge")
 
@@ -106,9 +107,15 @@ class EpisodeConfig:
     """Simulated seconds before the episode is truncated."""
     warmup: float = 60.0
     """Seconds of traffic simulated before the ego enters."""
+    restore: str = "load_state"
+    """How SUMO returns to a saved traffic state at a reset: "load_state" (SUMO's loadState, a few ms) or
+    "replay" (restart with the seed and simulate up to it again). SUMO 1.28's loadState is not reproducible on
+    multi-lane corridors (the same seed gave episodes centimetres apart, measured), so those scenarios replay."""
 
     def __post_init__(self) -> None:
         check_types(self, "episode")
+        if self.restore not in RESTORE_MODES:
+            raise ScenarioError(f"episode.restore must be one of {', '.join(RESTORE_MODES)}, got {self.restore!r}")
         if not 0 < self.max_time <= MAX_EPISODE_TIME:
             raise ScenarioError(f"episode.max_time must be in (0, {MAX_EPISODE_TIME:g}] s, got {self.max_time}")
         if not 0 <= self.warmup <= MAX_WARMUP:

@@ -3,16 +3,18 @@ import math
 import pytest
 
 from agents.ahp import PAPER_WEIGHTS
-from agents.compare import mean_ci, t_critical
 from agents.metrics import EpisodeRecorder, aggregate, collision_score, markdown_table
 
 
 def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0,
-          offset=0.0, heading=0.0, gap=None, leader_speed=None):  # fmt: skip
+          offset=0.0, heading=0.0, gap=None, leader_speed=None, progress=0.0, route_length=100.0, at_fault=None,
+          off_road=False, speed_limit=10.0):  # fmt: skip
     return {
         "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
         "collided": collided, "arrived": arrived, "speed": speed, "ttc": ttc, "time": time,
         "lane_offset": offset, "lane_width": 3.5, "heading_error": heading, "leader_gap": gap, "leader_speed": leader_speed,
+        "progress": progress, "route_length": route_length, "off_road": off_road, "speed_limit": speed_limit,
+        "collision_at_fault": (True if at_fault is None else at_fault) if collided else None,
     }  # fmt: skip
 
 
@@ -37,13 +39,13 @@ def test_recorder_and_aggregate():
     assert result["indicators"]["collision"] == 0.0  # 1 collision in 3 steps
     assert result["success_rate"] == 0.5 and result["collisions"] == 1 and result["total_steps"] == 3
     assert result["mean_return"] == pytest.approx(1.75)
-    expected_total = sum(PAPER_WEIGHTS[k] * v for k, v in result["indicators"].items())
-    assert result["total"] == pytest.approx(expected_total)
+    # Table II weights by hand: collision 0, lane-centering 0.375, efficiency 0.35, comfort 1.0, energy 0.9
+    assert result["total"] == pytest.approx(0.4764 * 0.0 + 0.2853 * 0.375 + 0.1428 * 0.35 + 0.0634 * 1.0 + 0.0320 * 0.9)
     table = markdown_table({**result, "weights": PAPER_WEIGHTS}, "t")
-    assert "collision score (eq. 13)" in table and "success rate" in table
+    assert table.index("success rate") < table.index("driving score") < table.index("collision score (eq. 13)")
 
 
-def test_driving_scores_from_hand_made_steps():
+def test_behaviour_scores_from_hand_made_steps():
     a = EpisodeRecorder(1, {})
     steps = [
         _info(offset=0.2, heading=math.radians(2.0), gap=10.0, speed=10.0, leader_speed=8.0, ttc=5.0),
@@ -56,7 +58,7 @@ def test_driving_scores_from_hand_made_steps():
         a.add(1.0, info, k == len(steps) - 1, False)
     samples = [a.samples]
     result = aggregate([a.finish()], PAPER_WEIGHTS, samples)
-    d = result["driving"]
+    d = result["behaviour"]
     assert d["abs_lane_offset"] == pytest.approx((0.2 + 0.2 + 1.0 + 1.6 + 1.5) / 5)
     assert d["abs_heading_error_deg"] == pytest.approx((2.0 + 4.0) / 5)
     assert d["out_of_lane_share"] == pytest.approx(3 / 5)
@@ -69,20 +71,70 @@ def test_driving_scores_from_hand_made_steps():
     assert "time headway, median | 1.00 s" in table and "time out of lane | 60.0%" in table
 
 
-def test_driving_scores_without_any_leader_are_absent_not_zero():
+def test_behaviour_scores_without_any_leader_are_absent_not_zero():
     a = EpisodeRecorder(1, {})
     a.add(1.0, _info(arrived=True), True, False)
-    d = aggregate([a.finish()], PAPER_WEIGHTS, [a.samples])["driving"]
+    d = aggregate([a.finish()], PAPER_WEIGHTS, [a.samples])["behaviour"]
     assert d["headway_median"] is None and d["speed_tracking_rmse"] is None and d["following_share"] == 0.0
     assert "| time headway, median | - |" in markdown_table({**aggregate([a.record], PAPER_WEIGHTS, [a.samples]),
                                                             "weights": PAPER_WEIGHTS})  # fmt: skip
 
 
-def test_confidence_interval():
-    mean, half = mean_ci([1.0, 2.0, 3.0])
-    assert mean == 2.0 and half == pytest.approx(4.303 * 1.0 / math.sqrt(3))
-    assert mean_ci([5.0]) == (5.0, 0.0)
-    assert t_critical(40) == 1.96 and t_critical(11) == t_critical(10)
+def _episode(steps, seed=0):
+    recorder = EpisodeRecorder(seed, {"entry": "in0", "exit": "out1"})
+    for k, info in enumerate(steps):
+        recorder.add(0.0, info, k == len(steps) - 1, False)
+    return recorder.finish()
+
+
+def test_driving_score_of_an_arrived_episode_by_hand():
+    # two steps: efficiency 0.6 and 0.8, comfort 1.0, energy 0.9, lane-centering 1.0, TTC 1.0 s then inf
+    e = _episode([_info(eff=0.6, ttc=1.0, progress=50.0), _info(eff=0.8, arrived=True, progress=100.0)])
+    assert e.route_completion == 1.0 and e.ttc_within_bound == 0.5
+    assert e.driving_score == pytest.approx((5 * 0.7 + 5 * 0.5 + 2 * 1.0 + 1 * 0.9 + 1 * 1.0) / 14)
+
+
+def test_a_time_out_completes_part_of_the_route():
+    e = _episode([_info(eff=0.5, progress=30.0), _info(eff=0.5, progress=60.0)])  # truncated at 60 of 100 m
+    assert e.route_completion == pytest.approx(0.6) and not e.success
+    assert e.driving_score == pytest.approx(0.6 * (5 * 0.5 + 5 * 1.0 + 2 * 1.0 + 0.9 + 1.0) / 14)
+
+
+def test_standing_still_rolling_a_little_an_at_fault_collision_or_leaving_the_road_score_zero():
+    assert _episode([_info(progress=0.0)] * 3).driving_score == 0.0
+    assert _episode([_info(progress=2.0)] * 3).driving_score == 0.0  # 2% of the route: not making progress
+    assert _episode([_info(progress=80.0), _info(progress=90.0, collided=True, at_fault=True)]).driving_score == 0.0
+    assert _episode([_info(progress=80.0), _info(progress=90.0, off_road=True)]).driving_score == 0.0
+
+
+def test_a_collision_the_ego_did_not_cause_keeps_partial_credit():
+    e = _episode([_info(progress=40.0), _info(progress=50.0, collided=True, at_fault=False)])
+    assert not e.at_fault_collision and e.not_at_fault_collision and not e.success
+    assert e.driving_score == pytest.approx(0.5 * (5 * 0.5 + 5 * 1.0 + 2 * 1.0 + 0.9 + 1.0) / 14)
+
+
+def test_an_episode_that_arrives_after_a_collision_is_no_success():
+    e = _episode([_info(collided=True, at_fault=False, progress=90.0), _info(arrived=True, progress=100.0)])
+    assert e.collided and e.arrived and not e.success
+    result = aggregate([e], PAPER_WEIGHTS)
+    assert result["success_rate"] == 0.0 and result["collisions_not_at_fault"] == 1
+
+
+def test_collision_rates_per_hour_and_per_1000_km():
+    # 2 episodes of 1800 s each (1 h in all) and 5 km each (10 km): one collision
+    a = _episode([_info(time=1800.0, progress=5000.0, route_length=5000.0, arrived=True)])
+    b = _episode([_info(time=1800.0, progress=5000.0, route_length=6000.0, collided=True)])
+    result = aggregate([a, b], PAPER_WEIGHTS)
+    assert result["collisions_per_hour"] == pytest.approx(1.0) and result["collisions_per_1000_km"] == pytest.approx(100.0)
+
+
+def test_efficiency_against_the_arm_limit_and_travel_speed():
+    # speeds 8 and 12 m/s on lanes limited to 8 and 13.89: mean speed 10 of the arm's 13.89
+    e = _episode([_info(speed=8.0, speed_limit=8.0, time=5.0), _info(speed=12.0, speed_limit=13.89, time=10.0, arrived=True,
+                  progress=100.0)])  # fmt: skip
+    result = aggregate([e], PAPER_WEIGHTS)
+    assert result["efficiency_arm_limit"] == pytest.approx(10.0 / 13.89)
+    assert result["mean_travel_speed"] == pytest.approx(100.0 / 10.0) and result["travel_times"] == {"in0->out1": 10.0}
 
 
 def test_stabilisation_episode():

@@ -23,5 +23,5 @@ def test_transfer_table_and_cross_simulator_matrix(tmp_path):
     assert (out / "transfer.png").is_file() and (out / "distributions.png").is_file()
     cells = json.loads((out / "transfer.json").read_text())["PPO (SUMO-trained)"]
     assert set(cells) == {f"{s}/{b}" for s in ("roundabout", "highway-v0", "merge-v0") for b in ("sumo", "highway")}
-    assert all("driving" in cell for cell in cells.values())
+    assert all("behaviour" in cell for cell in cells.values())
     assert transfer.main([str(tmp_path / "nowhere")]) == 2

@@ -3,7 +3,7 @@
 Evaluates each given roundabout-trained model, and the scripted lane follower as a
 reference, on the roundabout, highway-v0 and merge-v0 scenarios (the paper's transfer tasks
 as highway-env defines them) of both backends, with the
-driving scores of :mod:`agents.metrics` in place of the paper's expert ratings
+behaviour scores of :mod:`agents.metrics` in place of the paper's expert ratings
 (lane-keeping, car-following, lane changes/merging, success). From the roundabout cells it
 builds the cross-simulator matrix: rows = where a model was trained, columns = the
 simulator it is tested on.
@@ -28,12 +28,12 @@ from pathlib import Path
 from typing import Any
 
 from agents import evaluate
-from agents.metrics import DRIVING_LABELS, format_value
+from agents.metrics import BEHAVIOUR_LABELS, format_value
 from sumo_env.backends import BACKENDS
 
 SCENARIOS = ("roundabout", "highway-v0", "merge-v0")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
-#: driving scores in the transfer table (the full set is in transfer.json and each cell's eval.md)
+#: behaviour scores in the transfer table (the full set is in transfer.json and each cell's eval.md)
 TABLE_KEYS = ("abs_lane_offset", "abs_heading_error_deg", "out_of_lane_share", "headway_median", "headway_below_1s_share",
               "speed_tracking_rmse", "ttc_p5", "ttc_below_3s_share", "lane_changes_per_episode")  # fmt: skip
 
@@ -66,7 +66,7 @@ def run_cells(models: dict[str, Path | None], episodes: int, seed: int, out: Pat
 
 
 def transfer_table(cells: dict[str, dict[str, Any]], episodes: int) -> str:
-    units = {key: (label, unit) for key, label, unit in DRIVING_LABELS}
+    units = {key: (label, unit) for key, label, unit in BEHAVIOUR_LABELS}
     header = ["model", "scenario", "simulator", "success", "collisions", "mean speed", *(units[k][0] for k in TABLE_KEYS)]
     lines = [f"Each cell: {episodes} test episodes (seeds disjoint from training).", "",
              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]  # fmt: skip
@@ -74,7 +74,7 @@ def transfer_table(cells: dict[str, dict[str, Any]], episodes: int) -> str:
         for scenario in SCENARIOS:
             for backend in BACKENDS:
                 r = results[f"{scenario}/{backend}"]
-                d = r["driving"]
+                d = r["behaviour"]
                 row = [label, scenario, BACKEND_NAMES[backend], f"{r['success_rate']:.0%}", str(r["collisions"]),
                        f"{r['mean_speed']:.1f} m/s", *(format_value(d[k], units[k][1]) for k in TABLE_KEYS)]  # fmt: skip
                 lines.append("| " + " | ".join(row) + " |")
@@ -103,10 +103,11 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
     import numpy as np
 
     names = [f"{s}\n{BACKEND_NAMES[b]}" for s in SCENARIOS for b in BACKENDS]
-    keys = [("success_rate", "success rate", None), ("abs_lane_offset", "mean abs. lane offset (m)", "driving"),
-            ("abs_heading_error_deg", "mean abs. heading error (deg)", "driving"),
-            ("headway_median", "median time headway (s)", "driving"), ("ttc_below_3s_share", "time with TTC < 3 s", "driving"),
-            ("lane_changes_per_episode", "lane changes per episode", "driving")]  # fmt: skip
+    keys = [("success_rate", "success rate", None), ("abs_lane_offset", "mean abs. lane offset (m)", "behaviour"),
+            ("abs_heading_error_deg", "mean abs. heading error (deg)", "behaviour"),
+            ("headway_median", "median time headway (s)", "behaviour"),
+            ("ttc_below_3s_share", "time with TTC < 3 s", "behaviour"),
+            ("lane_changes_per_episode", "lane changes per episode", "behaviour")]  # fmt: skip
     fig, axes = plt.subplots(2, 3, figsize=(15, 8))
     x = np.arange(len(names))
     width = 0.8 / max(1, len(cells))
@@ -123,7 +124,7 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
         ax.set_xticks(x, names, fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     axes.flat[0].legend(fontsize=8)
-    fig.suptitle("Transfer of roundabout-trained models: objective driving scores")
+    fig.suptitle("Transfer of roundabout-trained models: objective behaviour scores")
     fig.tight_layout()
     bars = out / "transfer.png"
     fig.savefig(bars, dpi=110)
@@ -132,7 +133,7 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
     fig, axes = plt.subplots(len(cells), 2, figsize=(14, 3.2 * len(cells)), squeeze=False)
     for row, (label, results) in enumerate(cells.items()):
         for col, (sample, title, cap) in enumerate((("headway", "time headway (s)", 6.0), ("ttc", "TTC (s)", 20.0))):
-            data = [np.clip(results[f"{s}/{b}"]["driving"]["samples"][sample], 0, cap) for s in SCENARIOS for b in BACKENDS]
+            data = [np.clip(results[f"{s}/{b}"]["behaviour"]["samples"][sample], 0, cap) for s in SCENARIOS for b in BACKENDS]
             ax = axes[row][col]
             ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=False)
             ax.set_xticks(range(1, len(names) + 1), names, fontsize=8)

@@ -156,7 +156,7 @@ class HighwayBackend:
             self._time += self.dt
             collided = bool(ego.crashed)
             self.traffic.no_reversing(road)
-            self.traffic.retire(road, keep=ego)
+            self.traffic.retire(road, keep=ego, remove_crashed=not collided)
             self._position = tracker.update(ego.position)
             reached = self._position.progress >= self._route_length
             if collided or reached:
@@ -196,7 +196,7 @@ class HighwayBackend:
         ttc = min(ttc, path_ttc(ego_state, neighbours))
         return Frame(
             time=self._time, ego=ego_state, neighbours=neighbours, ttc=0.0 if collided else ttc,
-            collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived),
+            collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived), off_road=bool(off_road),
             progress=min(position.progress, self._route_length), route_length=self._route_length,
         )  # fmt: skip
 

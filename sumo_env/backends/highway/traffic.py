@@ -257,8 +257,9 @@ class Traffic:
                 continue
             add_human(road, rng, (entry[0], entry[1], lane_id), s, self.task.exits[0], self.speed_factor)
 
-    def retire(self, road: Road, keep: Any) -> None:
-        """Remove humans that reached their exit, left the road, or crashed (never ``keep``)."""
+    def retire(self, road: Road, keep: Any, remove_crashed: bool = True) -> None:
+        """Remove humans that reached their exit, left the road, or crashed (never ``keep``; crashed ones stay with
+        ``remove_crashed=False``, so the ego's last frame still shows the car it collided with)."""
         kept = []
         for v in road.vehicles:
             if v is keep:
@@ -267,7 +268,7 @@ class Traffic:
             lane = v.lane
             s = lane.local_coordinates(v.position)[0] if lane is not None else 0.0
             done = v.lane_index[1] == getattr(v, "destination_node", None) and s > lane.length - EXIT_MARGIN
-            if not (done or v.crashed):
+            if not (done or (v.crashed and remove_crashed)):
                 kept.append(v)
             elif v.crashed:
                 self.crashed_humans += 1

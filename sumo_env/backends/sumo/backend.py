@@ -66,6 +66,8 @@ SPEED_MODE_SAFE = 31
 #: No lane changes of SUMO's own; TraCI sublane requests ignore others (0) or respect their gaps (512).
 LANE_CHANGE_MODE_UNSAFE = 0
 LANE_CHANGE_MODE_SAFE = 512
+#: SUMO's default lane-change mode: its own strategic, cooperative, speed-gain and keep-right changes.
+LANE_CHANGE_MODE_AUTOPILOT = 0b011001010101
 
 #: Give up inserting the ego after this many simulated seconds of a blocked entry.
 MAX_INSERTION_WAIT = 30.0
@@ -100,6 +102,8 @@ class SumoBackend:
             self._route_files = [ego_file, scenario.routes]
         self.pool = StatePool(self, scenario.episode.warmup)
         self._state_files = [tmp / f"state{i}.xml.gz" for i in range(self.pool.size)]
+        self._replay = scenario.episode.restore == "replay"
+        self._replay_times = [0.0] * self.pool.size
         self._sim: Any = None
         self._seed: int | None = None
         self._t0 = 0.0
@@ -219,10 +223,17 @@ class SumoBackend:
         return len(self._crashed_humans)
 
     def save(self, slot: int) -> None:
-        self._sim.simulation.saveState(str(self._state_files[slot]))
+        if self._replay:  # keep how to get there again: the time since the restart
+            self._replay_times[slot] = self._sim.simulation.getTime()
+        else:
+            self._sim.simulation.saveState(str(self._state_files[slot]))
 
     def load(self, slot: int) -> None:
-        self._sim.simulation.loadState(str(self._state_files[slot]))
+        if self._replay:
+            self.restart(self._seed)
+            self.simulate(self._replay_times[slot] - self._sim.simulation.getTime())
+        else:
+            self._sim.simulation.loadState(str(self._state_files[slot]))
 
     # ---------------------------------------------------------------- episode
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
@@ -257,9 +268,15 @@ class SumoBackend:
                 f"scenario {self.scenario.name}: the ego could not enter {entry!r} within {MAX_INSERTION_WAIT} s "
                 "(entry blocked by traffic)"
             )
-        safety = self.config.sumo_safety
-        sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
-        sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+        if self.config.autopilot:  # SUMO drives the ego like one of its human drivers
+            sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE)
+            sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_AUTOPILOT)
+            for setter, value in (("setAccel", 2.6), ("setDecel", 4.5), ("setEmergencyDecel", 9.0)):
+                getattr(sim.vehicle, setter)(EGO, value)  # SUMO's passenger-car defaults, as its humans have
+        else:
+            safety = self.config.sumo_safety
+            sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
+            sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
         if self.config.sumo_gui:
             sim.gui.trackVehicle("View #0", EGO)
             sim.gui.setZoom("View #0", 800)
@@ -280,10 +297,13 @@ class SumoBackend:
         dt = self.config.step_length
         speed0 = speed = self._last.ego.speed
         collided = arrived = teleported = False
-        vehicle.changeSublane(EGO, command.lateral_speed * self.config.control_period)
+        autopilot = self.config.autopilot
+        if not autopilot:
+            vehicle.changeSublane(EGO, command.lateral_speed * self.config.control_period)
         for _ in range(self.config.substeps):
-            speed = integrate_speed(speed, command.acceleration, dt, self.config.max_speed)
-            vehicle.setSpeed(EGO, speed)
+            if not autopilot:
+                speed = integrate_speed(speed, command.acceleration, dt, self.config.max_speed)
+                vehicle.setSpeed(EGO, speed)
             sim.simulationStep()
             for collision in simulation.getCollisions():
                 if collision.collider == EGO or collision.victim == EGO:

@@ -1,0 +1,55 @@
+"""The headline driving score: finishing the route safely, then driving it well. Defined here only.
+
+The paper's Table III total (eq. 13 and the AHP weights) is reproduced exactly elsewhere
+(:mod:`agents.metrics`, :mod:`agents.ahp`), but it cannot tell a good driver from one that
+never moves: collision and lane-centering carry 76% of its weight and nothing in it rewards
+arriving. The driving score is built the way the field's closed-loop benchmarks build theirs:
+
+* **CARLA leaderboard** (driving score = route completion x infraction penalty): an episode
+  is worth the share of its route it completes; a time-out or a stop short of the exit
+  completes only part of it.
+* **nuPlan closed-loop score / NAVSIM PDM score** (multipliers for "no at-fault collision"
+  and "drivable-area compliance", times a weighted average of "TTC within bound", "ego
+  progress" and "comfort"): an at-fault collision or leaving the road zeroes the episode;
+  a collision the ego did not cause (it was standing, or was run into:
+  :func:`sumo_env.frame.collision_at_fault`) does not, though the episode ends there.
+
+Per episode::
+
+    driving score = route completion x [no at-fault collision] x [stayed on the road] x [made progress]
+                    x (5 efficiency + 5 TTC-within-bound + 2 comfort + 1 energy + 1 lane-centering) / 14
+
+with every sub-score in [0, 1]: route completion = progress along the route / its length
+(1 on arrival); TTC within bound = the share of steps with TTC >= :data:`TTC_BOUND`
+(NAVSIM's TTC term is a per-horizon bound); efficiency, comfort, energy and
+lane-centering = the episode means of the paper's per-step terms (eq. 4-5, 6-8, 10, 1),
+the same as Table III's columns. "Made progress" is nuPlan's "ego is making progress"
+multiplier: an episode that completes less than :data:`MIN_PROGRESS` of its route scores 0.
+The weights follow NAVSIM's 5 / 5 / 2 (ego progress /
+TTC / comfort; efficiency is this task's progress rate) with the paper's two other
+indicators at 1 each. The score averages over episodes (each weighs the same). A driver
+that never moves (or rolls a few metres, then stops for good) scores 0.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+#: Weights of the sub-scores in the weighted average.
+WEIGHTS = {"efficiency": 5.0, "ttc_within_bound": 5.0, "comfort": 2.0, "energy": 1.0, "lane_centering": 1.0}
+#: A step's TTC is "within bound" at or above this (s).
+TTC_BOUND = 1.5
+#: nuPlan's "ego is making progress" threshold: the share of the route an episode must complete to score at all.
+MIN_PROGRESS = 0.2
+
+
+def weighted_average(subscores: Mapping[str, float]) -> float:
+    """The weighted average of :data:`WEIGHTS` over ``subscores`` (each in [0, 1])."""
+    return sum(WEIGHTS[k] * float(subscores[k]) for k in WEIGHTS) / sum(WEIGHTS.values())
+
+
+def driving_score(route_completion: float, at_fault_collision: bool, off_road: bool, subscores: Mapping[str, float]) -> float:
+    """One episode's driving score (module docstring)."""
+    if at_fault_collision or off_road or route_completion < MIN_PROGRESS:
+        return 0.0
+    return min(1.0, max(0.0, route_completion)) * weighted_average(subscores)
