@@ -12,14 +12,23 @@ from sumo_env.scenarios import Scenario
 
 
 def make_env(
-    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, render_mode: str | None = None
+    backend: str,
+    scenario: str | Scenario,
+    env_options: dict[str, Any] | None = None,
+    render_mode: str | None = None,
+    safety_layer: bool = False,
 ) -> gym.Env:
-    """One driving env (the env checker is Gymnasium's default: on)."""
-    return gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
+    """One driving env (the env checker is Gymnasium's default: on), behind the safety layer if asked."""
+    env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
+    if safety_layer:
+        from agents.safety import SafetyLayer
+
+        env = SafetyLayer(env)
+    return env
 
 
 def env_factory(
-    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, rank: int = 0
+    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, rank: int = 0, safety_layer: bool = False
 ) -> Callable[[], gym.Env]:
     """A picklable factory for vector-env workers (each worker process owns one simulation).
 
@@ -28,12 +37,13 @@ def env_factory(
     other worker's core, and on a machine with as many cores as envs that costs a good part of
     the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
     """
-    return _Factory(backend, scenario, dict(env_options or {}), rank)
+    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer)
 
 
 class _Factory:
-    def __init__(self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int = 0):
+    def __init__(self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int, safety_layer: bool):
         self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
+        self.safety_layer = safety_layer
 
     def __call__(self) -> gym.Env:
         import multiprocessing
@@ -44,7 +54,7 @@ class _Factory:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             _limit_threads()
             _pin(self.rank)
-        return make_env(self.backend, self.scenario, self.env_options)
+        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer)
 
 
 def _pin(rank: int) -> None:

@@ -63,6 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--demand", help="comma-separated demand scales (e.g. 0.5,1,1.5): one evaluation each, same seeds")
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
     p.add_argument("--stochastic", action="store_true", help="sample actions instead of the deterministic policy")
+    p.add_argument("--safety-layer", choices=("on", "off"), help="the action inspector (agents.safety); default: as trained")
     p.add_argument("--out", type=Path, help="output folder (default: <run>/eval/<scenario>-<backend>)")
     p.add_argument("--video", type=int, default=0, metavar="N", help="record the first N test episodes as GIFs")
     p.add_argument("--plots", type=int, default=1, metavar="N", help="trajectory and time-series plots of the first N episodes")
@@ -157,6 +158,10 @@ class Evaluation:
             self.label = (args.label if controller is None else None) or self.controller
         if args.seed is not None:
             self.family = args.seed
+        trained_with = bool(self.config.get("safety_layer", False))
+        self.safety_layer = trained_with if args.safety_layer is None else args.safety_layer == "on"
+        if self.safety_layer != trained_with and args.label is None:
+            self.label += " + safety layer" if self.safety_layer else " without safety layer"
 
     def run(self, family: int, demand: float | None, out: Path) -> dict[str, Any]:
         args = self.args
@@ -166,7 +171,8 @@ class Evaluation:
         options = dict(self.env_options)
         if demand is not None:
             options["demand_scale"] = demand
-        env = make_env(self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None)
+        env = make_env(self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None,
+                       safety_layer=self.safety_layer)  # fmt: skip
         interrupted = False
         try:
             if self.controller is None:
@@ -192,6 +198,7 @@ class Evaluation:
                 "algo": self.label,
                 "controller": self.controller,
                 "privileged": bool(self.controller is not None and is_privileged(self.controller)),
+                "safety_layer": self.safety_layer,
                 "model": str(args.model) if self.controller is None else None,
                 "train_backend": self.config.get("backend"),
                 "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,

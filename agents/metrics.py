@@ -81,6 +81,8 @@ class EpisodeRecord:
     """The highest speed limit met on the route (the arms'), m/s."""
     driving_score: float = 0.0
     """The headline score of the episode (:mod:`agents.scores`)."""
+    safety_interventions: int = 0
+    """Actions the safety layer replaced (:mod:`agents.safety`; 0 without it)."""
     behaviour: dict[str, float] = field(default_factory=dict)
     """Per-episode lane-keeping means and lane-change count (see the module docstring)."""
 
@@ -207,6 +209,7 @@ class EpisodeRecorder:
         r.distance = float(info.get("progress", 0.0))
         r.route_length = float(info.get("route_length", 0.0))
         r.arm_limit = max(r.arm_limit, float(info.get("speed_limit", 0.0)))
+        r.safety_interventions = int(info.get("safety_interventions", 0))
         if self.trace is not None:
             for k in TRACE_KEYS:
                 self.trace[k].append(float(info[k]))
@@ -282,6 +285,7 @@ def headline(episodes: list[EpisodeRecord]) -> dict[str, Any]:
         per_route.setdefault(f"{e.entry}->{e.exit}", []).append(e)
     return {
         "driving_score": float(np.mean([e.driving_score for e in episodes])),
+        "safety_interventions_per_episode": float(np.mean([e.safety_interventions for e in episodes])),
         "route_completion": float(np.mean([e.route_completion for e in episodes])),
         "collisions_at_fault": at_fault,
         "collisions_not_at_fault": collisions - at_fault,
@@ -340,6 +344,7 @@ def markdown_table(result: dict[str, Any], title: str = "") -> str:
     lines.append(f"| mean travel speed / time of the arrived episodes | {result['mean_travel_speed']:.2f} m/s / "
                  f"{result['mean_travel_time']:.1f} s |")  # fmt: skip
     lines.append(f"| collisions per episode | {result['collisions_per_episode']:.3f} ({result['collisions']} in total) |")
+    lines.append(f"| safety-layer interventions per episode | {result['safety_interventions_per_episode']:.2f} |")
     lines.append(f"| mean episode return (training reward) | {result['mean_return']:.2f} |")
     lines.append(f"| mean episode length | {result['mean_episode_steps']:.1f} steps, {result['mean_episode_time']:.1f} s |")
     lines.append(f"| episodes / total steps | {n} / {result['total_steps']} |")

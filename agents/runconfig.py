@@ -9,6 +9,7 @@ optional ``--config`` file (YAML)::
     hyperparams: {learning_rate: 1.0e-4}
     env: {neighbours: 6, reward: {collision: -5.0}}
     pretrain: {controller: lane-follower, steps: 30000}   # imitation warm start (agents.pretrain)
+    safety_layer: true         # the action inspector of agents.safety, in training and evaluation
 
 Everything is checked for type and range before anything starts (unknown keys,
 hyperparameters and env options, a string where a number goes, a negative step count):
@@ -40,7 +41,7 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
@@ -246,6 +247,8 @@ class RunConfig:
     env: dict[str, Any] = field(default_factory=dict)
     """Env options of training and evaluation (EnvConfig fields but backend and scenario)."""
     pretrain: PretrainConfig | None = None
+    safety_layer: bool = False
+    """The action inspector of :mod:`agents.safety` is part of the policy (training and evaluation)."""
     versions: dict[str, Any] = field(default_factory=dict)
     """Versions of the libraries the run was trained with."""
 
@@ -309,6 +312,7 @@ def build(
     overrides: dict[str, Any] = {}
     env_options: dict[str, Any] = {}
     pretrain: PretrainConfig | None = None
+    safety_layer = False
     if config_file is not None:
         data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
         if isinstance(config_file, Mapping):
@@ -327,13 +331,15 @@ def build(
         env_options = dict(data.get("env") or {})
         if data.get("pretrain") is not None:
             pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
+        safety_layer = data.get("safety_layer", False)
     if algo not in ALGOS:
         raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
     hyperparams = {**default_hyperparams(algo, scenario.name), **overrides}
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(
-        algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain, **run
-    )
+        algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain,
+        safety_layer=safety_layer, **run,
+    )  # fmt: skip
     config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
     config.env_config()  # every env option checked for type and range now, not in a worker
     return config

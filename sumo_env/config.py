@@ -26,6 +26,7 @@ if TYPE_CHECKING:
 T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
+OBSERVATIONS = ("table1", "extended")
 SUMO_INTERFACES = ("libsumo", "traci")
 STEERING_MODES = ("lateral", "angle")
 
@@ -49,6 +50,12 @@ class RewardConfig:
     offset: float = 0.0
     """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
     paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""
+    progress: float = 0.0
+    """Weight of a potential-based shaping term on route progress (the paper: 0): ``progress * (gamma * p' - p)``
+    with ``p`` the share of the route driven before the step and ``p'`` after (0 once the episode ends). Shaping of
+    this form (Ng, Harada & Russell 1999) leaves the optimal policy unchanged while it rewards moving on."""
+    gamma: float = 0.99
+    """The discount of the progress shaping; set it to the training algorithm's gamma."""
     ttc_weight: float = 0.7
     """Share of R_TTC in R_safe (eq. 3)."""
     lane_centering_weight: float = 0.3
@@ -64,6 +71,8 @@ class RewardConfig:
             raise ConfigError(f"reward.ttc_threshold must be > 0, got {self.ttc_threshold}")
         if self.ttc_floor > 0:
             raise ConfigError(f"reward.ttc_floor must be <= 0, got {self.ttc_floor}")
+        if not 0 < self.gamma <= 1:
+            raise ConfigError(f"reward.gamma must be in (0, 1], got {self.gamma}")
 
 
 @dataclass(frozen=True)
@@ -75,6 +84,10 @@ class EnvConfig:
     scenario: str | Scenario = "roundabout"
     """A shipped scenario's name, a scenario folder, a scenario .toml or a .net.xml path, or a resolved
     :class:`~sumo_env.scenarios.Scenario`; resolved once, here (:func:`~sumo_env.scenarios.load_scenario`)."""
+    observation: str = "table1"
+    """"table1": the paper's Table I features (the default); "extended": Table I plus a row of what Table I lacks
+    to drive at the limit and yield: the lane's and the next lane's speed limits, the distance to the lane's end,
+    the TTC of the car in the ego's path (from observed cars only) and the route's completed share."""
     neighbours: int = 8
     """Number of nearest vehicles observed (rows after the ego row)."""
     control_period: float = 0.5
@@ -121,6 +134,8 @@ class EnvConfig:
         object.__setattr__(self, "scenario", load_scenario(self.scenario))
         if self.backend not in ("sumo", "highway"):
             raise ConfigError(f"unknown backend {self.backend!r}: choose 'sumo' or 'highway'")
+        if self.observation not in OBSERVATIONS:
+            raise ConfigError(f"observation must be one of {OBSERVATIONS}, got {self.observation!r}")
         if self.coordinates not in COORDINATES:
             raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
         if self.sumo_interface not in SUMO_INTERFACES:

@@ -11,9 +11,9 @@ name                     what it does                                           
                          score, 0.86 on the paper's Table III total)
 ``lane-follower``        keeps the route lane's centre at 7 m/s, a time gap to the   no
                          car ahead, yields to converging traffic
-``lane-follower-tuned``  the same at 10 m/s (its best speed on the SUMO roundabout)  no
-``speed-limit``          the lane follower at each lane's speed limit                yes: reads the limit,
-                                                                                     which Table I lacks
+``lane-follower-tuned``  the same at 11 m/s (its best speed on the SUMO roundabout)  no
+``speed-limit``          the lane follower at each lane's speed limit, slowing       yes: reads the limits,
+                         ahead of a slower next lane                                 which Table I lacks
 ``sumo-driver``          SUMO's own car-following and right-of-way model drives the  yes: all of SUMO's
                          ego on its route (SUMO only; the human reference)           state
 ``reckless``             full throttle, no steering (tests)                          no
@@ -26,6 +26,7 @@ be expected to match by imitation alone.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -110,9 +111,12 @@ class LaneFollower:
 
 
 class SpeedLimitDriver(LaneFollower):
-    """The lane follower driving at the speed limit of the lane it is on (privileged: it reads the limit)."""
+    """The lane follower at the speed limit of its lane, braking at :data:`COMFORT_DECEL` ahead of a slower next
+    lane (privileged: it reads the limits, which Table I lacks, from the env's frame)."""
 
     privileged = True
+    #: Deceleration (m/s^2) it plans with to reach a lower limit at the start of the next lane.
+    COMFORT_DECEL = 2.0
 
     def __init__(self, config: EnvConfig, env: Any):
         super().__init__(config)
@@ -120,7 +124,11 @@ class SpeedLimitDriver(LaneFollower):
 
     def desired_speed(self, obs: np.ndarray) -> float:
         frame = self.env.unwrapped.last_frame
-        self.target_speed = frame.ego.speed_limit if frame is not None else self.target_speed
+        if frame is not None:
+            ego = frame.ego
+            ahead = ego.next_speed_limit or ego.speed_limit
+            reach = math.sqrt(ahead * ahead + 2.0 * self.COMFORT_DECEL * max(0.0, ego.lane_end_distance - 2.0))
+            self.target_speed = min(ego.speed_limit, reach)
         return super().desired_speed(obs)
 
 
@@ -167,9 +175,9 @@ CONTROLLERS: dict[str, Any] = {
 }
 #: The baselines of ``evaluate --baselines``, in table order.
 BASELINES = ("standstill", "lane-follower", "lane-follower-tuned", "speed-limit", "sumo-driver")
-#: The lane follower's speed in "lane-follower-tuned" (m/s): the best of 6-12 m/s by driving score on the
-#: SUMO roundabout's validation episodes (docs/results.md has the sweep).
-TUNED_SPEED = 10.0
+#: The lane follower's speed in "lane-follower-tuned" (m/s): the best of 6-12 m/s by driving score on 100
+#: validation episodes of the SUMO roundabout (python -m tools.tune_lane_follower; docs/results.md).
+TUNED_SPEED = 11.0
 
 
 def env_options_for(name: str) -> dict[str, Any]:

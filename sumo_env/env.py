@@ -110,13 +110,17 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             raise RuntimeError("call reset() before step()")
         applied = action_map.validate(action)
         frame = self.backend.step(action_map.to_command(applied))
+        if self.config.autopilot:  # the simulator drove: score the throttle its driving amounts to (comfort)
+            applied = np.array([action_map.throttle_for(frame.ego.acceleration), 0.0])
         previous = applied if self._previous_action is None else self._previous_action
         change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
         self._previous_action = applied
         vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
-        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed)
         terminated = frame.collided or frame.arrived or frame.wrong_lane
         truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
+        before = self._frame
+        previous = before.progress / before.route_length if before.route_length > 0 else 0.0
+        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed, previous, terminated or truncated)
         self._frame = self._last_frame = frame
         info = self._step_info(frame, terms, vsp)
         info["action"] = applied

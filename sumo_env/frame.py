@@ -57,6 +57,10 @@ class EgoState(NamedTuple):
     Equals ``lane_offset`` on a lane that continues the route."""
     speed_limit: float
     """Legal speed on the current lane (m/s)."""
+    next_speed_limit: float = 0.0
+    """Legal speed on the next lane of the route (m/s; the current one's on the route's last lane, 0 if unknown)."""
+    lane_end_distance: float = math.inf
+    """Metres to the end of the current lane (where the next one, e.g. a junction or the ring, begins)."""
 
     @property
     def vx(self) -> float:

@@ -14,7 +14,15 @@ lane_heading_difference       radians / pi
 lane_distance                 metres / lane width of the ego's lane
 ============================  =====================================================
 
-Frames (``coordinates`` option):
+``observation="extended"`` inserts one row after the ego row (:data:`CONTEXT_FEATURES`,
+what Table I lacks to drive at the limit and to yield, none of it privileged: road signs,
+the map, and the observed cars): presence 1, the lane's speed limit and the next lane's
+(/ ``speed_scale``), the distance to the end of the lane (/ ``position_scale``), the TTC of
+the nearest car in the ego's path computed from the observed rows
+(:func:`sumo_env.frame.path_ttc`, / 10 s, 1 when none) and the share of the route driven.
+The space is then ``(2 + neighbours, 7)``.
+
+Coordinates (``coordinates`` option):
 
 * **ego row**: x, y are the ego's position relative to the scenario's reference point
   (the roundabout centre) in world axes. vx, vy are world-frame velocities, except in
@@ -36,14 +44,33 @@ import numpy as np
 from gymnasium import spaces
 
 from sumo_env.config import EnvConfig
-from sumo_env.frame import Frame
+from sumo_env.frame import Frame, path_ttc
 
 FEATURES = ("presence", "x", "y", "vx", "vy", "lane_heading_difference", "lane_distance")
+CONTEXT_FEATURES = ("presence", "speed_limit", "next_speed_limit", "lane_end_distance", "path_ttc", "route_progress", "unused")
+#: The context row's TTC is divided by this (s) and clipped.
+TTC_SCALE = 10.0
 
 
 def observation_space(config: EnvConfig) -> spaces.Box:
     """The exact space of :func:`observe` for ``config``."""
-    return spaces.Box(-1.0, 1.0, shape=(1 + config.neighbours, len(FEATURES)), dtype=np.float32)
+    rows = 1 + config.neighbours + (1 if config.observation == "extended" else 0)
+    return spaces.Box(-1.0, 1.0, shape=(rows, len(FEATURES)), dtype=np.float32)
+
+
+def _context_row(frame: Frame, config: EnvConfig) -> list[float]:
+    ego = frame.ego
+    ttc = path_ttc(ego, frame.neighbours)
+    progress = frame.progress / frame.route_length if frame.route_length > 0 else 0.0
+    return [
+        1.0,
+        _clip(ego.speed_limit / config.speed_scale),
+        _clip(ego.next_speed_limit / config.speed_scale),
+        _clip(ego.lane_end_distance / config.position_scale),
+        _clip(ttc / TTC_SCALE),
+        _clip(progress),
+        0.0,
+    ]
 
 
 def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:
@@ -69,6 +96,9 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
             _clip(ego.route_lane_offset * inv_width),
         ]
     ]
+    extended = config.observation == "extended"
+    if extended:
+        rows.append(_context_row(frame, config))
     if coordinates == "absolute":
         ox, oy, ovx, ovy = reference[0], reference[1], 0.0, 0.0
     else:
@@ -92,7 +122,7 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
                 _clip(lane_offset * inv_width),
             ]
         )
-    rows.extend(_ABSENT for _ in range(config.neighbours + 1 - len(rows)))
+    rows.extend(_ABSENT for _ in range(config.neighbours + 1 + extended - len(rows)))
     return np.array(rows, dtype=np.float32)
 
 

@@ -29,7 +29,7 @@ from sumo_env.config import RewardConfig
 from sumo_env.frame import Frame
 
 #: Keys of ``info["rewards"]``, in this order.
-TERMS = ("lane_centering", "ttc", "safe", "efficient", "comfort", "energy", "arrive", "collision", "total")
+TERMS = ("lane_centering", "ttc", "safe", "efficient", "comfort", "energy", "arrive", "collision", "progress", "total")
 
 
 def lane_centering_reward(lane_offset: float, lane_width: float) -> float:
@@ -86,17 +86,26 @@ def arrive_reward(arrived: bool) -> float:
     return 1.0 if arrived else 0.0
 
 
+def progress_shaping(previous: float, current: float, gamma: float) -> float:
+    """Potential-based shaping ``gamma * phi(s') - phi(s)`` with phi = the share of the route driven."""
+    return gamma * current - previous
+
+
 def rewards(
     frame: Frame,
     action_change: tuple[float, float],
     vsp: float,
     config: RewardConfig,
     max_speed: float,
+    previous_progress: float = 0.0,
+    done: bool = False,
 ) -> dict[str, float]:
-    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision term).
+    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, offset and progress terms).
 
     ``action_change`` is the absolute change of (throttle, steering) since the last step and
-    ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``.
+    ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``;
+    ``previous_progress`` the share of the route driven before the step, ``done`` whether the
+    step ends the episode (the progress potential of a final state is 0).
     """
     ego = frame.ego
     r_lc = lane_centering_reward(ego.lane_offset, ego.lane_width)
@@ -107,6 +116,8 @@ def rewards(
     r_energy = energy_reward(vsp, max_vehicle_specific_power(max_speed))
     r_arrive = arrive_reward(frame.arrived and not frame.collided)
     r_collision = 1.0 if frame.collided else 0.0
+    share = frame.progress / frame.route_length if frame.route_length > 0 else 0.0
+    r_progress = progress_shaping(previous_progress, 0.0 if done else share, config.gamma)
     total = (
         config.safe * r_safe
         + config.efficient * r_eff
@@ -114,6 +125,7 @@ def rewards(
         + config.energy * r_energy
         + config.arrive * r_arrive
         + config.collision * r_collision
+        + config.progress * r_progress
         + config.offset
     )
     return {
@@ -125,5 +137,6 @@ def rewards(
         "energy": r_energy,
         "arrive": r_arrive,
         "collision": r_collision,
+        "progress": r_progress,
         "total": total,
     }

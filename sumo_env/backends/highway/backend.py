@@ -188,6 +188,7 @@ class HighwayBackend:
             x=x, y=y, speed=speed, heading=-float(ego.heading), acceleration=acceleration,
             lane_offset=-lat, lane_width=lane_width, lane_heading_difference=heading_difference,
             route_lane_offset=-position.target_lateral, speed_limit=float(lane.speed_limit),
+            next_speed_limit=position.next_speed_limit, lane_end_distance=max(0.0, float(lane.length) - s),
         )  # fmt: skip
         off_road = abs(lat) > lane_width  # more than a lane width from the nearest lane of the route
         ends_soon = lane.length - s < max(2.0, speed * WRONG_LANE_HORIZON)

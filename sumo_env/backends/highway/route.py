@@ -33,6 +33,8 @@ class RoutePosition(NamedTuple):
     """highway-env's index of ``target``."""
     progress: float
     """Distance along the route since the ego's start (m)."""
+    next_speed_limit: float
+    """Speed limit of the route's next edge (its first continuing lane; this edge's on the last one)."""
 
 
 def route_edges(road: Road, entry: Edge, exit_node: str, scenario: str) -> list[Edge]:
@@ -70,6 +72,9 @@ class RouteTracker:
         self.start = start
         """The ego's start on the first edge (m)."""
         self.edge_index = 0
+        graph = road.network.graph
+        limits = [float(graph[e[0]][e[1]][ids[0]].speed_limit) for e, ids in zip(edges, self.lane_ids, strict=True)]
+        self._next_limits = [*limits[1:], limits[-1]]
 
     def update(self, position: np.ndarray) -> RoutePosition:
         """Move on to the next edge once past this lane's end (or once its lanes are nearer, in a junction's
@@ -97,4 +102,5 @@ class RouteTracker:
             lane=lanes[here], s=float(s), lateral=float(lateral), continues=here in continuing,
             target=lanes[target], target_s=float(s_t), target_lateral=float(lat_t), lane_index=(edge[0], edge[1], target),
             progress=float(self.offsets[self.edge_index] + s - self.start),
+            next_speed_limit=self._next_limits[self.edge_index],
         )  # fmt: skip

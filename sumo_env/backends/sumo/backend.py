@@ -110,6 +110,7 @@ class SumoBackend:
         self._ego_min_gap = 0.0
         self._route_length = 0.0
         self._lane_cache: dict[str, tuple[float, float]] = {}
+        self._lane_lengths: dict[str, float] = {}
         self._best_lane_cache: dict[str, tuple[float, bool]] = {}
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
@@ -343,7 +344,7 @@ class SumoBackend:
         lane_width, speed_limit = self._lane(lane)
         lateral_speed = ego[VAR_SPEED_LAT]
         lane_offset = ego[VAR_LANEPOSITION_LAT]
-        shift, continues = self._best_lane(lane)
+        shift, continues, next_limit = self._best_lane(lane)
         heading = math.radians(90.0 - ego[VAR_ANGLE])
         acceleration = 0.0 if speed0 is None else (speed - speed0) / self.config.control_period
         ego_state = EgoState(
@@ -357,11 +358,12 @@ class SumoBackend:
             lane_heading_difference=math.atan2(lateral_speed, speed) if speed > 1e-3 else 0.0,
             route_lane_offset=lane_offset + shift * lane_width,
             speed_limit=speed_limit,
+            next_speed_limit=next_limit,
+            lane_end_distance=max(0.0, self._lane_length(lane) - ego[VAR_LANEPOSITION]),
         )
         wrong_lane = False
         if not continues:
-            remaining = sim.lane.getLength(lane) - ego[VAR_LANEPOSITION]
-            wrong_lane = remaining < max(2.0, speed * WRONG_LANE_HORIZON)
+            wrong_lane = ego_state.lane_end_distance < max(2.0, speed * WRONG_LANE_HORIZON)
         neighbours = self._neighbours(context, x, y)
         return Frame(
             time=sim.simulation.getTime() - self._t0,
@@ -374,6 +376,12 @@ class SumoBackend:
             route_length=self._route_length,
         )
 
+    def _lane_length(self, lane: str) -> float:
+        length = self._lane_lengths.get(lane)
+        if length is None:
+            length = self._lane_lengths[lane] = self._sim.lane.getLength(lane)
+        return length
+
     def _lane(self, lane: str) -> tuple[float, float]:
         cached = self._lane_cache.get(lane)
         if cached is None:
@@ -381,22 +389,25 @@ class SumoBackend:
             self._lane_cache[lane] = cached
         return cached
 
-    def _best_lane(self, lane: str) -> tuple[float, bool]:
-        """(lanes to shift left to reach a lane continuing the route, current lane continues)."""
+    def _best_lane(self, lane: str) -> tuple[float, bool, float]:
+        """(lanes to shift left to reach a lane continuing the route, current lane continues, the next lane's limit)."""
         cached = self._best_lane_cache.get(lane)
         if cached is None:
             best = self._sim.vehicle.getBestLanes(EGO)
             ids = [b[0] for b in best]
             if lane not in ids:  # internal junction lane: follows its connection
-                cached = (0.0, True)
+                links = self._sim.lane.getLinks(lane)
+                cached = (0.0, True, self._lane(links[0][0])[1] if links else self._lane(lane)[1])
             else:
                 here = ids.index(lane)
+                following = [ln for ln in best[here][5] if ln != lane]  # the lanes ahead, this one first
+                next_limit = self._lane(following[0])[1] if following else self._lane(lane)[1]
                 continuing = [i for i, b in enumerate(best) if b[4]]
                 if best[here][4] or not continuing:
-                    cached = (0.0, bool(best[here][4]))
+                    cached = (0.0, bool(best[here][4]), next_limit)
                 else:
                     target = min(continuing, key=lambda i: abs(i - here))
-                    cached = (float(here - target), False)
+                    cached = (float(here - target), False, next_limit)
             self._best_lane_cache[lane] = cached
         return cached
 
