@@ -11,6 +11,7 @@ A weights file is YAML or JSON, either ``{"weights": {indicator: w, ...}}`` or
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -70,14 +71,22 @@ def load_weights(path: str | Path | None) -> tuple[dict[str, float], dict[str, A
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"weights file {path}: cannot be read: {' '.join(str(exc).split())}") from exc
+    except (OSError, yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"weights file {path}: cannot be read: {' '.join(str(exc).split())[:200]}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"weights file {path}: expected a mapping with 'weights' or 'indicators' + 'matrix'")
     if "weights" in data:
-        weights = {str(k): float(v) for k, v in data["weights"].items()}
-        _check_indicators(list(weights), path)
+        if not isinstance(data["weights"], dict):
+            raise ConfigError(f"weights file {path}: 'weights' must map each indicator to a number")
+        _check_indicators([str(k) for k in data["weights"]], path)
+        weights = {}
+        for key, value in data["weights"].items():
+            if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value < 0:
+                raise ConfigError(f"weights file {path}: weight of {key!r} must be a finite number >= 0, got {value!r}")
+            weights[str(key)] = float(value)
         total = sum(weights.values())
+        if total <= 0:
+            raise ConfigError(f"weights file {path}: the weights sum to 0; give at least one positive weight")
         return {k: weights[k] / total for k in INDICATORS}, {"source": str(path)}
     unknown = sorted(set(data) - {"indicators", "matrix"})
     if unknown or "matrix" not in data:

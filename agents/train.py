@@ -31,6 +31,7 @@ from agents import runconfig, seeds
 from agents.atomic import is_valid_zip, save_model, write_text
 from agents.envs import env_factory
 from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
+from agents.vecenv import WorkerError
 from sumo_env.backends import BACKENDS
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import load_scenario
@@ -95,9 +96,9 @@ def _versions() -> dict[str, str]:
 
 
 def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
-    from agents.vecenv import HybridVecEnv
+    from agents.vecenv import HybridVecEnv, TimedSubprocVecEnv
 
     n = config.n_envs
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer)
@@ -107,7 +108,7 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     elif config.vec_env == "hybrid":
         venv = HybridVecEnv(factories)
     else:
-        venv = SubprocVecEnv(factories)
+        venv = TimedSubprocVecEnv(factories)
     venv.seed(seed)
     return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
 
@@ -321,7 +322,7 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
         save_model(model, run_dir / "model.zip")
         try:
             venv.close()
-        except (EOFError, BrokenPipeError, ConnectionResetError):  # workers already gone after Ctrl-C
+        except (EOFError, BrokenPipeError, ConnectionResetError, OSError, WorkerError):  # workers already gone
             pass
     from agents.curves import plot_training_curve
 
@@ -354,7 +355,16 @@ def _in_process_env(venv: Any) -> Any:
     return inner.envs[0] if isinstance(inner, DummyVecEnv) else None
 
 
+_INTERRUPTED = threading.Event()
+
+
 def _interrupt(signum: int, frame: Any) -> None:
+    """The first Ctrl-C (or SIGTERM) stops training, which then saves the model and closes the workers (a few
+    seconds at most); a second one while that runs is told to wait instead of cutting the save short."""
+    if _INTERRUPTED.is_set():
+        print("train: saving the model and closing the workers, a moment...", file=sys.stderr, flush=True)
+        return
+    _INTERRUPTED.set()
     raise KeyboardInterrupt
 
 
@@ -365,11 +375,15 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, _interrupt)
         signal.signal(signal.SIGTERM, _interrupt)
+    _INTERRUPTED.clear()
     try:
         train(args)
     except SumoEnvError as exc:
         print(f"train: error: {exc}", file=sys.stderr)
         return 2
+    except WorkerError as exc:  # the model is saved by then (train's finally)
+        print(f"train: error: {' '.join(str(exc).split())[:300]}; the model is saved, --resume continues", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         return 130
     return 0

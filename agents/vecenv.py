@@ -41,11 +41,19 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper
 
 #: A worker with no step to do for this long sleeps on its pipe instead of spinning.
 SPIN_SECONDS = 0.005
+#: A worker that answers nothing for this long is reported as frozen (s); a rollout gets this per 1,000 steps more.
+WORKER_TIMEOUT = 60.0
+
+
+class WorkerError(RuntimeError):
+    """A vector-env worker died, froze, or raised: the message names its pid (one line)."""
+
+
 #: Bytes of shared memory per worker for one step's pickled result.
 RESULT_BYTES = 1 << 20
 
@@ -217,55 +225,88 @@ class _Remote:
         self.result = memoryview(self.shared["result"]).cast("B")
         self.seq = 0
         self.rollout_pending = False
+        self.broken = False
+        """The worker failed to answer, or a message to it was cut short: it is only killed, never talked to."""
 
     def step_async(self, action: np.ndarray) -> None:
         self.actions[:] = np.asarray(action, dtype=np.float32).ravel()
         self.seq += 1
         self.shared["seq_in"].value = self.seq
         if self.shared["sleeping"].value:
-            self.conn.send(("wake",))
+            self.send(("wake",))
 
     def step_wait(self) -> tuple:
         seq_out = self.shared["seq_out"]
+        deadline = time.monotonic() + WORKER_TIMEOUT
         while not _spin_until(lambda: seq_out.value == self.seq, 1.0):
-            if not self.process.is_alive():
-                raise RuntimeError(f"vector-env worker {self.process.pid} died (exit code {self.process.exitcode})")
+            self._check_alive(deadline)
         n = int.from_bytes(self.result[:8], "little")
         payload = pickle.loads(self.result[8 : 8 + n])
         return _unwrap(payload, self.process.pid)[1:]
 
+    def died(self) -> WorkerError:
+        self.process.join(1)
+        return WorkerError(f"vector-env worker {self.process.pid} died (exit code {self.process.exitcode})")
+
+    def _check_alive(self, deadline: float) -> None:
+        if not self.process.is_alive():
+            self.broken = True
+            raise self.died()
+        if time.monotonic() > deadline:
+            self.broken = True
+            raise WorkerError(f"vector-env worker {self.process.pid} did not answer within {WORKER_TIMEOUT:g} s (frozen?)")
+
+    def send(self, message: tuple) -> None:
+        try:
+            self.conn.send(message)
+        except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+            self.broken = True
+            raise self.died() from None
+        except BaseException:  # Ctrl-C during a send that blocked on a full pipe: the message is cut
+            self.broken = True
+            raise
+
+    def receive(self, timeout: float = WORKER_TIMEOUT) -> tuple:
+        """The worker's next reply, waiting at most ``timeout`` seconds; a dead or frozen worker is a WorkerError."""
+        deadline = time.monotonic() + timeout
+        try:
+            while not self.conn.poll(0.2):
+                self._check_alive(deadline)
+            return self.conn.recv()
+        except (EOFError, ConnectionResetError, BrokenPipeError, OSError):
+            self.broken = True
+            raise self.died() from None
+
     def call(self, *message: Any) -> Any:
-        self.conn.send(message)
-        return _unwrap(self.conn.recv(), self.process.pid)
+        self.send(message)
+        return _unwrap(self.receive(), self.process.pid)
 
     def start_rollout(self, n_steps: int, blob: bytes, seed: int) -> None:
-        self.conn.send(("rollout", n_steps, blob, seed))
+        self.send(("rollout", n_steps, blob, seed))
         self.rollout_pending = True
+        self.rollout_timeout = WORKER_TIMEOUT * (1 + n_steps / 1000)
 
     def finish_rollout(self) -> dict[str, Any]:
         self.rollout_pending = False
-        try:
-            reply = self.conn.recv()
-        except EOFError:
-            self.process.join(1)
-            raise RuntimeError(f"vector-env worker {self.process.pid} died (exit code {self.process.exitcode})") from None
-        return _unwrap(reply, self.process.pid)[1]
+        return _unwrap(self.receive(self.rollout_timeout), self.process.pid)[1]
 
     def abort_rollout(self) -> None:
         """End a rollout in flight (the training process stopped waiting for it) and drop its result."""
         if self.rollout_pending:
             self.rollout_pending = False
+            if self.broken:
+                return
             self.shared["abort"].value = 1
             try:
-                self.conn.recv()
-            except (EOFError, OSError):  # the worker is gone: nothing to drop
+                self.receive(timeout=5.0)
+            except WorkerError:  # the worker is gone or frozen: nothing to drop
                 pass
             self.shared["abort"].value = 0
 
 
 def _unwrap(payload: tuple, pid: int) -> tuple:
     if payload[0] == "error":
-        raise RuntimeError(f"in vector-env worker {pid}: {payload[1]}")
+        raise WorkerError(f"in vector-env worker {pid}: {payload[1]}")
     return payload
 
 
@@ -319,11 +360,11 @@ class HybridVecEnv(VecEnv):
 
     def reset(self) -> np.ndarray:
         for i, remote in enumerate(self.remotes, 1):
-            remote.conn.send(("reset", self._seeds[i], self._options[i]))
+            remote.send(("reset", self._seeds[i], self._options[i]))
         self.local._seeds, self.local._options = self._seeds[:1], self._options[:1]
         obs = self.local.reset()
         self._local_obs = obs[0]
-        replies = [_unwrap(r.conn.recv(), r.process.pid) for r in self.remotes]
+        replies = [_unwrap(r.receive(), r.process.pid) for r in self.remotes]
         self.reset_infos = [*self.local.reset_infos, *(reply[2] for reply in replies)]
         self._reset_seeds()
         self._reset_options()
@@ -384,15 +425,18 @@ class HybridVecEnv(VecEnv):
     def close(self) -> None:
         if self.closed:
             return
-        for remote in self.remotes:
+        for remote in self.remotes:  # a few seconds at most, whatever state the worker is in
             try:
                 remote.abort_rollout()
-                remote.call("close")
-            except (EOFError, BrokenPipeError, ConnectionResetError, RuntimeError):
+                if not remote.broken:
+                    remote.send(("close",))
+                    remote.receive(timeout=5.0)
+            except WorkerError:
                 pass
-            remote.process.join(5)
+            remote.process.join(0 if remote.broken else 2)
             if remote.process.is_alive():
-                remote.process.terminate()
+                remote.process.kill()  # frozen (SIGSTOP) or stuck: SIGTERM would wait for it to run
+                remote.process.join(2)
         self.local.close()
         if self._affinity is not None:
             os.sched_setaffinity(0, self._affinity)  # this process may use its CPUs again
@@ -483,3 +527,73 @@ def with_parallel_rollouts(cls: type) -> type:
     if cls not in _PARALLEL:
         _PARALLEL[cls] = type(cls.__name__, (ParallelRollouts, cls), {"__doc__": cls.__doc__})
     return _PARALLEL[cls]
+
+
+class TimedSubprocVecEnv(SubprocVecEnv):
+    """SB3's SubprocVecEnv whose waits end: a worker that dies or does not answer within :data:`WORKER_TIMEOUT`
+    is a one-line :class:`WorkerError` (SB3's own would wait for ever on a frozen one, or raise EOFError from
+    deep inside), and close() returns within seconds."""
+
+    def _receive(self, index: int) -> Any:
+        remote, process = self.remotes[index], self.processes[index]
+        deadline = time.monotonic() + WORKER_TIMEOUT
+        try:
+            while not remote.poll(0.2):
+                if not process.is_alive():
+                    break
+                if time.monotonic() > deadline:
+                    raise WorkerError(f"vector-env worker {process.pid} did not answer within {WORKER_TIMEOUT:g} s (frozen?)")
+            return remote.recv()
+        except (EOFError, ConnectionResetError, BrokenPipeError, OSError):
+            pass
+        process.join(1)
+        raise WorkerError(f"vector-env worker {process.pid} died (exit code {process.exitcode})")
+
+    def step_async(self, actions: np.ndarray) -> None:
+        try:
+            super().step_async(actions)
+        except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+            raise self._died() from None
+
+    def _died(self) -> WorkerError:
+        dead = [p for p in self.processes if not p.is_alive()]
+        process = dead[0] if dead else self.processes[0]
+        process.join(1)
+        return WorkerError(f"vector-env worker {process.pid} died (exit code {process.exitcode})")
+
+    def step_wait(self) -> Any:
+        from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs
+
+        results = [self._receive(i) for i in range(len(self.remotes))]
+        self.waiting = False
+        obs, rews, dones, infos, self.reset_infos = zip(*results, strict=True)
+        return _stack_obs(obs, self.observation_space), np.stack(rews), np.stack(dones), infos
+
+    def reset(self) -> Any:
+        from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs
+
+        try:
+            for env_idx, remote in enumerate(self.remotes):
+                remote.send(("reset", (self._seeds[env_idx], self._options[env_idx])))
+        except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+            raise self._died() from None
+        results = [self._receive(i) for i in range(len(self.remotes))]
+        obs, self.reset_infos = zip(*results, strict=True)
+        self._reset_seeds()
+        self._reset_options()
+        return _stack_obs(obs, self.observation_space)
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        for remote in self.remotes:
+            try:
+                remote.send(("close", None))
+            except (BrokenPipeError, ConnectionResetError, EOFError, OSError):
+                pass
+        for process in self.processes:
+            process.join(3)
+            if process.is_alive():
+                process.kill()
+                process.join(2)
+        self.closed = True

@@ -8,7 +8,7 @@ from __future__ import annotations
 import gymnasium as gym
 
 from sumo_env.config import EnvConfig, RewardConfig
-from sumo_env.errors import ActionError, ConfigError, ScenarioError, SumoEnvError
+from sumo_env.errors import ActionError, ConfigError, ScenarioError, SumoEnvError, UsageError
 
 __version__ = "0.1.0"
 ENV_ID = "sumo_env/Roundabout-v0"
@@ -16,4 +16,4 @@ ENV_ID = "sumo_env/Roundabout-v0"
 if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point="sumo_env.env:DrivingEnv")
 
-__all__ = ["ENV_ID", "ActionError", "ConfigError", "EnvConfig", "RewardConfig", "ScenarioError", "SumoEnvError"]
+__all__ = ["ENV_ID", "ActionError", "ConfigError", "EnvConfig", "RewardConfig", "ScenarioError", "SumoEnvError", "UsageError"]

@@ -53,6 +53,8 @@ def validate(action: object) -> np.ndarray:
         if not (math.isfinite(throttle) and math.isfinite(steering)):
             raise ActionError(f"action must be finite, got {[throttle, steering]} (NaN or infinity from the policy?)")
         return np.array((min(1.0, max(-1.0, throttle)), min(1.0, max(-1.0, steering))))
+    if np.iscomplexobj(action):
+        raise ActionError(f"action must be real numbers [throttle, steering], got {action!r}")
     try:
         array = np.asarray(action, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError) as exc:

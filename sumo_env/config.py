@@ -27,6 +27,9 @@ T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
 OBSERVATIONS = ("table1", "extended")
+#: Upper bounds of options whose larger values only exhaust memory or never return (a demand of 1e5 never reset).
+MAX_DEMAND_SCALE = 10.0
+MAX_EPISODE_TIME = 3600.0
 SUMO_INTERFACES = ("libsumo", "traci")
 STEERING_MODES = ("lateral", "angle")
 
@@ -152,8 +155,14 @@ class EnvConfig:
             raise ConfigError(
                 f"control_period ({self.control_period}) must be a positive multiple of step_length ({self.step_length})"
             )
-        if not self.demand_scale >= 0:
-            raise ConfigError(f"demand_scale must be >= 0, got {self.demand_scale}")
+        if not 0 <= self.demand_scale <= MAX_DEMAND_SCALE:
+            raise ConfigError(
+                f"demand_scale must be in [0, {MAX_DEMAND_SCALE:g}] (x the scenario's demand), got {self.demand_scale}"
+            )
+        if self.max_episode_time is not None and not 0 < self.max_episode_time <= MAX_EPISODE_TIME:
+            raise ConfigError(
+                f"max_episode_time must be in (0, {MAX_EPISODE_TIME:g}] s or None (the scenario's), got {self.max_episode_time}"
+            )
         if not (isinstance(self.render_size, int) and 32 <= self.render_size <= 4096):
             raise ConfigError(f"render_size must be an integer in [32, 4096], got {self.render_size!r}")
         for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed", "render_view_radius"):

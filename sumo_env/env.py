@@ -13,7 +13,7 @@ from sumo_env import observation, reward
 from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping
-from sumo_env.errors import ConfigError
+from sumo_env.errors import ConfigError, UsageError
 from sumo_env.frame import Frame, collision_at_fault, leader
 from sumo_env.render import info_text, overlay_text
 from sumo_env.scenarios import Scenario
@@ -85,13 +85,17 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.scenario: Scenario = self.backend.scenario if hasattr(self.backend, "scenario") else self.config.scenario
         self.observation_space = observation.observation_space(self.config)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        self.max_time = self.config.max_episode_time or self.scenario.episode.max_time
+        self.max_time = (
+            self.config.max_episode_time if self.config.max_episode_time is not None else self.scenario.episode.max_time
+        )
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_period}
         self._previous_action: np.ndarray | None = None
+        self._closed = False
         self._frame: Frame | None = None
         self._last_frame: Frame | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        self._check_open()
         super().reset(seed=seed)
         options = dict(options or {})
         unknown = sorted(set(options) - set(RESET_OPTIONS))
@@ -106,8 +110,9 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._observe(frame), info
 
     def step(self, action: np.ndarray):
+        self._check_open()
         if self._frame is None:
-            raise RuntimeError("call reset() before step()")
+            raise UsageError("step() before reset() or after the episode ended: call reset()")
         applied = action_map.validate(action)
         frame = self.backend.step(action_map.to_command(applied))
         if self.config.autopilot:  # the simulator drove: score the throttle its driving amounts to (comfort)
@@ -176,12 +181,20 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         """rgb_array: the backend's top-down image around the ego, with time, speed and TTC; human: None."""
         if self.render_mode != "rgb_array":
             return None
+        self._check_open()
         if self._last_frame is None:
-            raise RuntimeError("call reset() before render()")
+            raise UsageError("render() before reset(): call reset() first")
         frame = self._last_frame
         image = self.backend.render(self.config.render_size, self.config.render_view_radius)
         return overlay_text(image, info_text(frame.ego.speed, frame.ttc, frame.time))
 
+    def _check_open(self) -> None:
+        if self._closed:
+            raise UsageError("the env is closed: make a new one")
+
     def close(self) -> None:
-        self.backend.close()
+        if not self._closed:
+            self.backend.close()
+            self._closed = True
+            self._frame = None
         super().close()

@@ -17,3 +17,7 @@ class ScenarioError(SumoEnvError):
 
 class ActionError(SumoEnvError):
     """An action that is not a finite vector of the action space's shape."""
+
+
+class UsageError(SumoEnvError):
+    """The env used out of order: a step before reset or after the episode ended, anything after close()."""

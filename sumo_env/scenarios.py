@@ -47,6 +47,7 @@ A scenario without a ``[highway]`` table runs on SUMO only.
 from __future__ import annotations
 
 import importlib.resources
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -62,6 +63,26 @@ MAX_EPISODE_TIME = 3600.0
 MAX_WARMUP = 3600.0
 MAX_DEPART_SPEED = 70.0
 RESTORE_MODES = ("load_state", "replay")
+#: SUMO's departLane values (besides a lane index) that the human flows may use.
+DEPART_LANES = ("random", "free", "allowed", "best", "first")
+
+
+def check_distribution(text: str, where: str) -> tuple[float, float, float, float]:
+    """SUMO's ``normc(mean,deviation,min,max)`` or a positive number, as (mean, deviation, min, max)."""
+    body = text.replace(" ", "")
+    try:
+        if body.startswith("normc(") and body.endswith(")"):
+            mean, dev, low, high = (float(v) for v in body[6:-1].split(","))
+        else:
+            mean = low = high = float(body)
+            dev = 0.0
+    except ValueError:
+        raise ScenarioError(f"{where} {text!r} must be 'normc(mean,deviation,min,max)' or a number") from None
+    if not (0 < low <= mean <= high and dev >= 0) or not all(map(math.isfinite, (mean, dev, low, high))):
+        raise ScenarioError(f"{where} {text!r}: needs 0 < min <= mean <= max and a deviation >= 0")
+    return mean, dev, low, high
+
+
 #: The highway-env roads a ``[highway]`` table can build.
 HIGHWAY_ROADS = ("roundabout", "highway", "merge")
 
@@ -95,6 +116,11 @@ class TrafficConfig:
             )
         if not self.sigma >= 0 or self.sigma > 1:
             raise ScenarioError(f"traffic.sigma must be in [0, 1], got {self.sigma}")
+        if not (self.depart_lane in DEPART_LANES or (self.depart_lane.isdigit() and int(self.depart_lane) < 16)):
+            raise ScenarioError(
+                f"traffic.depart_lane must be a lane index or one of {', '.join(DEPART_LANES)}, got {self.depart_lane!r}"
+            )
+        check_distribution(self.speed_factor, "traffic.speed_factor")
         if not 0.0 <= self.idm_share <= 1.0:
             raise ScenarioError(f"traffic.idm_share must be in [0, 1], got {self.idm_share}")
 

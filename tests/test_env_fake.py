@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from fakes import FakeBackend
 
-from sumo_env.errors import ActionError, ConfigError
+from sumo_env.errors import ActionError, ConfigError, UsageError
 
 INFO_KEYS = {
     "rewards",
@@ -49,7 +49,7 @@ def test_collision_terminates_on_the_step_it_happens(fake_env):
     assert terminated and not truncated
     assert info["collided"] and not info["is_success"]
     assert info["rewards"]["ttc"] == env.config.reward.ttc_floor
-    with pytest.raises(RuntimeError, match="reset"):
+    with pytest.raises(UsageError, match="reset"):
         env.step(np.array([0.0, 0.0]))
 
 

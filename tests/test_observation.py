@@ -97,3 +97,22 @@ def test_leader_is_the_nearest_vehicle_ahead_in_the_lane_in_the_ego_frame():
     gap, speed = leader(Frame(time=0.0, ego=ego, neighbours=rows))
     assert gap == pytest.approx(12.0 - 5.0) and speed == pytest.approx(6.0)
     assert leader(Frame(time=0.0, ego=ego, neighbours=rows[2:])) is None
+
+
+def test_extended_observation_adds_a_context_row_by_hand():
+    config = EnvConfig(neighbours=2, observation="extended", position_scale=100.0, speed_scale=20.0)
+    ego = _ego(x=0.0, y=0.0, heading=0.0, speed=10.0, speed_limit=13.89, next_speed_limit=8.33, lane_end_distance=40.0)
+    ahead = (15.0, 0.0, 4.0, 0.0, 0.0, 0.0, 15.0, 0.0)  # in the path, 10 m bumper gap, closing at 6 m/s
+    frame = Frame(time=0.0, ego=ego, neighbours=(ahead,), progress=30.0, route_length=120.0)
+    obs = observe(frame, config, (0.0, 0.0))
+    assert obs.shape == (4, 7) and observation_space(config).shape == (4, 7)
+    np.testing.assert_allclose(obs[1], [1.0, 13.89 / 20, 8.33 / 20, 40.0 / 100, (10.0 / 6.0) / 10.0, 0.25, 0.0], atol=1e-6)
+    assert obs[2, 0] == 1.0 and obs[2, 1] == pytest.approx(0.15)  # the neighbour rows follow
+    assert observation_space(config).contains(obs)
+
+
+def test_unknown_observation_is_refused():
+    from sumo_env.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="observation must be one of"):
+        EnvConfig(observation="lidar")

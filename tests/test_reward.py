@@ -117,3 +117,14 @@ def test_weights_are_configurable():
     frame = _frame(ttc=math.inf)
     only_eff = RewardConfig(safe=0.0, efficient=1.0, comfort=0.0, energy=0.0, arrive=0.0)
     assert reward.rewards(frame, (0.0, 0.0), 0.0, only_eff, 20.0)["total"] == pytest.approx(0.5)
+
+
+def test_progress_shaping_is_potential_based_by_hand():
+    assert reward.progress_shaping(0.2, 0.3, 0.99) == pytest.approx(0.99 * 0.3 - 0.2)
+    assert reward.progress_shaping(0.9, 0.0, 0.99) == pytest.approx(-0.9)  # the final state's potential is 0
+    # over a whole episode the discounted shaping sums to -phi(start) whatever the path: the optimal policy is unchanged
+    shares = [0.0, 0.1, 0.4, 0.4, 0.7, 1.0]
+    gamma = 0.9
+    total = sum(gamma**t * reward.progress_shaping(a, 0.0 if t == len(shares) - 2 else b, gamma)
+                for t, (a, b) in enumerate(zip(shares, shares[1:], strict=False)))  # fmt: skip
+    assert total == pytest.approx(-shares[0])

@@ -19,7 +19,7 @@ from sumo_env.backends.highway.route import RoutePosition, RouteTracker, route_e
 from sumo_env.backends.highway.traffic import SPAWN_CLEARANCE, Traffic
 from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.config import EnvConfig
-from sumo_env.errors import ScenarioError
+from sumo_env.errors import ScenarioError, UsageError
 from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, nearest_first, path_ttc
 from sumo_env.scenarios import Scenario
 
@@ -140,7 +140,7 @@ class HighwayBackend:
 
     def step(self, command: Command) -> Frame:
         if self._last is None:
-            raise RuntimeError("step() after the episode ended: call reset()")
+            raise UsageError("step() after the episode ended: call reset()")
         road, ego, tracker = self._road, self._ego, self._route
         speed0 = float(ego.speed)
         collided = reached = False
@@ -218,7 +218,7 @@ class HighwayBackend:
 
     def _draw(self, size: int, view_radius: float, window: bool) -> np.ndarray:
         if self._road is None:
-            raise RuntimeError("render() before reset()")
+            raise UsageError("render() before reset(): call reset() first")
         if self._viewer is None:
             self._viewer = Viewer(size, view_radius, self.dt, window)
         return self._viewer.draw(self._road, self._ego)

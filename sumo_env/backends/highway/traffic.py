@@ -32,8 +32,7 @@ from highway_env.vehicle.behavior import IDMVehicle
 from highway_env.vehicle.kinematics import Vehicle
 
 from sumo_env.backends.highway.road import RING_NODES, Edge, edge
-from sumo_env.errors import ScenarioError
-from sumo_env.scenarios import HighwayConfig
+from sumo_env.scenarios import HighwayConfig, check_distribution
 
 #: Spawn only when no vehicle is this close to the spawn point (m).
 SPAWN_CLEARANCE = 15.0
@@ -218,7 +217,7 @@ class Traffic:
 
     def __init__(self, task: HighwayConfig, vehicles_per_hour: float, speed_factor: str = "normc(1,0.1,0.8,1.2)"):
         self.task = task
-        self.speed_factor = parse_speed_factor(speed_factor)
+        self.speed_factor = check_distribution(speed_factor, "traffic.speed_factor")
         self.rate = vehicles_per_hour / 3600.0
         self.entries: list[Edge] = [edge(e) for e in (task.human_entries or task.entries)]
         self.u_turns = {tuple(u.split("-")) for u in task.u_turns}
@@ -290,24 +289,6 @@ def _in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
     angle = float(lane.local_angle(vehicle.heading, s))
     reach = abs(length / 2 * np.sin(angle)) + abs(vehicle.WIDTH / 2 * np.cos(angle))  # half its extent across the lane
     return abs(lateral) - reach < lane.width_at(s) / 2 + BODY_MARGIN
-
-
-def parse_speed_factor(text: str) -> tuple[float, float, float, float]:
-    """SUMO's ``normc(mean,deviation,min,max)`` (or a plain number) -> (mean, deviation, min, max)."""
-    body = text.replace(" ", "")
-    try:
-        if body.startswith("normc(") and body.endswith(")"):
-            mean, dev, low, high = (float(v) for v in body[6:-1].split(","))
-        else:
-            mean = low = high = float(body)
-            dev = 0.0
-    except ValueError:
-        raise ScenarioError(
-            f"traffic.speed_factor {text!r}: the highway backend draws speed factors from 'normc(mean,dev,min,max)' or a number"
-        ) from None
-    if not (0 < low <= mean <= high and dev >= 0):
-        raise ScenarioError(f"traffic.speed_factor {text!r}: needs 0 < min <= mean <= max and deviation >= 0")
-    return mean, dev, low, high
 
 
 def add_human(

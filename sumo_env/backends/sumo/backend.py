@@ -36,7 +36,7 @@ from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
-from sumo_env.errors import ConfigError, ScenarioError
+from sumo_env.errors import ConfigError, ScenarioError, UsageError
 from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first, path_ttc
 from sumo_env.render import TopDownRenderer
 from sumo_env.scenarios import Scenario
@@ -76,6 +76,14 @@ TTC_LOOKAHEAD = 60.0
 
 #: The backend that holds this process's one libsumo simulation.
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
+
+
+def simulator_errors() -> tuple[type[BaseException], ...]:
+    """The exception types libsumo and traci raise."""
+    import libsumo
+    import traci
+
+    return (libsumo.TraCIException, traci.exceptions.TraCIException, traci.exceptions.FatalTraCIError)
 
 
 class SumoBackend:
@@ -173,6 +181,9 @@ class SumoBackend:
             "true",
             "--duration-log.disable",
             "true",
+            # a demand beyond what an entry takes queues up for ever: drop cars waiting longer than a minute
+            "--max-depart-delay",
+            "60",
         ]
         return args
 
@@ -238,6 +249,12 @@ class SumoBackend:
 
     # ---------------------------------------------------------------- episode
     def reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None = None) -> Frame:
+        try:
+            return self._reset(seed, rng, route)
+        except simulator_errors() as exc:  # SUMO refused something of the scenario: a one-line error naming it
+            raise ScenarioError(f"scenario {self.scenario.name}: SUMO refused it: {' '.join(str(exc).split())[:300]}") from exc
+
+    def _reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None) -> Frame:
         self.pool.begin_episode(seed, rng)
         sim = self._sim
         self._t0 = sim.simulation.getTime()
@@ -292,7 +309,7 @@ class SumoBackend:
 
     def step(self, command: Command) -> Frame:
         if self._last is None:
-            raise RuntimeError("step() after the episode ended: call reset()")
+            raise UsageError("step() after the episode ended: call reset()")
         sim = self._sim
         vehicle, simulation = sim.vehicle, sim.simulation
         dt = self.config.step_length
@@ -479,7 +496,7 @@ class SumoBackend:
     def render(self, size: int, view_radius: float) -> np.ndarray:
         """This project's top-down image (:mod:`sumo_env.render`): the network, every vehicle, the target exit."""
         if self._sim is None:
-            raise RuntimeError("render() before reset()")
+            raise UsageError("render() before reset(): call reset() first")
         if self._renderer is None or (self._renderer.size, self._renderer.view_radius) != (size, view_radius):
             self._renderer = TopDownRenderer(self.road_geometry(), size, view_radius)
         boxes = self._vehicle_boxes()
