@@ -53,7 +53,8 @@ def test_train_ends_with_one_line_and_the_model_saved_when_a_worker_is_killed(tm
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000", "--out", str(out),
            "--no-progress", "--checkpoint-freq", "256", "--n-envs", "2", "--vec-env", vec_env]  # fmt: skip
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     deadline = time.time() + 120
     while time.time() < deadline and not list(out.glob("checkpoints/*.zip")):
         time.sleep(0.5)
