@@ -53,6 +53,8 @@ def load_grid(path: Path) -> dict[str, Any]:
     if unknown:
         raise ConfigError(f"sweep file {path}: unknown key(s) {', '.join(unknown)}; known: {', '.join(GRID_KEYS)}")
     grid = data.get("grid") or {}
+    if not isinstance(grid, dict):
+        raise ConfigError(f"sweep file {path}: grid must be a mapping of grid keys to lists, got {grid!r}")
     for key, values in grid.items():
         if not (key == "algo" or key.startswith(GRID_PREFIXES[1:])):
             raise ConfigError(
@@ -63,11 +65,21 @@ def load_grid(path: Path) -> dict[str, Any]:
     seeds = data.get("seeds", [0])
     if not isinstance(seeds, list) or not all(isinstance(s, int) for s in seeds):
         raise ConfigError(f"sweep file {path}: seeds must be a list of integers")
+    for key, default, low in (("total_timesteps", 100_000, 0), ("episodes", 50, 1)):
+        value = data.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise ConfigError(f"sweep file {path}: {key} must be an integer >= {low}, got {value!r}")
+    for key in ("backend", "scenario", "algo"):
+        if key in data and not isinstance(data[key], str):
+            raise ConfigError(f"sweep file {path}: {key} must be a string, got {data[key]!r}")
+    for key in ("hyperparams", "env", "pretrain"):
+        if data.get(key) is not None and not isinstance(data[key], dict):
+            raise ConfigError(f"sweep file {path}: {key} must be a mapping, got {data[key]!r}")
     return {
         "backend": data.get("backend", "sumo"),
         "scenario": str(data.get("scenario", "roundabout")),
-        "total_timesteps": int(data.get("total_timesteps", 100_000)),
-        "episodes": int(data.get("episodes", 50)),
+        "total_timesteps": data.get("total_timesteps", 100_000),
+        "episodes": data.get("episodes", 50),
         "seeds": seeds,
         "algo": data.get("algo", "ppo"),
         "hyperparams": dict(data.get("hyperparams") or {}),
@@ -133,7 +145,7 @@ def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     args = train.build_parser().parse_args([
         "--backend", trial["backend"], "--algo", trial["algo"], "--scenario", trial["scenario"],
         "--total-timesteps", str(trial["total_timesteps"]), "--seed", str(trial["seed"]),
-        "--config", str(config_file), "--out", str(run), "--no-progress",
+        "--config", str(config_file), "--out", str(run), "--no-progress", "--force",
     ])  # fmt: skip
     train.train(args)
     eval_args = evaluate.build_parser().parse_args(
@@ -157,7 +169,28 @@ def _trainable(config: dict[str, Any]) -> dict[str, Any]:
                 "traceback": traceback.format_exc()[-2000:]}  # fmt: skip
 
 
-def sweep(grid_file: Path, out: Path, address: str | None = None, num_cpus: int | None = None) -> dict[str, Any]:
+RECORD_FILE = "trials.jsonl"
+
+
+def _read_records(out: Path) -> dict[str, dict[str, Any]]:
+    """Finished trials by key (a line cut short by a crash is skipped)."""
+    records: dict[str, dict[str, Any]] = {}
+    path = out / RECORD_FILE
+    if path.is_file():
+        for line in path.read_text().splitlines():
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            records[row["key"]] = row
+    return records
+
+
+def sweep(
+    grid_file: Path, out: Path, address: str | None = None, num_cpus: int | None = None, resume: bool = False
+) -> dict[str, Any]:
+    """Run the grid; every finished trial is recorded at once, so an interrupted sweep keeps them and ``resume``
+    runs only the rest. Returns the summary (``summary["interrupted"]`` after Ctrl-C)."""
     try:
         import ray
         from ray import tune
@@ -167,36 +200,79 @@ def sweep(grid_file: Path, out: Path, address: str | None = None, num_cpus: int 
     configs = configurations(grid)
     check_trials(grid, configs)
     out = out.resolve()
+    records = _read_records(out)
+    if records and not resume:
+        raise ConfigError(f"sweep folder {out} holds results already: continue it with --resume, or choose a new --out")
     trials = [
-        {**c, "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"], "total_timesteps": grid["total_timesteps"],
-         "episodes": grid["episodes"], "out": str(out / "trials" / f"{i:02d}-s{seed}")}
+        {**c, "key": f"{i:02d}-s{seed}", "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"],
+         "total_timesteps": grid["total_timesteps"], "episodes": grid["episodes"],
+         "out": str(out / "trials" / f"{i:02d}-s{seed}")}
         for i, c in enumerate(configs) for seed in grid["seeds"]
     ]  # fmt: skip
-    started_here = not ray.is_initialized()
-    if started_here:
-        ray.init(address=address, num_cpus=None if address else num_cpus, include_dashboard=False, log_to_driver=False)
-    try:
-        tuner = tune.Tuner(
-            tune.with_resources(_trainable, {"cpu": 1}),
-            param_space={"trial": tune.grid_search(trials)},
-            run_config=tune.RunConfig(storage_path=str(out / "ray"), name="sweep", verbose=1),
-        )
-        grid_results = tuner.fit()
-        rows = []
-        for result in grid_results:
-            trial = result.config["trial"]
-            metrics = dict(result.metrics or {})
-            if result.error is not None:
-                metrics = {"failed": True, "error": " ".join(str(result.error).split())[:300]}
-            rows.append({"name": trial["name"], "seed": trial["seed"], "trial": trial, **metrics})
-    finally:
-        if started_here:
-            ray.shutdown()
-    return summarise(rows, configs, out)
+    pending = [t for t in trials if t["key"] not in records]
+    interrupted = False
+    if pending:
+        out.mkdir(parents=True, exist_ok=True)
+        started_here = not ray.is_initialized()
+        if started_here:  # a local instance listens on localhost only (its default is every interface)
+            local = {} if address else {"num_cpus": num_cpus, "_node_ip_address": "127.0.0.1"}
+            ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
+        try:
+            tuner = tune.Tuner(
+                tune.with_resources(_trainable, {"cpu": 1}),
+                param_space={"trial": tune.grid_search(pending)},
+                run_config=tune.RunConfig(
+                    storage_path=str(out / "ray"), name="sweep", verbose=1, callbacks=[_Recorder(out, configs)]
+                ),  # fmt: skip
+            )
+            tuner.fit()
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            if started_here:
+                ray.shutdown()
+    records = _read_records(out)
+    interrupted = interrupted or len(records) < len(trials)
+    summary = summarise(
+        [records[t["key"]] for t in trials if t["key"] in records], configs, out, missing=len(trials) - len(records)
+    )
+    summary["interrupted"] = interrupted
+    return summary
 
 
-def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Path) -> dict[str, Any]:
-    """results.md/json and best.yml from the trials' rows."""
+class _RecorderBase:
+    """Writes each finished trial to trials.jsonl and the tables again (a Ray Tune callback)."""
+
+    def __init__(self, out: Path, configs: list[dict[str, Any]]):
+        self.out, self.configs = out, configs
+
+    def on_trial_complete(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
+        config = trial.config["trial"]
+        metrics = {k: v for k, v in (trial.last_result or {}).items() if k in (*METRICS, "failed", "error")}
+        if not metrics:
+            metrics = {"failed": True, "error": "the trial returned no result"}
+        row = {"key": config["key"], "name": config["name"], "seed": config["seed"], "trial": config, **metrics}
+        with (self.out / RECORD_FILE).open("a") as f:
+            f.write(json.dumps(row, default=str) + "\n")
+        records = _read_records(self.out)
+        summarise(list(records.values()), self.configs, self.out)
+
+    def on_trial_error(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
+        config = trial.config["trial"]
+        row = {"key": config["key"], "name": config["name"], "seed": config["seed"], "trial": config, "failed": True,
+               "error": "the trial's actor died"}  # fmt: skip
+        with (self.out / RECORD_FILE).open("a") as f:
+            f.write(json.dumps(row, default=str) + "\n")
+
+
+def _Recorder(out: Path, configs: list[dict[str, Any]]) -> Any:
+    from ray.tune import Callback
+
+    return type("Recorder", (_RecorderBase, Callback), {})(out, configs)
+
+
+def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Path, missing: int = 0) -> dict[str, Any]:
+    """results.md/json and best.yml from the trials' rows (``missing``: trials not run yet, after an interruption)."""
     table = []
     for config in configs:
         mine = [r for r in rows if r["name"] == config["name"]]
@@ -219,6 +295,8 @@ def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Pa
     text = "\n".join(lines) + "\n\nMean over seeds with a 95% bootstrap interval over seeds (agents.stats).\n"
     if failures:
         text += "\nFailed trials:\n" + "\n".join(failures) + "\n"
+    if missing:
+        text += f"\n{missing} trial(s) not run yet (the sweep was interrupted): sweep FILE --out {out} --resume runs them.\n"
     (out / "results.md").write_text(text)
     clean_rows = [{k: v for k, v in r.items() if k != "traceback"} for r in rows]
     (out / "results.json").write_text(json.dumps({"configurations": table, "trials": clean_rows}, indent=2, default=str) + "\n")
@@ -237,16 +315,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--address", help="join this Ray cluster (default: start a local instance)")
     p.add_argument("--num-cpus", type=int, help="CPUs of the local Ray instance (default: all)")
     p.add_argument("--out", type=Path, help="results folder (default runs/sweep-<grid name>)")
+    p.add_argument("--resume", action="store_true", help="run only the trials the folder has no result for")
     args = p.parse_args(argv)
     out = args.out or Path("runs") / f"sweep-{args.grid.stem}"
     try:
-        summary = sweep(args.grid, out, args.address, args.num_cpus)
+        summary = sweep(args.grid, out, args.address, args.num_cpus, resume=args.resume)
     except SumoEnvError as exc:
         print(f"sweep: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"sweep: interrupted; the finished trials are in {out}; --resume runs the rest", file=sys.stderr)
+        return 130
     print(summary["markdown"])
     print(f"written: {out / 'results.md'}, {out / 'results.json'}" + (f", {out / 'best.yml'}" if summary["best"] else ""))
-    return 0
+    return 130 if summary["interrupted"] else 0
 
 
 if __name__ == "__main__":

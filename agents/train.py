@@ -1,7 +1,8 @@
 """``train``: DDPG, PPO (stable-baselines3) or TRPO (sb3-contrib) on either backend.
 
 A run folder holds the resolved ``config.yaml`` (:class:`agents.runconfig.RunConfig`),
-``model.zip``, ``monitor.csv`` (every episode), ``checkpoints/``, TensorBoard logs in
+``model.zip``, ``monitor.csv`` (every episode), ``checkpoints/`` (with ``pretrained.zip``,
+the imitation warm start before any RL, when the run has one), TensorBoard logs in
 ``tb/``, and ``curve.png`` with the episode at which the reward stabilises
 (``curve.json``, ``training.json``). Models and checkpoints are written atomically.
 ``--resume DIR`` continues a run's step count from its newest valid model; Ctrl-C saves
@@ -310,6 +311,7 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
             from agents.pretrain import pretrain
 
             pretrained = pretrain(model, config, progress=not args.no_progress, env=_in_process_env(venv))
+            save_model(model, run_dir / "checkpoints" / "pretrained.zip")  # the warm start, before any RL
         remaining = config.total_timesteps - model.num_timesteps
         callbacks = [_progress_callback(config.total_timesteps, enabled=not args.no_progress)]
         if config.checkpoint_freq > 0:

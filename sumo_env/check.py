@@ -19,7 +19,7 @@ import sys
 
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.errors import ScenarioError, SumoEnvError
-from sumo_env.scenarios import load_scenario
+from sumo_env.scenarios import Scenario, load_scenario
 
 
 def report(spec: str) -> str:
@@ -68,7 +68,25 @@ def report(spec: str) -> str:
         )
     e = scenario.episode
     lines.append(f"episode    max {e.max_time:g} s after a {e.warmup:g} s warm-up")
+    lines.append(f"run        {run_once(scenario, 'sumo')}")
+    if scenario.highway is not None:
+        lines.append(f"highway    {run_once(scenario, 'highway')}")
     return "\n".join(lines)
+
+
+def run_once(scenario: Scenario, backend: str) -> str:
+    """A seeded reset and one step, the validation ``train`` would meet first; raises what they raise."""
+    import numpy as np
+
+    from sumo_env.env import DrivingEnv
+
+    env = DrivingEnv(**{"backend": backend, "scenario": scenario})
+    try:
+        env.reset(seed=0)
+        env.step(np.zeros(2, dtype=np.float32))
+    finally:
+        env.close()
+    return f"a seeded reset and a step on {'SUMO' if backend == 'sumo' else 'highway-env'}: ok"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -66,3 +66,47 @@ def test_pretrain_grid_keys_reach_the_trial_config(tmp_path):
     plain = tmp_path / "plain.yaml"
     plain.write_text("algo: ppo\ngrid:\n  hyperparams.learning_rate: [0.001]\n")
     assert "pretrain" not in _config_file(configurations(load_grid(plain))[0])
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ("total_timesteps: lots\n", "total_timesteps must be an integer >= 0, got 'lots'"),
+        ("backend: carla\nscenario: tiny\n", "unknown backend 'carla'"),
+        ("grid: [1, 2]\n", "grid must be a mapping"),
+    ],
+)
+def test_bad_sweep_files_are_one_line_errors_before_ray_starts(tmp_path, capsys, content, match):
+    path = tmp_path / "bad.yml"
+    path.write_text(content)
+    assert sweep.main([str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert match in err and "\n" not in err
+
+
+@pytest.mark.slow
+def test_an_interrupted_sweep_keeps_its_finished_trials_and_resumes(tmp_path):
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    grid_file = tmp_path / "g.yml"
+    grid_file.write_text("backend: sumo\nscenario: tiny\ntotal_timesteps: 256\nepisodes: 1\nseeds: [0, 1, 2, 3]\nalgo: ppo\n")
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "agents.sweep", str(grid_file), "--out", str(out), "--num-cpus", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    deadline = time.time() + 240
+    while time.time() < deadline and not ((out / "trials.jsonl").is_file() and (out / "trials.jsonl").read_text().strip()):
+        time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr.decode()[-2000:]
+    done = [json.loads(line) for line in (out / "trials.jsonl").read_text().splitlines()]
+    assert 1 <= len(done) < 4 and "not run yet" in (out / "results.md").read_text()
+    assert sweep.main([str(grid_file), "--out", str(out)]) == 2  # no silent overwrite
+    assert sweep.main([str(grid_file), "--out", str(out), "--resume", "--num-cpus", "1"]) == 0
+    keys = [json.loads(line)["key"] for line in (out / "trials.jsonl").read_text().splitlines()]
+    assert sorted(keys) == ["00-s0", "00-s1", "00-s2", "00-s3"]  # each trial once: the finished ones were not rerun
