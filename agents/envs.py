@@ -17,18 +17,29 @@ def make_env(
     env_options: dict[str, Any] | None = None,
     render_mode: str | None = None,
     safety_layer: bool = False,
+    objective: str = "env",
 ) -> gym.Env:
-    """One driving env (the env checker is Gymnasium's default: on), behind the safety layer if asked."""
+    """One driving env (the env checker is Gymnasium's default: on), behind the safety layer if asked, with the
+    training objective's reward (:mod:`agents.objective`)."""
     env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
     if safety_layer:
         from agents.safety import SafetyLayer
 
         env = SafetyLayer(env)
+    if objective == "driving-score":
+        from agents.objective import DrivingScoreReward
+
+        env = DrivingScoreReward(env)
     return env
 
 
 def env_factory(
-    backend: str, scenario: str | Scenario, env_options: dict[str, Any] | None = None, rank: int = 0, safety_layer: bool = False
+    backend: str,
+    scenario: str | Scenario,
+    env_options: dict[str, Any] | None = None,
+    rank: int = 0,
+    safety_layer: bool = False,
+    objective: str = "env",
 ) -> Callable[[], gym.Env]:
     """A picklable factory for vector-env workers (each worker process owns one simulation).
 
@@ -37,13 +48,15 @@ def env_factory(
     other worker's core, and on a machine with as many cores as envs that costs a good part of
     the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
     """
-    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer)
+    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer, objective)
 
 
 class _Factory:
-    def __init__(self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int, safety_layer: bool):
+    def __init__(
+        self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int, safety_layer: bool, objective: str
+    ):
         self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
-        self.safety_layer = safety_layer
+        self.safety_layer, self.objective = safety_layer, objective
 
     def __call__(self) -> gym.Env:
         import multiprocessing
@@ -54,7 +67,7 @@ class _Factory:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             _limit_threads()
             _pin(self.rank)
-        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer)
+        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer, objective=self.objective)
 
 
 def _pin(rank: int) -> None:

@@ -10,6 +10,7 @@ optional ``--config`` file (YAML)::
     env: {neighbours: 6, reward: {collision: -5.0}}
     pretrain: {controller: lane-follower, steps: 30000}   # imitation warm start (agents.pretrain)
     safety_layer: true         # the action inspector of agents.safety, in training and evaluation
+    objective: driving-score   # train on the driving score itself (agents.objective) instead of the env's reward
 
 Everything is checked for type and range before anything starts (unknown keys,
 hyperparameters and env options, a string where a number goes, a negative step count):
@@ -41,7 +42,7 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "objective")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
@@ -249,6 +250,9 @@ class RunConfig:
     pretrain: PretrainConfig | None = None
     safety_layer: bool = False
     """The action inspector of :mod:`agents.safety` is part of the policy (training and evaluation)."""
+    objective: str = "env"
+    """What training maximises: "env" (the env's reward: the paper's eq. 12 and its shaping) or "driving-score"
+    (:mod:`agents.objective`)."""
     versions: dict[str, Any] = field(default_factory=dict)
     """Versions of the libraries the run was trained with."""
 
@@ -265,6 +269,10 @@ class RunConfig:
             raise ConfigError(f"--n-envs must be in [1, {MAX_ENVS}], got {self.n_envs}")
         if self.vec_env not in VEC_ENVS:
             raise ConfigError(f"--vec-env must be one of {', '.join(VEC_ENVS)}, got {self.vec_env!r}")
+        from agents.objective import OBJECTIVES
+
+        if self.objective not in OBJECTIVES:
+            raise ConfigError(f"objective must be one of {', '.join(OBJECTIVES)}, got {self.objective!r}")
         if self.checkpoint_freq < 0:
             raise ConfigError(f"--checkpoint-freq must be >= 0 (0: no checkpoints), got {self.checkpoint_freq}")
         check_hyperparams(self.algo, self.hyperparams)
@@ -313,6 +321,7 @@ def build(
     env_options: dict[str, Any] = {}
     pretrain: PretrainConfig | None = None
     safety_layer = False
+    objective = "env"
     if config_file is not None:
         data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
         if isinstance(config_file, Mapping):
@@ -332,13 +341,14 @@ def build(
         if data.get("pretrain") is not None:
             pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
         safety_layer = data.get("safety_layer", False)
+        objective = data.get("objective", "env")
     if algo not in ALGOS:
         raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
     hyperparams = {**default_hyperparams(algo, scenario.name), **overrides}
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(
         algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain,
-        safety_layer=safety_layer, **run,
+        safety_layer=safety_layer, objective=objective, **run,
     )  # fmt: skip
     config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
     config.env_config()  # every env option checked for type and range now, not in a worker

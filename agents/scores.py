@@ -53,3 +53,16 @@ def driving_score(route_completion: float, at_fault_collision: bool, off_road: b
     if at_fault_collision or off_road or route_completion < MIN_PROGRESS:
         return 0.0
     return min(1.0, max(0.0, route_completion)) * weighted_average(subscores)
+
+
+def step_quality(rewards: Mapping[str, float], ttc: float) -> float:
+    """The weighted average of one step's sub-scores (the quality the driving score averages over an episode)."""
+    return weighted_average(
+        {
+            "efficiency": rewards["efficient"],
+            "ttc_within_bound": 1.0 if ttc >= TTC_BOUND else 0.0,
+            "comfort": rewards["comfort"],
+            "energy": rewards["energy"],
+            "lane_centering": max(0.0, rewards["lane_centering"]),
+        }
+    )

@@ -102,8 +102,8 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     from agents.vecenv import HybridVecEnv, TimedSubprocVecEnv
 
     n = config.n_envs
-    factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer)
-                 for i in range(n)]  # fmt: skip
+    factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
+                             objective=config.objective) for i in range(n)]  # fmt: skip
     if n == 1:
         venv = DummyVecEnv(factories)
     elif config.vec_env == "hybrid":

@@ -59,7 +59,7 @@ def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
     run = train_run(tmp_path, "ppo", "--config", str(small_ppo(tmp_path)), steps=256)  # checkpoints every 128 steps
     summary = select_checkpoint.select(run, 1, progress=False)
     assert len(summary["candidates"]) >= 3  # two checkpoints and the final model
-    assert summary["selected"]["total"] == max(c["total"] for c in summary["candidates"])
+    assert summary["selected"]["driving_score"] == max(c["driving_score"] for c in summary["candidates"])
     assert (run / "selected" / "model.zip").is_file() and (run / "selected" / "config.yaml").is_file()
     result = json.loads((run / "selection" / f"step{summary['selected']['steps']}" / "eval.json").read_text())
     assert [r["seed"] for r in result["episode_records"]] == [1_010_000_000]  # validation family 0, no test seed

@@ -3,7 +3,7 @@
 Evaluates the final model and every checkpoint of a run folder on ``--episodes``
 validation episodes (``evaluate --split validation``: seeds of their own, disjoint from
 every test seed, :mod:`agents.seeds`, so the choice never sees a test episode) and copies the
-one with the highest Table III total (ties: the later one) with the run's config to
+one with the highest driving score (ties: the later one) with the run's config to
 ``<run>/selected/``, a run folder ``evaluate`` accepts. Writes ``<run>/selection.json``
 with every candidate's validation scores.
 
@@ -46,21 +46,21 @@ def select(run: Path, episodes: int, progress: bool = True) -> dict:
         result = evaluate.evaluate(evaluate.build_parser().parse_args(
             [str(path), "--episodes", str(episodes), "--split", "validation", "--out", str(out),
              "--plots", "0", "--no-progress"]))  # fmt: skip
-        rows.append({"steps": steps, "model": str(path), "total": result["total"], "success_rate": result["success_rate"],
-                     "collisions": result["collisions"]})  # fmt: skip
+        rows.append({"steps": steps, "model": str(path), "driving_score": result["driving_score"], "total": result["total"],
+                     "success_rate": result["success_rate"], "collisions": result["collisions"]})  # fmt: skip
         if progress:
-            print(f"step {steps}: validation total {result['total']:.4f}, success {result['success_rate']:.0%}, "
-                  f"{result['collisions']} collisions", flush=True)  # fmt: skip
+            print(f"step {steps}: validation driving score {result['driving_score']:.4f}, success {result['success_rate']:.0%}, "
+                  f"{result['collisions']} collisions, Table III total {result['total']:.4f}", flush=True)  # fmt: skip
     if not rows:
         raise SystemExit(f"select_checkpoint: no model or checkpoint in {run}")
-    best = max(rows, key=lambda r: (r["total"], r["steps"]))
+    best = max(rows, key=lambda r: (r["driving_score"], r["steps"]))
     target = run / "selected"
     target.mkdir(exist_ok=True)
     shutil.copy(best["model"], target / "model.zip")
     shutil.copy(run / "config.yaml", target / "config.yaml")
     summary = {"split": "validation", "episodes": episodes, "selected": best, "candidates": rows}
     (run / "selection.json").write_text(json.dumps(summary, indent=2) + "\n")
-    print(f"selected step {best['steps']} (validation total {best['total']:.4f}): {target}/")
+    print(f"selected step {best['steps']} (validation driving score {best['driving_score']:.4f}): {target}/")
     return summary
 
 
