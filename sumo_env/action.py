@@ -48,7 +48,7 @@ class Command:
 
 def validate(action: object) -> np.ndarray:
     """Return ``action`` clipped to [-1, 1] as a float array of shape (2,), or raise :class:`ActionError`."""
-    if isinstance(action, np.ndarray) and action.shape == (2,):  # the common case, without numpy overhead
+    if isinstance(action, np.ndarray) and action.shape == (2,) and action.dtype.kind == "f":  # the common case, fast
         throttle, steering = float(action[0]), float(action[1])
         if not (math.isfinite(throttle) and math.isfinite(steering)):
             raise ActionError(f"action must be finite, got {[throttle, steering]} (NaN or infinity from the policy?)")

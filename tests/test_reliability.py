@@ -98,3 +98,112 @@ def test_ctrl_c_ends_train_within_seconds_even_with_a_frozen_worker(tmp_path):
     assert time.monotonic() - started < 20.0
     assert proc.returncode == 130 and "Traceback" not in stderr.decode()
     assert (out / "model.zip").is_file()
+
+
+def test_temporary_folders_of_killed_processes_are_removed(tmp_path, monkeypatch):
+    import tempfile
+
+    import gymnasium as gym
+
+    import sumo_env
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = tmp_path / f"sumo_env_{dead.pid}_abc"
+    alive = tmp_path / f"sumo_env_{os.getppid()}_def"
+    stale.mkdir()
+    alive.mkdir()
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny")
+    env.close()
+    assert not stale.exists() and alive.exists()
+
+
+@pytest.mark.parametrize(
+    "options, match",
+    [
+        ({"demand_scale": float("inf")}, "demand_scale must be a finite number"),
+        ({"demand_scale": 1e5}, r"demand_scale must be in \[0, 10\]"),
+        ({"max_episode_time": -5.0}, r"max_episode_time must be in \(0, 3600\]"),
+        ({"max_episode_time": 0.0}, r"max_episode_time must be in \(0, 3600\]"),
+        ({"sumo_safety": "no"}, "sumo_safety must be true or false, got 'no'"),
+        ({"neighbours": True}, "neighbours must be an integer, got True"),
+        ({"control_period": "0.5"}, "control_period must be a number, got '0.5'"),
+        ({"reward": 5}, "reward must be a mapping"),
+        ({"reward": {"safe": "x"}}, "reward.safe must be a number, got 'x'"),
+    ],
+)
+def test_bad_env_options_are_one_line_errors(options, match):
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=match) as err:
+        gym.make(sumo_env.ENV_ID, scenario="tiny", **options)
+    assert "\n" not in str(err.value)
+
+
+def test_complex_and_non_finite_actions_are_refused(fake_env):
+    from sumo_env.errors import ActionError
+
+    env = fake_env()
+    env.reset(seed=0)
+    for action in (np.array([0.5 + 1j, 0.0]), [float("nan"), 0.0], [[1.0, 2.0, 3.0]]):
+        with pytest.raises(ActionError):
+            env.step(action)
+
+
+def test_using_a_closed_env_is_a_usage_error():
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env.errors import UsageError
+
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny")
+    env.reset(seed=0)
+    env.close()
+    for call in (lambda: env.reset(seed=0), lambda: env.step(np.zeros(2, dtype=np.float32))):
+        with pytest.raises(UsageError, match="closed"):
+            call()
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [
+        ("weights: {collision: -1, lane_centering: 1, efficiency: 1, comfort: 1, energy: 1}", "must be a finite number >= 0"),
+        ("weights: {collision: .nan, lane_centering: 1, efficiency: 1, comfort: 1, energy: 1}", "must be a finite number >= 0"),
+        ("weights: {collision: 0, lane_centering: 0, efficiency: 0, comfort: 0, energy: 0}", "sum to 0"),
+    ],
+)
+def test_bad_weights_are_refused(tmp_path, capsys, content, match):
+    from agents import evaluate
+
+    path = tmp_path / "w.yml"
+    path.write_text(content + "\n")
+    assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--weights", str(path), "--episodes", "1",
+                          "--out", str(tmp_path / "o")]) == 2  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert match in err and "\n" not in err and not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("content", [b"", b"PK\x03\x04 not a zip at all", os.urandom(2000)])
+def test_a_corrupt_model_is_one_line_for_evaluate(tmp_path, capsys, content):
+    from agents import evaluate
+
+    path = tmp_path / "model.zip"
+    path.write_bytes(content)
+    assert evaluate.main([str(path), "--algo", "ppo", "--scenario", "tiny", "--episodes", "1", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "not a readable PPO model" in err and "\n" not in err
+
+
+def test_a_corrupt_run_config_is_one_line(tmp_path, capsys):
+    from agents import evaluate, train
+
+    (tmp_path / "model.zip").write_bytes(b"x")
+    (tmp_path / "config.yaml").write_text("algo: ppo\nbackend: [1\n")
+    assert train.main(["--resume", str(tmp_path), "--total-timesteps", "10"]) == 2
+    assert evaluate.main([str(tmp_path), "--episodes", "1"]) == 2
+    errs = capsys.readouterr().err.strip().splitlines()
+    assert len(errs) == 2 and all("config.yaml" in e and "not valid YAML" in e for e in errs)

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import shutil
 import tempfile
 import weakref
 from pathlib import Path
@@ -78,6 +80,24 @@ TTC_LOOKAHEAD = 60.0
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
 
 
+#: Each backend's temporary folder (route file, saved states) is named after its process.
+TMP_PREFIX = "sumo_env_"
+
+
+def remove_stale_folders() -> None:
+    """Remove the temporary folders of processes that died without cleaning up (killed with SIGKILL)."""
+    for folder in Path(tempfile.gettempdir()).glob(f"{TMP_PREFIX}*_*"):
+        pid = folder.name[len(TMP_PREFIX) :].split("_", 1)[0]
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            shutil.rmtree(folder, ignore_errors=True)
+        except PermissionError:  # another user's live process
+            pass
+
+
 def simulator_errors() -> tuple[type[BaseException], ...]:
     """The exception types libsumo and traci raise."""
     import libsumo
@@ -96,7 +116,8 @@ class SumoBackend:
         self.reference_point = self.network.reference_point
         self.ego_pairs = self._ego_pairs()
         self._routes: dict[tuple[str, str], tuple[str, ...]] = {}
-        self._tmp = tempfile.TemporaryDirectory(prefix="sumo_env_")
+        remove_stale_folders()
+        self._tmp = tempfile.TemporaryDirectory(prefix=f"{TMP_PREFIX}{os.getpid()}_")
         tmp = Path(self._tmp.name)
         if scenario.routes is None:
             traffic = dataclasses.replace(
