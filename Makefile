@@ -29,7 +29,7 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check . && $(VENV)/bin/ruff format --check .
 
 bench: $(STAMP)
-	$(PY) -m tools.bench --json bench.json
+	$(PY) -m tools.bench --json bench.json && $(PY) -m tools.bench_report bench.json --out docs/benchmarks.md
 
 networks: $(STAMP)
 	$(PY) -m tools.build_networks

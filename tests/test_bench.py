@@ -15,12 +15,18 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
     out = tmp_path / "bench.json"
     cmd = [sys.executable, "-m", "tools.bench", "--steps", "50", "--repeats", "1", "--resets", "2", "--highway-steps", "10",
            "--render-steps", "10", "--workers", "1", "2", "--vec-steps", "20", "--collect-steps", "128",
-           "--ppo-steps", "256", "--json", str(out)]  # fmt: skip
+           "--ppo-steps", "256", "--eval-episodes", "1", "--json", str(out)]  # fmt: skip
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    figures = json.loads(out.read_text())
+    data = json.loads(out.read_text())
+    figures = data["results"]
+    assert data["meta"]["versions"]["eclipse-sumo"] == "1.28.0" and data["meta"]["date"]
     for key in ("env_to_raw_ratio_default", "reset_ms_median", "ceiling_2_to_1_ratio", "vec_2_to_1_ratio",
                 "hybrid_2_to_1_ratio", "collect_2_parallel_to_1_ratio", "collect_2_parallel_to_independent_ratio",
-                "ppo_sumo_2_to_1_ratio", "ppo_highway_steps_per_s", "highway_to_stock_ratio"):  # fmt: skip
+                "ppo_sumo_2_to_1_ratio", "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s"):  # fmt: skip
         assert figures[key] > 0, key
     assert "| PPO rollout collection" in proc.stdout
+    report = tmp_path / "benchmarks.md"
+    assert subprocess.run([sys.executable, "-m", "tools.bench_report", str(out), "--out", str(report)], cwd=ROOT).returncode == 0
+    text = report.read_text()
+    assert text.startswith("# Benchmarks") and "eclipse-sumo 1.28.0" in text and "| evaluation: 100 test episodes" in text

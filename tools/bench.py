@@ -26,7 +26,9 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   one env in this process, two envs in a HybridVecEnv stepped in lock-step (SB3's loop), and
   the same two envs collecting their rollouts in parallel (agents.vecenv.ParallelRollouts,
   train's path for PPO and TRPO); repeats interleaved, ratios per repeat (target 2 >= 1.7x one),
-* PPO training throughput (env steps per second, updates included) on both backends.
+* PPO training throughput (env steps per second, updates included) on both backends,
+* evaluation: wall seconds for 100 test episodes of a 64x64 MLP policy on SUMO on one core
+  (a few episodes timed and scaled; target < 60 s).
 
 Prints a table; ``--json PATH`` also writes the figures.
 
@@ -461,11 +463,71 @@ ROWS = [
     ("PPO training, SUMO backend, 2 envs (HybridVecEnv)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
     ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ""),
     ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
+    ("evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
+    ("  its env steps per second", "eval_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
     ("  / render_mode None", "render_idle_to_none_ratio", "ratio", "~1"),
     ("SUMO env step + render() every step", "render_every_step_steps_per_s", "steps/s", ""),
 ]
+
+
+def bench_evaluate(scenario: str, episodes: int) -> dict[str, float]:
+    """Wall time of ``episodes`` test episodes of a fresh 64x64 PPO policy on SUMO, one core, scaled to 100."""
+    import os
+
+    import torch
+    from stable_baselines3 import PPO
+
+    from agents import seeds
+    from agents.envs import make_env
+    from agents.evaluate import _run_episodes
+
+    if hasattr(os, "sched_setaffinity"):
+        affinity = os.sched_getaffinity(0)
+        os.sched_setaffinity(0, {min(affinity)})
+    torch.set_num_threads(1)
+    env = make_env("sumo", scenario)
+    try:
+        model = PPO("MlpPolicy", env, policy_kwargs={"net_arch": [64, 64]}, device="cpu", seed=0)
+        started = time.perf_counter()
+        records, _, _ = _run_episodes(env, model, lambda k: seeds.test_seed(0, k), episodes, deterministic=True,
+                                      progress=False, out=Path("."))  # fmt: skip
+        wall = time.perf_counter() - started
+    finally:
+        env.close()
+        if hasattr(os, "sched_setaffinity"):
+            os.sched_setaffinity(0, affinity)
+    steps = sum(r.steps for r in records)
+    return {"eval_100_episodes_s": wall * 100 / episodes, "eval_steps_per_s": steps / wall}
+
+
+def metadata(args: argparse.Namespace) -> dict[str, Any]:
+    """When, where and with what the figures were measured (the header of docs/benchmarks.md)."""
+    import datetime
+    import importlib.metadata
+    import os
+
+    cpu = platform.processor()
+    if Path("/proc/cpuinfo").exists():
+        names = [line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                 if line.startswith("model name")]  # fmt: skip
+        cpu = names[0] if names else cpu
+    versions = {}
+    for package in ("eclipse-sumo", "libsumo", "highway-env", "stable-baselines3", "sb3-contrib", "torch", "gymnasium", "numpy"):
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            versions[package] = None
+    return {
+        "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "machine": f"{os.cpu_count()} x {cpu}, {platform.system()} {platform.machine()}",
+        "python": platform.python_version(),
+        "versions": versions,
+        "scenario": args.scenario,
+        "steps": args.steps,
+        "repeats": args.repeats,
+    }
 
 
 def table(results: dict[str, float]) -> str:
@@ -492,6 +554,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--collect-steps", type=int, default=4096, help="env steps per timed PPO rollout (0: skip)")
     parser.add_argument("--ppo-steps", type=int, default=4096, help="PPO training steps per backend (0: skip)")
     parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
+    parser.add_argument("--eval-episodes", type=int, default=20, help="test episodes timed for the evaluation figure (0: skip)")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
@@ -513,11 +576,13 @@ def main(argv: list[str] | None = None) -> int:
         results.update({f"{k}_light": v for k, v in light.items() if not k.startswith("stock")})
         sumo_sim_s = results["env_sim_steps_per_s_default"] * 0.1  # step_length 0.1 s
         results["sumo_to_stock_sim_time_ratio"] = sumo_sim_s / results["stock_sim_s_per_s"]
-    print(f"scenario {args.scenario}, {args.steps} steps x {args.repeats} repeats, {platform.processor() or platform.machine()}")
+    if args.eval_episodes:
+        results.update(bench_evaluate(args.scenario, args.eval_episodes))
+    meta = metadata(args)
+    print(f"scenario {args.scenario}, {args.steps} steps x {args.repeats} repeats, {meta['machine']}, {meta['date']}")
     print(table(results))
     if args.json:
-        meta = {"scenario": args.scenario, "steps": args.steps, "repeats": args.repeats, "python": platform.python_version()}
-        args.json.write_text(json.dumps({**meta, **results}, indent=2) + "\n")
+        args.json.write_text(json.dumps({"meta": meta, "results": results}, indent=2) + "\n")
     return 0
 
 
