@@ -104,7 +104,9 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     n = config.n_envs
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
                              objective=config.objective) for i in range(n)]  # fmt: skip
-    if n == 1:
+    if config.vec_env == "hybrid" and config.algo != "ddpg":  # one env too: its rollouts go the fast way (vecenv)
+        venv = HybridVecEnv(factories)
+    elif n == 1:
         venv = DummyVecEnv(factories)
     elif config.vec_env == "hybrid":
         venv = HybridVecEnv(factories)

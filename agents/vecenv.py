@@ -80,12 +80,83 @@ def _step_and_reset(env: gym.Env, action: np.ndarray) -> tuple[np.ndarray, float
     return obs, float(reward), done, info, reset_info
 
 
-def rollout(env: gym.Env, policy: Any, obs: np.ndarray, n_steps: int, abort: Any = None) -> tuple[dict[str, Any], np.ndarray]:
+class FastPolicy:
+    """An SB3 ActorCriticPolicy's sampling forward (MLP, diagonal Gaussian) in numpy.
+
+    For the small MLPs of this task a torch forward per env step costs several times what the
+    env step does (tensor creation, autograd bookkeeping, dispatch); the same arithmetic in
+    numpy on float32 arrays is about ten times faster, and gives the same mean, value and
+    log-probability to float32 rounding (tested against SB3's own collection). Noise comes
+    from a numpy generator seeded from the algorithm's torch stream, so a seed still fixes
+    every rollout. Policies of another shape fall back to torch (:func:`rollout`).
+    """
+
+    def __init__(self, policy: Any, seed: int):
+        import torch as th
+
+        def layers(module: Any) -> list[tuple[np.ndarray, np.ndarray] | str]:
+            out: list[tuple[np.ndarray, np.ndarray] | str] = []
+            for m in module:
+                if isinstance(m, th.nn.Linear):
+                    out.append((m.weight.detach().cpu().numpy().T.copy(), m.bias.detach().cpu().numpy().copy()))
+                else:
+                    out.append(type(m).__name__)
+            return out
+
+        self.pi = layers(policy.mlp_extractor.policy_net)
+        self.vf = layers(policy.mlp_extractor.value_net)
+        self.action = (policy.action_net.weight.detach().numpy().T.copy(), policy.action_net.bias.detach().numpy().copy())
+        self.value = (policy.value_net.weight.detach().numpy().T.copy(), policy.value_net.bias.detach().numpy().copy())
+        self.log_std = policy.log_std.detach().numpy().astype(np.float32).copy()
+        self.std = np.exp(self.log_std)
+        self.log_norm = float(np.sum(self.log_std) + 0.5 * len(self.log_std) * np.log(2 * np.pi))
+        self.rng = np.random.default_rng(seed)
+
+    @staticmethod
+    def supports(policy: Any) -> bool:
+        import torch as th
+        from stable_baselines3.common.distributions import DiagGaussianDistribution
+        from stable_baselines3.common.torch_layers import FlattenExtractor
+
+        extractor = getattr(policy, "mlp_extractor", None)
+        nets = (getattr(extractor, "policy_net", None), getattr(extractor, "value_net", None))
+        simple = all(isinstance(n, th.nn.Sequential) and all(isinstance(m, th.nn.Linear | th.nn.Tanh | th.nn.ReLU) for m in n)
+                     for n in nets)  # fmt: skip
+        gaussian = isinstance(policy.action_dist, DiagGaussianDistribution)
+        return (simple and gaussian and isinstance(getattr(policy, "features_extractor", None), FlattenExtractor)
+                and getattr(policy, "share_features_extractor", False) and not policy.use_sde
+                and not policy.squash_output)  # fmt: skip
+
+    @staticmethod
+    def _forward(x: np.ndarray, layers: list) -> np.ndarray:
+        for layer in layers:
+            if layer == "Tanh":
+                x = np.tanh(x)
+            elif layer == "ReLU":
+                x = np.maximum(x, 0.0)
+            else:
+                x = x @ layer[0] + layer[1]
+        return x
+
+    def __call__(self, obs: np.ndarray) -> tuple[np.ndarray, float, float]:
+        x = np.asarray(obs, dtype=np.float32).reshape(-1)
+        mean = self._forward(self._forward(x, self.pi), [self.action])
+        value = float(self._forward(self._forward(x, self.vf), [self.value])[0])
+        noise = self.rng.standard_normal(mean.shape).astype(np.float32)
+        action = mean + self.std * noise
+        log_prob = float(-0.5 * np.sum(noise * noise) - self.log_norm)
+        return action.astype(np.float32), value, log_prob
+
+
+def rollout(
+    env: gym.Env, policy: Any, obs: np.ndarray, n_steps: int, abort: Any = None, seed: int | None = None
+) -> tuple[dict[str, Any], np.ndarray]:
     """``n_steps`` of ``policy`` (an SB3 ActorCriticPolicy) on one env from ``obs``, recorded as
     SB3's OnPolicyAlgorithm.collect_rollouts would see them; returns (record, last obs).
 
-    Actions are sampled and clipped (or unscaled) exactly as collect_rollouts does; ``abort``
-    (a shared flag) ends the rollout early when the training process closes the env.
+    Actions are sampled (by :class:`FastPolicy` with ``seed`` where the policy allows it, else
+    by the policy itself on torch's stream) and clipped (or unscaled) as collect_rollouts does;
+    ``abort`` (a shared flag) ends the rollout early when the training process closes the env.
     """
     import torch as th
     from stable_baselines3.common.utils import obs_as_tensor
@@ -96,16 +167,20 @@ def rollout(env: gym.Env, policy: Any, obs: np.ndarray, n_steps: int, abort: Any
     }
     rec["start_obs"] = obs
     policy.set_training_mode(False)
+    fast = FastPolicy(policy, seed) if seed is not None and FastPolicy.supports(policy) else None
     for _ in range(n_steps):
         if abort is not None and abort.value:
             break
-        with th.no_grad():
-            actions, values, log_probs = policy(obs_as_tensor(obs[None], policy.device))
-        action = actions.cpu().numpy()[0]
+        if fast is not None:
+            action, value, log_prob = fast(obs)
+        else:
+            with th.no_grad():
+                actions, values, log_probs = policy(obs_as_tensor(obs[None], policy.device))
+            action, value, log_prob = actions.cpu().numpy()[0], float(values[0, 0]), float(log_probs[0])
         clipped = policy.unscale_action(action) if policy.squash_output else np.clip(action, low, high)
         rec["actions"].append(action)
-        rec["values"].append(float(values[0, 0]))
-        rec["log_probs"].append(float(log_probs[0]))
+        rec["values"].append(value)
+        rec["log_probs"].append(log_prob)
         obs, reward, done, info, reset_info = _step_and_reset(env, clipped)
         for key, value in (("obs", obs), ("rewards", reward), ("dones", done), ("infos", info), ("reset_infos", reset_info)):
             rec[key].append(value)
@@ -173,7 +248,7 @@ def _rollout_command(env: gym.Env, message: tuple, obs: np.ndarray | None, abort
         th.set_num_threads(1)
         th.manual_seed(seed)
         policy = pickle.loads(blob)
-        rec, obs = rollout(env, policy, obs, n_steps, abort)
+        rec, obs = rollout(env, policy, obs, n_steps, abort, seed=seed)
         return ("ok", rec, obs)
     except Exception:  # noqa: BLE001
         return ("error", traceback.format_exc())
@@ -316,6 +391,8 @@ class HybridVecEnv(VecEnv):
     def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], pin: bool = True, start_method: str = "forkserver"):
         if not env_fns:
             raise ValueError("HybridVecEnv needs at least one env factory")
+        # pinning pays with workers; a lone env keeps this process free to run where the scheduler puts it
+        pin = pin and len(env_fns) > 1
         self._affinity = os.sched_getaffinity(0) if pin and hasattr(os, "sched_setaffinity") else None
         cpus = sorted(self._affinity) if self._affinity is not None else None
         self.local = DummyVecEnv([env_fns[0]])
@@ -384,12 +461,13 @@ class HybridVecEnv(VecEnv):
 
         if self._local_obs is None:
             raise RuntimeError("HybridVecEnv.collect before reset")
-        blob = pickle.dumps(policy, protocol=pickle.HIGHEST_PROTOCOL)
-        seeds = th.randint(0, 2**31 - 1, (len(self.remotes),)).tolist()  # from the algorithm's seeded torch stream
-        for remote, seed in zip(self.remotes, seeds, strict=True):
-            remote.start_rollout(n_steps, blob, seed)
+        seeds = th.randint(0, 2**31 - 1, (len(self.remotes) + 1,)).tolist()  # from the algorithm's seeded torch stream
+        if self.remotes:
+            blob = pickle.dumps(policy, protocol=pickle.HIGHEST_PROTOCOL)
+            for remote, seed in zip(self.remotes, seeds[1:], strict=True):
+                remote.start_rollout(n_steps, blob, seed)
         try:
-            local, self._local_obs = rollout(self.local.envs[0], policy, self._local_obs, n_steps)
+            local, self._local_obs = rollout(self.local.envs[0], policy, self._local_obs, n_steps, seed=seeds[0])
             records = [local, *(remote.finish_rollout() for remote in self.remotes)]
         except BaseException:  # an env failed or Ctrl-C: no worker may be left mid-rollout
             for remote in self.remotes:
@@ -495,7 +573,7 @@ class ParallelRollouts:
         inner = env
         while isinstance(inner, VecMonitor):
             inner = inner.venv
-        if (not isinstance(inner, HybridVecEnv) or not inner.remotes or self.use_sde
+        if (not isinstance(inner, HybridVecEnv) or self.use_sde
                 or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)
