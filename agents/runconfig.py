@@ -244,6 +244,10 @@ class RunConfig:
     vec_env: str = "hybrid"
     checkpoint_freq: int = 20_000
     """Env steps between checkpoints (0: none)."""
+    eval_freq: int = 0
+    """Env steps between evaluations on validation episodes, the best model kept in ``best/`` (0: none)."""
+    eval_episodes: int = 30
+    """Validation episodes of each of those evaluations."""
     hyperparams: dict[str, Any] = field(default_factory=dict)
     env: dict[str, Any] = field(default_factory=dict)
     """Env options of training and evaluation (EnvConfig fields but backend and scenario)."""
@@ -275,6 +279,11 @@ class RunConfig:
             raise ConfigError(f"objective must be one of {', '.join(OBJECTIVES)}, got {self.objective!r}")
         if self.checkpoint_freq < 0:
             raise ConfigError(f"--checkpoint-freq must be >= 0 (0: no checkpoints), got {self.checkpoint_freq}")
+        if self.eval_freq < 0 or not 1 <= self.eval_episodes <= seeds.FAMILY_SIZE:
+            raise ConfigError(
+                f"--eval-freq must be >= 0 and --eval-episodes in [1, {seeds.FAMILY_SIZE:,}], got {self.eval_freq}, "
+                f"{self.eval_episodes}"
+            )
         check_hyperparams(self.algo, self.hyperparams)
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
         if fixed:

@@ -39,10 +39,10 @@ from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
 DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
-            "checkpoint_freq": 20_000}  # fmt: skip
+            "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
 RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json")
-RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected")
+RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected", "best")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -63,6 +63,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
     p.add_argument("--force", action="store_true", help="replace the run already in the run folder")
     p.add_argument("--checkpoint-freq", type=int, help="env steps between checkpoints, 0 for none (default 20000)")
+    p.add_argument("--eval-freq", type=int, help="env steps between validation evaluations, best model kept in best/ "
+                   "(default 0: none)")  # fmt: skip
+    p.add_argument("--eval-episodes", type=int, help="validation episodes per evaluation (default 30)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
     p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -185,12 +188,69 @@ def _checkpoint_callback(every_steps: int, folder: Path) -> Any:
     return Checkpoint()
 
 
+def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> Any:
+    """Every ``every_calls`` steps, the policy on ``config.eval_episodes`` validation episodes (their own seeds:
+    agents.seeds), its driving score logged (TensorBoard ``validation/``, ``validation.json``) and the best model
+    kept as a run folder ``best/`` (``evaluate RUN/best``). The evaluation env lives in this process: on SUMO it
+    runs through traci beside the training env's libsumo (sumo_interface="auto")."""
+    import warnings
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from agents.envs import make_env
+    from agents.metrics import EpisodeRecorder, headline
+
+    class Validation(BaseCallback):
+        def _init_callback(self) -> None:
+            with warnings.catch_warnings():  # the traci beside the training env's libsumo is meant here
+                warnings.filterwarnings("ignore", message=".*runs SUMO through traci")
+                self.env = make_env(config.backend, config.scenario_object, config.env, safety_layer=config.safety_layer)
+                self.env.reset(seed=seeds.validation_seed(config.seed, 0))
+            self.best = -1.0
+            self.history: list[dict[str, Any]] = []
+
+        def _on_step(self) -> bool:
+            if self.n_calls % every_calls == 0:
+                self.validate()
+            return True
+
+        def validate(self) -> None:
+            records = []
+            for k in range(config.eval_episodes):
+                obs, info = self.env.reset(seed=seeds.validation_seed(config.seed, k))
+                recorder = EpisodeRecorder(k, info)
+                done = False
+                while not done:
+                    obs, reward, terminated, truncated, info = self.env.step(self.model.predict(obs, deterministic=True)[0])
+                    recorder.add(reward, info, terminated, truncated)
+                    done = terminated or truncated
+                records.append(recorder.finish())
+            scores = headline(records)
+            success = sum(r.success for r in records) / len(records)
+            row = {"steps": int(self.num_timesteps), "driving_score": scores["driving_score"], "success_rate": success}
+            self.history.append(row)
+            self.logger.record("validation/driving_score", scores["driving_score"])
+            self.logger.record("validation/success_rate", success)
+            if scores["driving_score"] > self.best:
+                self.best = scores["driving_score"]
+                save_model(self.model, run_dir / "best" / "model.zip")
+                write_text(run_dir / "best" / "config.yaml", (run_dir / "config.yaml").read_text())
+            write_text(run_dir / "validation.json", json.dumps({"best": max(self.history, key=lambda r: r["driving_score"]),
+                                                                "history": self.history}, indent=2) + "\n")  # fmt: skip
+
+        def _on_training_end(self) -> None:
+            self.env.close()
+
+    return Validation()
+
+
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     scenario = load_scenario(_value(args, "scenario"))
     config = runconfig.build(
         _value(args, "algo"), _value(args, "backend"), scenario, args.config,
         seed=_value(args, "seed"), total_timesteps=args.total_timesteps, n_envs=_value(args, "n_envs"),
         vec_env=_value(args, "vec_env"), checkpoint_freq=_value(args, "checkpoint_freq"),
+        eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"),
     )  # fmt: skip
     run_dir = args.out if args.out is not None else run_dir_for(config)
     if run_dir.exists() and not run_dir.is_dir():
@@ -220,7 +280,8 @@ def _clear_run(run_dir: Path) -> None:
 def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
     """``--resume`` continues the run as it was configured: a flag that says otherwise is refused."""
     stored = {"algo": config.algo, "backend": config.backend, "seed": config.seed, "n_envs": config.n_envs,
-              "vec_env": config.vec_env, "checkpoint_freq": config.checkpoint_freq}  # fmt: skip
+              "vec_env": config.vec_env, "checkpoint_freq": config.checkpoint_freq, "eval_freq": config.eval_freq,
+              "eval_episodes": config.eval_episodes}  # fmt: skip
     for name, value in stored.items():
         given = getattr(args, name)
         if given is not None and given != value:
@@ -318,6 +379,8 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
         callbacks = [_progress_callback(config.total_timesteps, enabled=not args.no_progress)]
         if config.checkpoint_freq > 0:
             callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
+        if config.eval_freq > 0:
+            callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
         if remaining > 0:
             model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=not resumed, tb_log_name=config.algo)
     except KeyboardInterrupt:

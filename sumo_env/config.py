@@ -30,7 +30,7 @@ OBSERVATIONS = ("table1", "extended")
 #: Upper bounds of options whose larger values only exhaust memory or never return (a demand of 1e5 never reset).
 MAX_DEMAND_SCALE = 10.0
 MAX_EPISODE_TIME = 3600.0
-SUMO_INTERFACES = ("libsumo", "traci")
+SUMO_INTERFACES = ("auto", "libsumo", "traci")
 STEERING_MODES = ("lateral", "angle")
 
 
@@ -113,8 +113,10 @@ class EnvConfig:
     """Multiplies the scenario's human demand (veh/h per entry->exit pair), on both backends."""
     max_episode_time: float | None = None
     """Simulated seconds before truncation; None takes the scenario's value."""
-    sumo_interface: str = "libsumo"
-    """SUMO backend only: "libsumo" (embedded, fast) or "traci" (socket; also serves sumo-gui)."""
+    sumo_interface: str = "auto"
+    """SUMO backend only: "libsumo" (embedded, fast; one simulation per process), "traci" (a SUMO process reached
+    through a socket, 8-9x slower a step; also serves sumo-gui), or "auto": libsumo when this process's libsumo is
+    free, else traci with a warning (a second env in the process, e.g. an evaluation env beside a training env)."""
     sumo_gui: bool = False
     """SUMO backend only: run sumo-gui (needs sumo_interface="traci" and a display)."""
     autopilot: bool = False
@@ -174,7 +176,7 @@ class EnvConfig:
         if self.steering_mode not in STEERING_MODES:
             raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
         only = {
-            "sumo": {"sumo_interface": "libsumo", "sumo_gui": False, "autopilot": False},
+            "sumo": {"sumo_interface": "auto", "sumo_gui": False, "autopilot": False},
             "highway": {"steering_mode": "lateral"},
         }
         for owner, options in only.items():

@@ -45,9 +45,9 @@ def test_same_seed_same_episode_different_seed_differs():
     try:
         policy = LaneFollower(env.unwrapped.config)
         first = _rollout(env, policy, seed=11)
-        # a second env in the same process must wait for the first one: libsumo runs one simulation
+        # libsumo runs one simulation per process: a second env asking for it explicitly is refused
         with pytest.raises(ConfigError, match="one simulation per process"):
-            _make(scenario="tiny").reset(seed=11)
+            _make(scenario="tiny", sumo_interface="libsumo").reset(seed=11)
         env.reset(seed=5)  # other episodes in between change nothing
         again = _rollout(env, policy, seed=11)
         other = _rollout(env, policy, seed=12)
@@ -197,3 +197,22 @@ def test_unseeded_resets_move_the_traffic_pool_on():
     initial_latest = warmup + 3 * 5.0  # the last of the 4 states saved after the warm-up
     assert first_pool_end <= initial_latest + 0.2
     assert max(starts) > initial_latest + 5.0
+
+
+def test_a_second_env_in_the_process_runs_through_traci_and_drives_the_same_episode():
+    first = _make(scenario="tiny")
+    try:
+        policy = LaneFollower(first.unwrapped.config)
+        on_libsumo = _rollout(first, policy, seed=4)
+        with pytest.warns(UserWarning, match="runs SUMO through traci"):
+            second = _make(scenario="tiny")
+            try:
+                on_traci = _rollout(second, policy, seed=4)
+                assert second.unwrapped.backend.interface == "traci"
+            finally:
+                second.close()
+        assert first.unwrapped.backend.interface == "libsumo"
+    finally:
+        first.close()
+    np.testing.assert_array_equal(on_libsumo[0], on_traci[0])
+    np.testing.assert_array_equal(on_libsumo[1], on_traci[1])

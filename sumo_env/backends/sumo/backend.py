@@ -21,11 +21,15 @@ Episode life cycle:
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import math
 import os
 import shutil
+import subprocess
 import tempfile
+import warnings
 import weakref
 from pathlib import Path
 from typing import Any
@@ -134,6 +138,8 @@ class SumoBackend:
         self._replay = scenario.episode.restore == "replay"
         self._replay_times = [0.0] * self.pool.size
         self._sim: Any = None
+        self.interface = config.sumo_interface
+        """The interface the simulation runs through ("libsumo" or "traci", once started)."""
         self._seed: int | None = None
         self._t0 = 0.0
         self._ego_min_gap = 0.0
@@ -215,14 +221,25 @@ class SumoBackend:
         seed = seed % MAX_SIMULATOR_SEED
         args = self._sumo_args(seed)
         if self._sim is None:
-            if self.config.sumo_interface == "libsumo":
+            owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
+            libsumo_free = owner is None or owner is self
+            interface = self.config.sumo_interface
+            if interface == "auto":
+                interface = "libsumo" if libsumo_free else "traci"
+                if not libsumo_free:
+                    warnings.warn(
+                        "sumo_env: this process's libsumo runs another env, so this one runs SUMO through traci "
+                        "(8-9x slower a step); sumo_interface='libsumo' refuses instead, SubprocVecEnv avoids it",
+                        stacklevel=2,
+                    )
+            self.interface = interface
+            if interface == "libsumo":
                 import libsumo
 
-                owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
-                if owner is not None and owner is not self:
+                if not libsumo_free:
                     raise ConfigError(
                         "libsumo runs one simulation per process and another env holds it: close that env first, "
-                        "use sumo_interface='traci', or run envs in subprocesses (SubprocVecEnv)"
+                        "use sumo_interface='auto' or 'traci', or run envs in subprocesses (SubprocVecEnv)"
                     )
                 libsumo.start(["sumo", *args])
                 _LIBSUMO_OWNER = weakref.ref(self)
@@ -233,10 +250,13 @@ class SumoBackend:
 
                 binary = "sumo-gui" if self.config.sumo_gui else "sumo"
                 exe = str(Path(sumo_wheel.SUMO_HOME) / "bin" / binary)
-                label = f"sumo_env_{id(self)}"
                 gui = ["--start", "true", "--quit-on-end", "true"] if self.config.sumo_gui else []
-                traci.start([exe, *args, *gui], label=label)
-                self._sim = traci.getConnection(label)
+                port = traci.getFreeSocketPort()
+                process = subprocess.Popen([exe, *args, *gui, "--remote-port", str(port)], stdout=subprocess.DEVNULL)
+                # traci.start waits a whole second before its first retry and prints every retry: connect quietly
+                with contextlib.redirect_stdout(io.StringIO()):
+                    self._sim = traci.connect(port, numRetries=600, proc=process, waitBetweenRetries=0.05,
+                                              label=f"sumo_env_{id(self)}")  # fmt: skip
         else:
             self._sim.load(args)
         self._seed = seed
