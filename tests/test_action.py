@@ -7,16 +7,16 @@ from sumo_env import action
 from sumo_env.errors import ActionError
 
 
-def test_throttle_mapping_is_piecewise_linear():
-    assert action.to_command(np.array([1.0, 0.0])).acceleration == action.MAX_ACCEL
-    assert action.to_command(np.array([-1.0, 0.0])).acceleration == -action.MAX_BRAKE
-    assert action.to_command(np.array([0.5, 0.0])).acceleration == pytest.approx(0.5 * action.MAX_ACCEL)
-    assert action.to_command(np.array([-0.5, 0.0])).acceleration == pytest.approx(-0.5 * action.MAX_BRAKE)
+def test_throttle_mapping_is_piecewise_linear_from_minus_6_to_3():
+    assert action.to_command(np.array([1.0, 0.0])).acceleration == 3.0
+    assert action.to_command(np.array([-1.0, 0.0])).acceleration == -6.0
+    assert action.to_command(np.array([0.5, 0.0])).acceleration == pytest.approx(1.5)
+    assert action.to_command(np.array([-0.5, 0.0])).acceleration == pytest.approx(-3.0)
 
 
-def test_positive_steering_moves_right():
-    assert action.to_command(np.array([0.0, 1.0])).lateral_speed == -action.MAX_LATERAL_SPEED
-    assert action.to_command(np.array([0.0, -0.5])).lateral_speed == pytest.approx(0.5 * action.MAX_LATERAL_SPEED)
+def test_positive_steering_moves_right_at_up_to_1_5_metres_per_second():
+    assert action.to_command(np.array([0.0, 1.0])).lateral_speed == -1.5
+    assert action.to_command(np.array([0.0, -0.5])).lateral_speed == pytest.approx(0.75)
 
 
 def test_inverse_mappings_round_trip():

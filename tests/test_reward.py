@@ -59,11 +59,12 @@ def test_vsp_eq9():
 
 
 def test_energy_eq10_and_clip():
-    vsp_max = reward.max_vehicle_specific_power(20.0, 3.0)
-    assert vsp_max == pytest.approx(20 * (3.3 + 0.132) + 0.000302 * 8000)
-    assert reward.energy_reward(vsp_max / 4, vsp_max) == pytest.approx(0.75)
-    assert reward.energy_reward(-10.0, vsp_max) == 1.0  # braking costs nothing
-    assert reward.energy_reward(2 * vsp_max, vsp_max) == 0.0
+    # VSP_max at 20 m/s and 3 m/s^2 by hand: 20 * (1.1 * 3 + 0.132) + 0.000302 * 20^3 = 68.64 + 2.416
+    assert reward.max_vehicle_specific_power(20.0, 3.0) == pytest.approx(71.056)
+    assert reward.energy_reward(17.764, 71.056) == pytest.approx(0.75)
+    assert reward.energy_reward(12.622, 71.056) == pytest.approx(1 - 12.622 / 71.056)  # v = 10, a = 1 (test_vsp_eq9)
+    assert reward.energy_reward(-10.0, 71.056) == 1.0  # braking costs nothing
+    assert reward.energy_reward(150.0, 71.056) == 0.0
 
 
 def test_arrive_eq11():
