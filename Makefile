@@ -6,7 +6,7 @@ PYTHON ?= python3
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-fast lint bench networks clean
+.PHONY: demo test test-fast lint bench networks mutation clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
@@ -31,8 +31,13 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m tools.bench --json bench.json && $(PY) -m tools.bench_report bench.json --out docs/benchmarks.md
 
+# mutation testing of the scoring modules (docs/testing.md); slow, not part of CI
+mutation: $(STAMP)
+	$(PY) -m pip install --quiet -e ".[mutation]" -c constraints.txt
+	cd $(CURDIR) && $(VENV)/bin/mutmut run --max-children 2; $(VENV)/bin/mutmut results
+
 networks: $(STAMP)
 	$(PY) -m tools.build_networks
 
 clean:
-	rm -rf $(VENV) runs .pytest_cache
+	rm -rf $(VENV) runs .pytest_cache mutants
