@@ -21,6 +21,7 @@ Episode life cycle:
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import dataclasses
 import io
@@ -82,6 +83,14 @@ TTC_LOOKAHEAD = 60.0
 
 #: The backend that holds this process's one libsumo simulation.
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
+#: Every open backend, closed at interpreter exit: a traci SUMO left connected complains when its peer vanishes.
+_OPEN: weakref.WeakSet[SumoBackend] = weakref.WeakSet()
+
+
+@atexit.register
+def _close_all() -> None:
+    for backend in list(_OPEN):
+        backend.close()
 
 
 #: Each backend's temporary folder (route file, saved states) is named after its process.
@@ -138,6 +147,7 @@ class SumoBackend:
         self._replay = scenario.episode.restore == "replay"
         self._replay_times = [0.0] * self.pool.size
         self._sim: Any = None
+        _OPEN.add(self)
         self.interface = config.sumo_interface
         """The interface the simulation runs through ("libsumo" or "traci", once started)."""
         self._seed: int | None = None
