@@ -81,7 +81,8 @@ def plot_training_curve(run_dir: Path, out: Path | None = None, title: str = "")
     ax.set_ylabel("episode reward")
     ax.set_title(title or run_dir.name)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    if n:
+        ax.legend(loc="lower right")
     fig.tight_layout()
     out = out or run_dir / "curve.png"
     fig.savefig(out, dpi=120)
