@@ -165,4 +165,43 @@ def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = No
     for r in rounds:
         print(f"pretrain round {r['round']} ({r['driver']} drives): {r['steps']} steps, {r['episodes']} episodes, "
               f"{r['driver_success_rate']:.0%} success; actor loss {r['actor']:.4f}, critic loss {r['critic']:.4f}")  # fmt: skip
-    return {"controller": cfg.controller, "rounds": rounds, "wall_time_s": time.time() - started}
+    summary = {"controller": cfg.controller, "rounds": rounds, "wall_time_s": time.time() - started}
+    summary["_demonstrations"] = data  # for the anchor during RL (agents.train drops it from training.json)
+    return summary
+
+
+def anchor_callback(demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int) -> Any:
+    """After every rollout, ``cfg.anchor_steps`` minibatches of behaviour cloning on the demonstrations at
+    ``cfg.anchor_weight`` times the RL learning rate: the actor's mean is pulled towards the demonstrator's actions
+    where RL does not push it elsewhere."""
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    obs_all = torch.as_tensor(demos["obs"])
+    act_all = torch.as_tensor(demos["actions"])
+
+    class Anchor(BaseCallback):
+        def _init_callback(self) -> None:
+            self.gen = torch.Generator().manual_seed(seed)
+            self.optimizer = torch.optim.Adam(self.model.policy.parameters(), lr=cfg.anchor_weight * self.model.lr_schedule(1.0))
+
+        def _on_step(self) -> bool:
+            return True
+
+        def _on_rollout_end(self) -> None:
+            policy = self.model.policy
+            policy.set_training_mode(True)
+            for _ in range(cfg.anchor_steps):
+                idx = torch.randint(len(obs_all), (cfg.batch_size,), generator=self.gen)
+                if isinstance(policy, ActorCriticPolicy):
+                    mean = policy.get_distribution(obs_all[idx]).distribution.mean
+                else:
+                    mean = policy.actor(obs_all[idx])
+                loss = torch.nn.functional.mse_loss(mean, act_all[idx])
+                self.optimizer.zero_grad()
+                loss.backward()
+                self.optimizer.step()
+            policy.set_training_mode(False)
+
+    return Anchor()

@@ -211,9 +211,18 @@ class PretrainConfig:
     """PPO/TRPO: the exploration std after cloning is exp(log_std)."""
     dagger_rounds: int = 3
     """Rounds after the first in which the clone drives and the demonstrator labels (DAgger)."""
+    anchor_steps: int = 0
+    """During RL: gradient steps of behaviour cloning on the demonstrations after every rollout (0: none), which
+    keeps the policy near the demonstrator where the RL signal is too weak to say anything (e.g. the steering)."""
+    anchor_weight: float = 1.0
+    """The anchor's learning rate as a multiple of the RL learning rate."""
 
     def __post_init__(self) -> None:
         check_types(self, "pretrain")
+        if self.anchor_steps < 0 or not self.anchor_weight >= 0:
+            raise ConfigError(
+                f"pretrain.anchor_steps and anchor_weight must be >= 0, got {self.anchor_steps}, {self.anchor_weight}"
+            )
         if min(self.steps, self.epochs, self.batch_size) < 1 or self.dagger_rounds < 0:
             raise ConfigError(
                 f"pretrain: steps, epochs, batch_size must be >= 1 and dagger_rounds >= 0, got "

@@ -381,6 +381,11 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
             callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
         if config.eval_freq > 0:
             callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
+        demos = pretrained.pop("_demonstrations", None) if pretrained is not None else None
+        if demos is not None and config.pretrain.anchor_steps > 0:
+            from agents.pretrain import anchor_callback
+
+            callbacks.insert(0, anchor_callback(demos, config.pretrain, config.seed))
         if remaining > 0:
             model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=not resumed, tb_log_name=config.algo)
     except KeyboardInterrupt:
