@@ -1,8 +1,8 @@
 """The README's main job: train briefly on the SUMO roundabout (embedded libsumo) and evaluate.
 
 Trains PPO for a few thousand steps, evaluates it on test seeds never seen in training,
-evaluates the scripted lane follower on the same seeds as a reference, and prints the
-Table III-style comparison. Everything lands in ``runs/demo/``.
+evaluates every baseline on the same seeds, and prints the comparison (the headline, then
+the paper's Table III). Everything lands in ``runs/demo/``.
 
     python -m agents.demo [--timesteps 8192] [--episodes 10] [--algo ppo]
 """
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"== training {args.algo.upper()} on SUMO '{args.scenario}' for {args.timesteps} steps (libsumo, embedded)")
     code = train.main([
         "--backend", "sumo", "--algo", args.algo, "--scenario", args.scenario,
-        "--total-timesteps", str(args.timesteps), "--seed", "0", "--out", str(run),
+        "--total-timesteps", str(args.timesteps), "--seed", "0", "--out", str(run), "--force",
     ])  # fmt: skip
     if code:
         return code
@@ -37,13 +37,14 @@ def main(argv: list[str] | None = None) -> int:
     code = evaluate.main([str(run), *common])
     if code:
         return code
-    print("\n== the scripted lane follower on the same test seeds, for reference")
-    baseline = args.out / "lane-follower"
-    code = evaluate.main(["--controller", "lane-follower", "--scenario", args.scenario, *common, "--out", str(baseline)])
+    print("\n== every baseline on the same test seeds")
+    baselines = args.out / "baselines"
+    code = evaluate.main(["--baselines", "--scenario", args.scenario, *common, "--out", str(baselines), "--plots", "0",
+                          "--no-progress"])  # fmt: skip
     if code:
         return code
-    print("\n== comparison (Table III style)")
-    return compare.main([str(run / "eval"), str(baseline), "--out", str(args.out / "compare")])
+    print("\n== comparison: the headline, then the paper's Table III")
+    return compare.main([str(run / "eval"), str(baselines), "--out", str(args.out / "compare")])
 
 
 if __name__ == "__main__":

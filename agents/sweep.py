@@ -214,8 +214,8 @@ def sweep(
     if pending:
         out.mkdir(parents=True, exist_ok=True)
         started_here = not ray.is_initialized()
-        if started_here:  # a local instance listens on localhost only (its default is every interface)
-            local = {} if address else {"num_cpus": num_cpus, "_node_ip_address": "127.0.0.1"}
+        if started_here:  # no dashboard; Ray's own servers listen on every interface (docs/reliability.md)
+            local = {} if address else {"num_cpus": num_cpus}
             ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
         try:
             tuner = tune.Tuner(

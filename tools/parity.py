@@ -19,14 +19,16 @@ from pathlib import Path
 from agents import evaluate
 
 ROWS = [
+    ("success rate", lambda r: r["success_rate"], "{:.0%}"),
+    ("driving score", lambda r: r["driving_score"], "{:.4f}"),
+    ("collisions at fault / not at fault", lambda r: (r["collisions_at_fault"], r["collisions_not_at_fault"]), "{0[0]} / {0[1]}"),
     ("collision score (eq. 13)", lambda r: r["indicators"]["collision"], "{:.4f}"),
     ("lane-centering", lambda r: r["indicators"]["lane_centering"], "{:.4f}"),
     ("efficiency", lambda r: r["indicators"]["efficiency"], "{:.4f}"),
     ("comfort", lambda r: r["indicators"]["comfort"], "{:.4f}"),
     ("energy", lambda r: r["indicators"]["energy"], "{:.4f}"),
     ("total (Table II weights)", lambda r: r["total"], "{:.4f}"),
-    ("success rate", lambda r: r["success_rate"], "{:.0%}"),
-    ("collisions per episode", lambda r: r["collisions_per_episode"], "{:.3f}"),
+    ("TTC within bound (>= 1.5 s)", lambda r: r["subscores"]["ttc_within_bound"], "{:.4f}"),
     ("mean speed (m/s)", lambda r: r["mean_speed"], "{:.2f}"),
     ("mean episode time (s)", lambda r: r["mean_episode_time"], "{:.1f}"),
 ]
@@ -35,7 +37,7 @@ ROWS = [
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--episodes", type=int, default=50)
+    p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--controller", default="lane-follower")
     p.add_argument("--out", type=Path, default=Path("runs/parity"))
     args = p.parse_args(argv)
