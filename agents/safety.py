@@ -33,11 +33,11 @@ from sumo_env import action as action_map
 from sumo_env.errors import ConfigError
 
 #: Seconds ahead the inspector predicts.
-HORIZON = 2.0
+HORIZON = 3.0
 #: Prediction time step (s).
 DT = 0.25
 #: An action whose predicted TTC is below this (s) is replaced.
-TTC_THRESHOLD = 1.5
+TTC_THRESHOLD = 2.0
 #: A conflict: closer than this along the ego's heading (m, between reference points: one car length and a margin) ...
 LONGITUDINAL_CLEARANCE = 6.0
 #: ... and than this across it (m: two half widths and a margin).
