@@ -1,6 +1,5 @@
-# teacher.yml with an anchor: after every PPO rollout, 20 minibatches of behaviour cloning on the demonstrations
-# at the RL learning rate, so the policy keeps the demonstrator's behaviour where the RL signal says nothing (in
-# teacher.yml's runs its steering drifted: lane-centering 1.00 -> 0.89) and RL moves it only where it pays.
+# Ablation (docs/results.md): teacher-lowlr.yml with the behaviour-cloning anchor of teacher.yml (20 minibatches
+# on the demonstrations after every rollout), at the low learning rate.
 safety_layer: true
 objective: driving-score
 hyperparams:
