@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from agents import runconfig, seeds
+from agents import runconfig, safety, seeds
 from agents.ahp import load_weights
 from agents.atomic import write_text
 from agents.envs import make_env
@@ -199,6 +199,7 @@ class Evaluation:
                 "controller": self.controller,
                 "privileged": bool(self.controller is not None and is_privileged(self.controller)),
                 "safety_layer": self.safety_layer,
+                "safety_layer_settings": safety.settings() if self.safety_layer else None,
                 "model": str(args.model) if self.controller is None else None,
                 "train_backend": self.config.get("backend"),
                 "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,

@@ -46,6 +46,12 @@ LATERAL_CLEARANCE = 2.2
 FALLBACKS = (0.0, -0.25, -0.5, -1.0)
 
 
+def settings() -> dict[str, Any]:
+    """The inspector's constants, recorded with every evaluation that uses it."""
+    return {"horizon_s": HORIZON, "ttc_threshold_s": TTC_THRESHOLD, "longitudinal_clearance_m": LONGITUDINAL_CLEARANCE,
+            "lateral_clearance_m": LATERAL_CLEARANCE, "fallbacks": list(FALLBACKS)}  # fmt: skip
+
+
 def predicted_ttc(
     obs: np.ndarray, throttle: float, position_scale: float, speed_scale: float, first_row: int, curvature: float = 0.0
 ) -> float:
