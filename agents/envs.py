@@ -18,9 +18,11 @@ def make_env(
     render_mode: str | None = None,
     safety_layer: bool = False,
     objective: str = "env",
+    safety_penalty: float = 0.0,
 ) -> gym.Env:
     """One driving env (the env checker is Gymnasium's default: on), behind the safety layer if asked, with the
-    training objective's reward (:mod:`agents.objective`)."""
+    training objective's reward (:mod:`agents.objective`), less ``safety_penalty`` per action the layer
+    replaced (training only)."""
     env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
     if safety_layer:
         from agents.safety import SafetyLayer
@@ -30,6 +32,10 @@ def make_env(
         from agents.objective import DrivingScoreReward
 
         env = DrivingScoreReward(env)
+    if safety_layer and safety_penalty:
+        from agents.safety import InterventionCost
+
+        env = InterventionCost(env, safety_penalty)
     return env
 
 
@@ -40,6 +46,7 @@ def env_factory(
     rank: int = 0,
     safety_layer: bool = False,
     objective: str = "env",
+    safety_penalty: float = 0.0,
 ) -> Callable[[], gym.Env]:
     """A picklable factory for vector-env workers (each worker process owns one simulation).
 
@@ -48,15 +55,22 @@ def env_factory(
     other worker's core, and on a machine with as many cores as envs that costs a good part of
     the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
     """
-    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer, objective)
+    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer, objective, safety_penalty)
 
 
 class _Factory:
     def __init__(
-        self, backend: str, scenario: str | Scenario, env_options: dict[str, Any], rank: int, safety_layer: bool, objective: str
+        self,
+        backend: str,
+        scenario: str | Scenario,
+        env_options: dict[str, Any],
+        rank: int,
+        safety_layer: bool,
+        objective: str,
+        safety_penalty: float = 0.0,
     ):
         self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
-        self.safety_layer, self.objective = safety_layer, objective
+        self.safety_layer, self.objective, self.safety_penalty = safety_layer, objective, safety_penalty
 
     def __call__(self) -> gym.Env:
         import multiprocessing
@@ -67,7 +81,8 @@ class _Factory:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             _limit_threads()
             _pin(self.rank)
-        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer, objective=self.objective)
+        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer, objective=self.objective,
+                        safety_penalty=self.safety_penalty)  # fmt: skip
 
 
 def _pin(rank: int) -> None:

@@ -10,6 +10,7 @@ optional ``--config`` file (YAML)::
     env: {neighbours: 6, reward: {collision: -5.0}}
     pretrain: {controller: lane-follower, steps: 30000}   # imitation warm start (agents.pretrain)
     safety_layer: true         # the action inspector of agents.safety, in training and evaluation
+    safety_penalty: 0.01       # training reward charged per action the layer replaced (agents.safety)
     objective: driving-score   # train on the driving score itself (agents.objective) instead of the env's reward
 
 Everything is checked for type and range before anything starts (unknown keys,
@@ -42,7 +43,7 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "objective")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
@@ -263,6 +264,8 @@ class RunConfig:
     pretrain: PretrainConfig | None = None
     safety_layer: bool = False
     """The action inspector of :mod:`agents.safety` is part of the policy (training and evaluation)."""
+    safety_penalty: float = 0.0
+    """Training reward subtracted for each action the safety layer replaced (>= 0; needs ``safety_layer``)."""
     objective: str = "env"
     """What training maximises: "env" (the env's reward: the paper's eq. 12 and its shaping) or "driving-score"
     (:mod:`agents.objective`)."""
@@ -293,6 +296,10 @@ class RunConfig:
                 f"--eval-freq must be >= 0 and --eval-episodes in [1, {seeds.FAMILY_SIZE:,}], got {self.eval_freq}, "
                 f"{self.eval_episodes}"
             )
+        if not 0.0 <= self.safety_penalty <= 100.0:
+            raise ConfigError(f"safety_penalty must be in [0, 100], got {self.safety_penalty}")
+        if self.safety_penalty and not self.safety_layer:
+            raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
         if fixed:
@@ -339,6 +346,7 @@ def build(
     env_options: dict[str, Any] = {}
     pretrain: PretrainConfig | None = None
     safety_layer = False
+    safety_penalty = 0.0
     objective = "env"
     if config_file is not None:
         data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
@@ -359,6 +367,7 @@ def build(
         if data.get("pretrain") is not None:
             pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
         safety_layer = data.get("safety_layer", False)
+        safety_penalty = data.get("safety_penalty", 0.0)
         objective = data.get("objective", "env")
     if algo not in ALGOS:
         raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
@@ -366,7 +375,7 @@ def build(
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(
         algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain,
-        safety_layer=safety_layer, objective=objective, **run,
+        safety_layer=safety_layer, safety_penalty=safety_penalty, objective=objective, **run,
     )  # fmt: skip
     config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
     config.env_config()  # every env option checked for type and range now, not in a worker

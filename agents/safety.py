@@ -20,6 +20,11 @@ consecutive observations), so a shielded policy still acts from the observation 
 
 It is part of the policy, off by default, and every result is reported with and without
 it; ``info["safety_interventions"]`` counts the replaced actions of the episode so far.
+
+Trained with the layer in the loop, a policy learns that its unsafe actions are harmless (the
+layer brakes for it) and comes to rely on it; :class:`InterventionCost` (``safety_penalty`` in a
+run config) charges each replaced action in the training reward, as shielded RL punishes the
+actions its shield corrects, so that the policy learns to drive safely by itself.
 """
 
 from __future__ import annotations
@@ -141,4 +146,19 @@ class SafetyLayer(gym.Wrapper):
         self._obs = obs
         info["safety_interventions"] = self.interventions
         info["safety_replaced"] = replaced
+        return obs, reward, terminated, truncated, info
+
+
+class InterventionCost(gym.Wrapper):
+    """Training reward minus ``cost`` for each action the safety layer replaced (outermost wrapper: after the
+    objective's reward); evaluation never uses it."""
+
+    def __init__(self, env: gym.Env, cost: float):
+        super().__init__(env)
+        self.cost = float(cost)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if info.get("safety_replaced"):
+            reward = float(reward) - self.cost
         return obs, reward, terminated, truncated, info

@@ -106,7 +106,7 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
 
     n = config.n_envs
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
-                             objective=config.objective) for i in range(n)]  # fmt: skip
+                             objective=config.objective, safety_penalty=config.safety_penalty) for i in range(n)]  # fmt: skip
     if config.vec_env == "hybrid" and config.algo != "ddpg":  # one env too: its rollouts go the fast way (vecenv)
         venv = HybridVecEnv(factories)
     elif n == 1:

@@ -86,3 +86,32 @@ def test_an_evaluation_with_the_layer_records_its_settings(tmp_path):
     result = json.loads((out / "eval.json").read_text())
     assert result["safety_layer"] is True
     assert result["safety_layer_settings"]["horizon_s"] == 3.0 and result["safety_layer_settings"]["ttc_threshold_s"] == 2.0
+
+
+def test_the_intervention_cost_charges_replaced_actions_only():
+    from agents.safety import InterventionCost
+
+    env = InterventionCost(SafetyLayer(DrivingEnv(backend=FakeBackend(start_speed=10.0, leader_gap=12.0, leader_speed=0.0))), 0.25)
+    plain = SafetyLayer(DrivingEnv(backend=FakeBackend(start_speed=10.0, leader_gap=12.0, leader_speed=0.0)))
+    env.reset(seed=0)
+    plain.reset(seed=0)
+    unsafe = np.array([1.0, 0.0], dtype=np.float32)
+    _, charged, *_, info = env.step(unsafe)
+    _, reward, *_ = plain.step(unsafe)
+    assert info["safety_replaced"] and charged == pytest.approx(reward - 0.25)
+
+
+def test_a_safety_penalty_needs_the_layer_and_a_sane_value():
+    from agents import runconfig
+    from sumo_env.errors import ConfigError
+    from sumo_env.scenarios import load_scenario
+
+    tiny = load_scenario("tiny")
+    with pytest.raises(ConfigError, match="needs safety_layer: true"):
+        runconfig.build("ppo", "sumo", tiny, {"safety_penalty": 0.01})
+    with pytest.raises(ConfigError, match=r"safety_penalty must be in \[0, 100\]"):
+        runconfig.build("ppo", "sumo", tiny, {"safety_layer": True, "safety_penalty": -1.0})
+    with pytest.raises(ConfigError, match="safety_penalty"):
+        runconfig.build("ppo", "sumo", tiny, {"safety_layer": True, "safety_penalty": "high"})
+    config = runconfig.build("ppo", "sumo", tiny, {"safety_layer": True, "safety_penalty": 0.01})
+    assert config.safety_penalty == 0.01
