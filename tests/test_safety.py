@@ -91,7 +91,9 @@ def test_an_evaluation_with_the_layer_records_its_settings(tmp_path):
 def test_the_intervention_cost_charges_replaced_actions_only():
     from agents.safety import InterventionCost
 
-    env = InterventionCost(SafetyLayer(DrivingEnv(backend=FakeBackend(start_speed=10.0, leader_gap=12.0, leader_speed=0.0))), 0.25)
+    env = InterventionCost(
+        SafetyLayer(DrivingEnv(backend=FakeBackend(start_speed=10.0, leader_gap=12.0, leader_speed=0.0))), 0.25
+    )
     plain = SafetyLayer(DrivingEnv(backend=FakeBackend(start_speed=10.0, leader_gap=12.0, leader_speed=0.0)))
     env.reset(seed=0)
     plain.reset(seed=0)
