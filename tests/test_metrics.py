@@ -148,3 +148,19 @@ def test_stabilisation_episode():
     jump_at_the_end = np.concatenate([np.zeros(280), np.full(20, 50.0)])
     assert stabilisation_episode(jump_at_the_end, window=20) is None  # not yet stable for a window
     assert stabilisation_episode(np.ones(10), window=10) is None  # too short to tell
+
+
+def test_learning_curves_of_several_runs_and_bad_input(tmp_path, capsys):
+    from tools import learning_curves
+
+    for name, success in (("a", "True"), ("b", "False")):
+        run = tmp_path / name
+        run.mkdir()
+        rows = "".join(f"{1.0 + k},{50 + k},{k * 0.1},{success}\n" for k in range(30))
+        (run / "monitor.csv").write_text('#{"t_start": 0}\nr,l,t,is_success\n' + rows)
+    out = tmp_path / "curves.png"
+    assert learning_curves.main([f"A={tmp_path / 'a'}", f"B={tmp_path / 'b'}", "--window", "5", "--out", str(out)]) == 0
+    assert out.stat().st_size > 5000
+    assert learning_curves.main([str(tmp_path / "a"), "--out", str(out)]) == 2
+    assert learning_curves.main([f"C={tmp_path}", "--out", str(tmp_path / "c.png")]) == 2
+    assert "no monitor.csv" in capsys.readouterr().err and not (tmp_path / "c.png").exists()
