@@ -195,7 +195,7 @@ class Evaluation:
         result.update(
             {
                 "label": self.label,
-                "algo": self.label,
+                "algo": self.config["algo"] if self.controller is None else None,
                 "controller": self.controller,
                 "privileged": bool(self.controller is not None and is_privileged(self.controller)),
                 "safety_layer": self.safety_layer,

@@ -1,0 +1,53 @@
+"""The shipped models (models/): each folder is complete and small, and the best SUMO model still drives.
+
+The slow test re-evaluates it on 10 test episodes: an env change that breaks trained policies (an observation
+feature moved, a unit changed, a controller retuned) fails it.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from agents import evaluate
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+SHIPPED = sorted(p for p in MODELS.iterdir() if p.is_dir()) if MODELS.is_dir() else []
+
+
+def test_models_are_shipped():
+    assert "roundabout-sumo-ppo" in [p.name for p in SHIPPED]
+
+
+@pytest.mark.parametrize("folder", SHIPPED, ids=[p.name for p in SHIPPED])
+def test_a_model_folder_holds_the_model_its_config_and_its_report(folder):
+    assert {"model.zip", "config.yaml", "report.md", "report.json"} <= {p.name for p in folder.iterdir()}
+    report = json.loads((folder / "report.json").read_text())
+    scenario, backend, algo = folder.name.rsplit("-", 2)
+    assert (report["scenario"], report["backend"], report["algo"]) == (scenario, backend, algo)
+    assert report["split"] == "test" and report["episodes"] >= 100
+    assert (folder / "model.zip").stat().st_size < 1_000_000
+
+
+def test_the_models_are_small():
+    assert sum(p.stat().st_size for p in MODELS.rglob("*") if p.is_file()) < 5_000_000
+
+
+@pytest.mark.slow
+def test_the_best_sumo_model_still_drives_the_roundabout(tmp_path):
+    out = tmp_path / "eval"
+    assert evaluate.main([str(MODELS / "roundabout-sumo-ppo"), "--episodes", "10", "--no-progress", "--plots", "0",
+                          "--out", str(out)]) == 0  # fmt: skip
+    result = json.loads((out / "eval.json").read_text())
+    assert result["success_rate"] >= 0.9 and result["collisions_at_fault"] <= 1
+
+
+def test_ship_model_refuses_what_is_not_a_run_and_never_replaces_a_folder(tmp_path, capsys):
+    from tools import ship_model
+
+    assert ship_model.main([str(tmp_path), "--models", str(tmp_path / "models")]) == 2
+    assert "not a run folder" in capsys.readouterr().err
+    models = tmp_path / "models"
+    (models / "roundabout-sumo-ppo").mkdir(parents=True)
+    assert ship_model.main([str(MODELS / "roundabout-sumo-ppo"), "--models", str(models)]) == 2
+    assert "exists" in capsys.readouterr().err and not any((models / "roundabout-sumo-ppo").iterdir())

@@ -1,0 +1,81 @@
+"""Copy a trained model into ``models/<scenario>-<backend>-<algo>/`` with its config and its test report.
+
+The folder is a run folder ``evaluate`` accepts (``model.zip`` + ``config.yaml``); the report is a fresh
+evaluation of the copied model on ``--episodes`` test episodes of its own family (``report.md``,
+``report.json``: the ``eval.md`` / ``eval.json`` of ``agents.evaluate``, without per-episode records), so
+what is shipped is what was measured. An existing folder is never replaced: remove it first.
+
+Usage::
+
+    python -m tools.ship_model runs/exp/teacher-v1-s0 --episodes 100     # -> models/roundabout-sumo-ppo/
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from agents import atomic, evaluate
+from sumo_env.errors import SumoEnvError
+from sumo_env.scenarios import load_scenario
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+
+
+def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = None) -> Path:
+    model = run if run.suffix == ".zip" else run / "model.zip"
+    config_path = (run.parent if run.suffix == ".zip" else run) / "config.yaml"
+    if not model.is_file() or not config_path.is_file():
+        raise SumoEnvError(f"ship_model: {run} is not a run folder (needs model.zip and config.yaml)")
+    config = yaml.safe_load(config_path.read_text())
+    name = f"{load_scenario(config['scenario']).name}-{config.get('backend', 'sumo')}-{config['algo']}"
+    target = models / name
+    if target.exists():
+        raise SumoEnvError(f"ship_model: {target} exists; remove it first to replace it")
+    with tempfile.TemporaryDirectory(dir=models) as tmp:
+        staging = Path(tmp) / name
+        staging.mkdir()
+        shutil.copy(model, staging / "model.zip")
+        shutil.copy(config_path, staging / "config.yaml")
+        out = Path(tmp) / "eval"
+        argv = [str(staging), "--episodes", str(episodes), "--plots", "0", "--no-progress", "--out", str(out)]
+        with contextlib.redirect_stdout(io.StringIO()):  # its "written:" line names the staging folder
+            result = evaluate.evaluate(evaluate.build_parser().parse_args(argv + (["--label", label] if label else [])))
+        result.pop("episode_records", None)
+        result["model"] = f"models/{name}"
+        atomic.write_text(staging / "report.json", json.dumps(result, indent=2) + "\n")
+        shutil.copy(out / "eval.md", staging / "report.md")
+        staging.rename(target)
+    print((target / "report.md").read_text())
+    return target
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("run", type=Path, help="a run folder (or a model .zip inside one)")
+    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--label", default=None, help="the row name in the report")
+    p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
+    args = p.parse_args(argv)
+    try:
+        if args.episodes < 1:
+            raise SumoEnvError(f"ship_model: --episodes must be >= 1, got {args.episodes}")
+        args.models.mkdir(parents=True, exist_ok=True)
+        target = ship(args.run, args.episodes, args.models, args.label)
+    except SumoEnvError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"shipped: {target}/")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
