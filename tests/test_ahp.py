@@ -76,3 +76,11 @@ def test_weights_files(tmp_path):
     bad.write_text("weights: {collision: 1}\n")
     with pytest.raises(ConfigError, match="indicators must be exactly"):
         load_weights(bad)
+
+
+def test_a_matrix_written_with_rounded_reciprocals_is_accepted():
+    # judgements as people write them: 1/3 as 0.33 (1% off), which the reciprocity check tolerates
+    result = ahp_weights([[1, 3], [0.33, 1]], indicators=("a", "b"))
+    assert result.weights["a"] == pytest.approx(0.75, abs=0.01)
+    with pytest.raises(ConfigError, match="reciprocal"):
+        ahp_weights([[1, 3], [0.25, 1]], indicators=("a", "b"))

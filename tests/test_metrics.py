@@ -164,3 +164,25 @@ def test_learning_curves_of_several_runs_and_bad_input(tmp_path, capsys):
     assert learning_curves.main([str(tmp_path / "a"), "--out", str(out)]) == 2
     assert learning_curves.main([f"C={tmp_path}", "--out", str(tmp_path / "c.png")]) == 2
     assert "no monitor.csv" in capsys.readouterr().err and not (tmp_path / "c.png").exists()
+
+
+def test_driving_score_bounds_progress_threshold_and_completion_clamp():
+    from agents import scores
+
+    perfect = dict.fromkeys(scores.WEIGHTS, 1.0)
+    assert scores.driving_score(scores.MIN_PROGRESS, False, False, perfect) == pytest.approx(scores.MIN_PROGRESS)
+    assert scores.driving_score(scores.MIN_PROGRESS - 1e-9, False, False, perfect) == 0.0
+    assert scores.driving_score(1.5, False, False, perfect) == 1.0  # completion over 1 (a rounding past the exit) is 1
+    assert scores.driving_score(1.0, True, False, perfect) == 0.0 and scores.driving_score(1.0, False, True, perfect) == 0.0
+
+
+def test_step_quality_weighs_each_term_and_bounds_ttc_and_lane_centering():
+    from agents import scores
+
+    rewards = {"efficient": 0.6, "comfort": 0.5, "energy": 0.25, "lane_centering": -0.4}
+    total = sum(scores.WEIGHTS.values())
+    at_bound = scores.step_quality(rewards, scores.TTC_BOUND)
+    assert at_bound == pytest.approx((5 * 0.6 + 5 * 1.0 + 2 * 0.5 + 1 * 0.25 + 1 * 0.0) / total)
+    below = scores.step_quality(rewards, scores.TTC_BOUND - 1e-6)
+    assert below == pytest.approx((5 * 0.6 + 2 * 0.5 + 0.25) / total)
+    assert scores.step_quality({**rewards, "lane_centering": 0.8}, 10.0) == pytest.approx(at_bound + 0.8 / total)
