@@ -30,7 +30,8 @@ def test_a_model_folder_holds_the_model_its_config_and_its_report(folder):
 
 
 def test_the_models_are_small():
-    assert sum(p.stat().st_size for p in MODELS.rglob("*") if p.is_file()) < 5_000_000
+    shipped = [folder / name for folder in SHIPPED for name in ("model.zip", "config.yaml", "report.md", "report.json")]
+    assert sum(p.stat().st_size for p in shipped) < 5_000_000  # not eval/ folders a user's evaluate wrote there
 
 
 @pytest.mark.slow
