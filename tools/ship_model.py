@@ -32,7 +32,8 @@ MODELS = Path(__file__).resolve().parent.parent / "models"
 
 def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = None) -> Path:
     model = run if run.suffix == ".zip" else run / "model.zip"
-    config_path = (run.parent if run.suffix == ".zip" else run) / "config.yaml"
+    run_dir = run if run.suffix != ".zip" else run.parent.parent if run.parent.name == "checkpoints" else run.parent
+    config_path = run_dir / "config.yaml"
     if not model.is_file() or not config_path.is_file():
         raise SumoEnvError(f"ship_model: {run} is not a run folder (needs model.zip and config.yaml)")
     config = yaml.safe_load(config_path.read_text())
@@ -60,7 +61,7 @@ def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = No
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("run", type=Path, help="a run folder (or a model .zip inside one)")
+    p.add_argument("run", type=Path, help="a run folder, or a model .zip inside one or in its checkpoints/")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--label", default=None, help="the row name in the report")
     p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
