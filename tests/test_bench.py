@@ -23,7 +23,8 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
     assert data["meta"]["versions"]["eclipse-sumo"] == "1.28.0" and data["meta"]["date"]
     for key in ("env_to_raw_ratio_default", "reset_ms_median", "ceiling_2_to_1_ratio", "vec_2_to_1_ratio",
                 "hybrid_2_to_1_ratio", "collect_2_parallel_to_1_ratio", "collect_2_parallel_to_independent_ratio",
-                "ppo_sumo_2_to_1_ratio", "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s"):  # fmt: skip
+                "ppo_sumo_2_to_1_ratio", "ppo_sumo_to_env_ratio", "ppo_sumo_batch256_to_env_ratio", "ppo_sumo_to_stock_ratio",
+                "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s"):  # fmt: skip
         assert figures[key] > 0, key
     assert "| PPO rollout collection" in proc.stdout
     report = tmp_path / "benchmarks.md"

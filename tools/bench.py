@@ -379,21 +379,24 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     return results
 
 
-def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int) -> float:
-    """Env steps per second of ``steps`` of PPO training (updates included); 2 envs: train's
-    HybridVecEnv with parallel rollouts, the same buffer size (512 steps) as 1 env."""
+def _ppo_rate(
+    backend: str, scenario: str, steps: int, n_envs: int, seed: int, n_steps: int = 512, batch_size: int = 64, stock: bool = False
+) -> float:
+    """Env steps per second of ``steps`` of PPO training (updates included), the way ``train`` runs
+    it: HybridVecEnv (env 0 in this process) with parallel rollouts, for 1 env too, ``n_steps``
+    env steps a rollout in all; ``stock``: SB3's own PPO on the bare env (1 env), for reference."""
     from stable_baselines3 import PPO
 
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
-    if n_envs == 1:
+    if stock:
         cls, env = PPO, gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, disable_env_checker=True)
     else:
         cls, env = with_parallel_rollouts(PPO), HybridVecEnv([env_factory(backend, scenario, {}, rank=i) for i in range(n_envs)])
     try:
-        model = cls("MlpPolicy", env, n_steps=512 // n_envs, batch_size=64, policy_kwargs={"net_arch": [64, 64]}, seed=seed,
-                    device="cpu")  # fmt: skip
+        model = cls("MlpPolicy", env, n_steps=n_steps // n_envs, batch_size=batch_size, policy_kwargs={"net_arch": [64, 64]},
+                    seed=seed, device="cpu")  # fmt: skip
         t0 = time.perf_counter()
         model.learn(steps)
         return steps / (time.perf_counter() - t0)
@@ -401,21 +404,61 @@ def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int) -
         env.close()
 
 
+def _env_rate(backend: str, scenario: str, steps: int, seed: int) -> float:
+    """Env steps per second of the env alone (random actions, auto-reset) through a 1-env
+    HybridVecEnv: the denominator of PPO's share of the env's own rate."""
+    import numpy as np
+
+    from agents.envs import env_factory
+    from agents.vecenv import HybridVecEnv
+
+    venv = HybridVecEnv([env_factory(backend, scenario, {}, rank=0)])
+    try:
+        venv.seed(seed)
+        venv.reset()
+        rng = np.random.default_rng(seed)
+        actions = rng.uniform(-1, 1, size=(steps, 1, 2)).astype(np.float32)
+        t0 = time.perf_counter()
+        for action in actions:
+            venv.step(action)
+        return steps / (time.perf_counter() - t0)
+    finally:
+        venv.close()
+
+
 def bench_ppo(scenario: str, steps: int, repeats: int) -> dict[str, float]:
-    """PPO training throughput (env steps per second, updates included): SUMO with 1 env
-    in-process and with 2 envs (HybridVecEnv, parallel rollouts), in turn in each of
-    ``repeats`` repeats (ratio: median of per-repeat ratios); the highway backend once, 1 env."""
+    """PPO training throughput (env steps per second, updates included) on SUMO, train's path: 1 env
+    and 2 envs (HybridVecEnv, parallel rollouts) with the default update (512-step rollouts,
+    minibatch 64, 10 epochs), 1 and 2 envs with teacher.yml's update (4096-step rollouts, minibatch 256),
+    SB3's stock PPO on the bare env, and the env alone, in turn in each of ``repeats`` repeats
+    (ratios: medians of per-repeat ratios); the highway backend once, 1 env."""
     import torch
 
     torch.set_num_threads(1)
-    one, two = [], []
+    rates: dict[str, list[float]] = {k: [] for k in ("env", "one", "two", "one_256", "two_256", "stock")}
     for repeat in range(repeats):
-        one.append(_ppo_rate("sumo", scenario, steps, 1, repeat))
-        two.append(_ppo_rate("sumo", scenario, steps, 2, repeat))
+        rates["env"].append(_env_rate("sumo", scenario, steps, repeat))
+        rates["one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat))
+        rates["two"].append(_ppo_rate("sumo", scenario, steps, 2, repeat))
+        rates["one_256"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=min(steps, 4096), batch_size=256))
+        rates["two_256"].append(_ppo_rate("sumo", scenario, steps, 2, repeat, n_steps=min(steps, 4096), batch_size=256))
+        rates["stock"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, stock=True))
+
+    def ratio(a: str, b: str) -> float:
+        return statistics.median(x / y for x, y in zip(rates[a], rates[b], strict=True))
+
     return {
-        "ppo_sumo_steps_per_s": statistics.median(one),
-        "ppo_sumo_2_envs_steps_per_s": statistics.median(two),
-        "ppo_sumo_2_to_1_ratio": statistics.median(b / a for a, b in zip(one, two, strict=True)),
+        "ppo_env_alone_steps_per_s": statistics.median(rates["env"]),
+        "ppo_sumo_steps_per_s": statistics.median(rates["one"]),
+        "ppo_sumo_to_env_ratio": ratio("one", "env"),
+        "ppo_sumo_2_envs_steps_per_s": statistics.median(rates["two"]),
+        "ppo_sumo_2_to_1_ratio": ratio("two", "one"),
+        "ppo_sumo_batch256_steps_per_s": statistics.median(rates["one_256"]),
+        "ppo_sumo_batch256_to_env_ratio": ratio("one_256", "env"),
+        "ppo_sumo_batch256_2_envs_steps_per_s": statistics.median(rates["two_256"]),
+        "ppo_sumo_batch256_2_to_1_ratio": ratio("two_256", "one_256"),
+        "ppo_sumo_stock_steps_per_s": statistics.median(rates["stock"]),
+        "ppo_sumo_to_stock_ratio": ratio("one", "stock"),
         "ppo_highway_steps_per_s": _ppo_rate("highway", "roundabout", steps, 1, 0),
     }
 
@@ -459,9 +502,17 @@ ROWS = [
     ("  ceiling: 1 env in each of 2 independent processes", "collect_2_independent_steps_per_s", "env steps/s", ""),
     ("    / 1 env", "collect_2_independent_to_1_ratio", "ratio", ""),
     ("  parallel rollouts / ceiling", "collect_2_parallel_to_independent_ratio", "ratio", ""),
-    ("PPO training, SUMO backend, 1 env", "ppo_sumo_steps_per_s", "env steps/s", ""),
-    ("PPO training, SUMO backend, 2 envs (HybridVecEnv)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
-    ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ""),
+    ("the env alone, 1 env (random actions; same repeats as the PPO figures)", "ppo_env_alone_steps_per_s", "env steps/s", ""),
+    ("PPO training, SUMO, 1 env (train's path; 512-step rollouts, minibatch 64)", "ppo_sumo_steps_per_s", "env steps/s", ""),
+    ("  / the env alone", "ppo_sumo_to_env_ratio", "ratio", ">= 0.6"),
+    ("PPO training, SUMO backend, 2 envs (HybridVecEnv, parallel rollouts)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
+    ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ">= 1.7"),
+    ("PPO, 1 env, teacher.yml's update (4096-step rollouts, batch 256)", "ppo_sumo_batch256_steps_per_s", "env steps/s", ""),
+    ("  / the env alone", "ppo_sumo_batch256_to_env_ratio", "ratio", ">= 0.6"),
+    ("PPO, 2 envs, teacher.yml's update", "ppo_sumo_batch256_2_envs_steps_per_s", "env steps/s", ""),
+    ("  2 envs / 1 env", "ppo_sumo_batch256_2_to_1_ratio", "ratio", ">= 1.7"),
+    ("SB3's stock PPO, 1 bare env (reference)", "ppo_sumo_stock_steps_per_s", "env steps/s", ""),
+    ("  train's path / stock", "ppo_sumo_to_stock_ratio", "ratio", ""),
     ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
     ("evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
     ("  its env steps per second", "eval_steps_per_s", "steps/s", ""),

@@ -33,6 +33,12 @@ NOTES = """\
 * **Vector envs and rollout collection**: against **the ceiling**, the same work in two
   independent processes pinned to a CPU each, nothing shared: what two CPUs give at best here.
   PPO and TRPO collect each rollout in all envs at once (`agents.vecenv.ParallelRollouts`).
+* **PPO training** is measured the way `train` runs it (HybridVecEnv with parallel rollouts and
+  the numpy policy copy, for one env too), beside SB3's stock PPO on the bare env and the env
+  alone with random actions in the same repeats (the denominator of "/ the env alone"; random
+  actions end episodes often, so this env figure is below "env step via libsumo", which the
+  scripted lane follower drives). PPO's update runs in the training process between rollouts,
+  so with 2 envs the update's share grows: a larger minibatch (teacher.yml's 256) scales better.
 * **Rendering off costs nothing**: `render_mode="rgb_array"` without `render()` calls runs at
   about the rate of `render_mode=None`.
 """
