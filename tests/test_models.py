@@ -52,3 +52,9 @@ def test_ship_model_refuses_what_is_not_a_run_and_never_replaces_a_folder(tmp_pa
     (models / "roundabout-sumo-ppo").mkdir(parents=True)
     assert ship_model.main([str(MODELS / "roundabout-sumo-ppo"), "--models", str(models)]) == 2
     assert "exists" in capsys.readouterr().err and not any((models / "roundabout-sumo-ppo").iterdir())
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "model.zip").write_bytes(b"")
+    (broken / "config.yaml").write_text("algo: [unclosed\n")
+    assert ship_model.main([str(broken), "--models", str(models)]) == 2
+    assert "not a run config" in capsys.readouterr().err

@@ -36,8 +36,11 @@ def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = No
     config_path = run_dir / "config.yaml"
     if not model.is_file() or not config_path.is_file():
         raise SumoEnvError(f"ship_model: {run} is not a run folder (needs model.zip and config.yaml)")
-    config = yaml.safe_load(config_path.read_text())
-    name = f"{load_scenario(config['scenario']).name}-{config.get('backend', 'sumo')}-{config['algo']}"
+    try:
+        config = yaml.safe_load(config_path.read_text())
+        name = f"{load_scenario(config['scenario']).name}-{config.get('backend', 'sumo')}-{config['algo']}"
+    except (yaml.YAMLError, KeyError, TypeError) as exc:
+        raise SumoEnvError(f"ship_model: {config_path} is not a run config ({type(exc).__name__}: {exc})") from None
     target = models / name
     if target.exists():
         raise SumoEnvError(f"ship_model: {target} exists; remove it first to replace it")
