@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pytest
 
 from sumo_env.config import EnvConfig, RewardConfig, from_mapping, replace
@@ -41,3 +43,17 @@ def test_replace_checks_keys_and_substeps():
     assert config.substeps == 3
     with pytest.raises(ConfigError, match="speed_limit"):
         replace(config, speed_limit=3)
+
+
+_CONFIGS = sorted((Path(__file__).resolve().parent.parent / "agents" / "configs").glob("*.yml"))
+
+
+@pytest.mark.parametrize("path", _CONFIGS, ids=[p.stem for p in _CONFIGS])
+def test_every_shipped_config_resolves_for_its_algorithm(path):
+    from agents import runconfig
+    from sumo_env.scenarios import load_scenario
+
+    algo = "ddpg" if "ddpg" in path.stem else "trpo" if "trpo" in path.stem else "ppo"
+    backend = "highway" if "highway" in path.stem else "sumo"
+    config = runconfig.build(algo, backend, load_scenario("roundabout"), path)
+    runconfig.check_hyperparams(algo, config.hyperparams)
