@@ -49,7 +49,7 @@ from agents import scores
 from agents.ahp import INDICATORS, total_score
 
 #: info["rewards"] term -> indicator
-STEP_TERMS = {"lane_centering": "lane_centering", "efficient": "efficiency", "comfort": "comfort", "energy": "energy"}
+STEP_TERMS = scores.STEP_TERMS
 
 
 @dataclass
@@ -228,7 +228,7 @@ class EpisodeRecorder:
         if r.arrived and not r.collided:
             r.route_completion = 1.0
         elif r.route_length > 0:
-            r.route_completion = min(1.0, max(0.0, r.distance / r.route_length))
+            r.route_completion = scores.route_completion(r.distance, r.route_length)
         r.driving_score = scores.driving_score(r.route_completion, r.at_fault_collision, r.off_road, r.subscores())
         r.behaviour = self.samples.episode_scores()
         return r

@@ -56,5 +56,4 @@ class DrivingScoreReward(gym.Wrapper):
 
 
 def _share(info: dict[str, Any]) -> float:
-    length = float(info.get("route_length", 0.0))
-    return min(1.0, float(info.get("progress", 0.0)) / length) if length > 0 else 0.0
+    return scores.route_completion(float(info.get("progress", 0.0)), float(info.get("route_length", 0.0)))

@@ -43,6 +43,15 @@ TTC_BOUND = 1.5
 MIN_PROGRESS = 0.2
 
 
+#: The env's per-step reward terms (``info["rewards"]``) behind the paper's indicators, by indicator.
+STEP_TERMS = {"lane_centering": "lane_centering", "efficient": "efficiency", "comfort": "comfort", "energy": "energy"}
+
+
+def route_completion(progress: float, route_length: float) -> float:
+    """The share of the route driven, in [0, 1] (0 for a route of no length)."""
+    return min(1.0, max(0.0, progress / route_length)) if route_length > 0 else 0.0
+
+
 def weighted_average(subscores: Mapping[str, float]) -> float:
     """The weighted average of :data:`WEIGHTS` over ``subscores`` (each in [0, 1])."""
     return sum(WEIGHTS[k] * float(subscores[k]) for k in WEIGHTS) / sum(WEIGHTS.values())
@@ -57,12 +66,6 @@ def driving_score(route_completion: float, at_fault_collision: bool, off_road: b
 
 def step_quality(rewards: Mapping[str, float], ttc: float) -> float:
     """The weighted average of one step's sub-scores (the quality the driving score averages over an episode)."""
-    return weighted_average(
-        {
-            "efficiency": rewards["efficient"],
-            "ttc_within_bound": 1.0 if ttc >= TTC_BOUND else 0.0,
-            "comfort": rewards["comfort"],
-            "energy": rewards["energy"],
-            "lane_centering": max(0.0, rewards["lane_centering"]),
-        }
-    )
+    subscores = {indicator: float(rewards[term]) for term, indicator in STEP_TERMS.items()}
+    subscores["lane_centering"] = max(0.0, subscores["lane_centering"])
+    return weighted_average({**subscores, "ttc_within_bound": 1.0 if ttc >= TTC_BOUND else 0.0})
