@@ -25,7 +25,7 @@ from pathlib import Path
 
 NETWORKS_DIR = Path(__file__).resolve().parents[1] / "sumo_env" / "networks"
 
-#: netconvert options that matter for roundabouts (see ARCHITECTURE.md).
+#: netconvert options that matter for roundabouts (each with its reason beside it).
 NETCONVERT_OPTIONS = (
     "--no-turnarounds",
     "true",  # no U-turns at the arm ends

@@ -1,5 +1,0 @@
-<?xml version="1.0" encoding="UTF-8"?>
-<edges>
-    <edge id="road0" from="start" to="mid" numLanes="3" speed="20.00"/>
-    <edge id="road1" from="mid" to="end" numLanes="3" speed="20.00"/>
-</edges>
