@@ -35,15 +35,15 @@ def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = No
     run_dir = run if run.suffix != ".zip" else run.parent.parent if run.parent.name == "checkpoints" else run.parent
     config_path = run_dir / "config.yaml"
     if not model.is_file() or not config_path.is_file():
-        raise SumoEnvError(f"ship_model: {run} is not a run folder (needs model.zip and config.yaml)")
+        raise SumoEnvError(f"{run} is not a run folder (needs model.zip and config.yaml)")
     try:
         config = yaml.safe_load(config_path.read_text())
         name = f"{load_scenario(config['scenario']).name}-{config.get('backend', 'sumo')}-{config['algo']}"
     except (yaml.YAMLError, KeyError, TypeError) as exc:
-        raise SumoEnvError(f"ship_model: {config_path} is not a run config ({type(exc).__name__}: {exc})") from None
+        raise SumoEnvError(f"{config_path} is not a run config ({type(exc).__name__}: {exc})") from None
     target = models / name
     if target.exists():
-        raise SumoEnvError(f"ship_model: {target} exists; remove it first to replace it")
+        raise SumoEnvError(f"{target} exists; remove it first to replace it")
     with tempfile.TemporaryDirectory(dir=models) as tmp:
         staging = Path(tmp) / name
         staging.mkdir()
@@ -71,11 +71,11 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     try:
         if args.episodes < 1:
-            raise SumoEnvError(f"ship_model: --episodes must be >= 1, got {args.episodes}")
+            raise SumoEnvError(f"--episodes must be >= 1, got {args.episodes}")
         args.models.mkdir(parents=True, exist_ok=True)
         target = ship(args.run, args.episodes, args.models, args.label)
     except SumoEnvError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"ship_model: error: {exc}", file=sys.stderr)
         return 2
     print(f"shipped: {target}/")
     return 0
