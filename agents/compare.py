@@ -2,18 +2,26 @@
 
 Rows are models and baselines (the ``label`` of each eval.json; with scenario, backend
 or demand added when the inputs mix them); several results under one label are its runs
-(training seeds, each tested on its own test family). Columns:
+(training seeds) and, within a run, its test families. Rows are ranked **safety first**: by
+the safety events per 1,000 crossings (at-fault collisions plus right-of-way violations; an
+episode is one crossing), then by the driving score. Columns:
 
+* **safety**: the safety events per 1,000 crossings with a 95% interval;
 * the **headline**: success rate and driving score (:mod:`agents.scores`), the mean over
-  every episode of the row's runs with a 95% hierarchical bootstrap interval over runs and
-  episodes (:mod:`agents.stats`; the interquartile mean is in compare.json); collisions at
-  fault / not at fault, summed;
+  every episode of the row's runs with a 95% hierarchical bootstrap interval over runs, then
+  test families, then episodes (:mod:`agents.stats`; the interquartile mean is in
+  compare.json); collisions at fault / not at fault and right-of-way violations, summed;
+  with three families or more, the interval a fresh family's mean should fall in, and how
+  many of the row's families fall inside the interval the others give (the check that the
+  interval holds on seeds it did not see);
 * the paper's **Table III**, exactly: each run's eq. 13 collision score, lane-centering,
   efficiency, comfort, energy and weighted total, averaged over runs, with a bootstrap
   interval over runs;
 * the **probability of improvement** of every model over every baseline: P(an episode of
   the model scores a higher driving score than an episode of the baseline), with its
-  interval. "Beats" is said only where the whole interval is above 1/2.
+  interval. "Beats" is said only where the whole interval is above 1/2 **and** the model's
+  safety rate is shown not worse: the interval of (its rate - the baseline's) reaches no
+  higher than 0.
 
 The best value per column is in bold; privileged baselines (which read what the
 observation lacks) are marked and never bolded.
@@ -75,6 +83,8 @@ def read_result(path: Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: not an eval.json written by evaluate (missing {', '.join(missing)})")
     if "driving_score" not in data:
         raise ConfigError(f"{path}: an eval.json from before the driving score; evaluate the model again")
+    if "right_of_way_violations" not in data:
+        raise ConfigError(f"{path}: an eval.json from before the right-of-way rules (fault, infractions); evaluate again")
     return data
 
 
@@ -107,13 +117,20 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
     for r in results:
         groups[_row_name(r, mixed)].append(r)
     rows = {name: _row(members) for name, members in groups.items()}
+    rows = dict(sorted(rows.items(), key=lambda item: (item[1]["safety_rate"][0], -item[1]["driving_score"][0])))
     baselines = [n for n, r in rows.items() if r["baseline"]]
     for row in rows.values():
         row["improvement"] = {}
+        row["safety_difference"] = {}
+        row["beats"] = {}
         if row["baseline"]:
             continue
         for base in baselines:
-            row["improvement"][base] = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
+            improvement = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
+            difference = stats.difference_ci(row["episode_events"], rows[base]["episode_events"])
+            row["improvement"][base] = improvement
+            row["safety_difference"][base] = tuple(1000.0 * v for v in difference)
+            row["beats"][base] = bool(improvement[1] > 0.5 and difference[2] <= 0.0)
     first = results[0]
     return {
         "rows": rows,
@@ -123,20 +140,45 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+def _runs(members: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
+    """A row's results as runs (one per trained model, or per baseline), each a list of its test families."""
+    runs: dict[Any, list[dict[str, Any]]] = defaultdict(list)
+    for m in members:
+        runs[(m.get("model"), m.get("controller"), m.get("policy"), m.get("train_seed"))].append(m)
+    return list(runs.values())
+
+
+def _events(record: dict[str, Any]) -> float:
+    return float(bool(record["at_fault_collision"])) + float(record.get("right_of_way_violations", 0))
+
+
 def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
-    scores = [np.array([e["driving_score"] for e in m["episode_records"]]) for m in members]
-    success = [np.array([float(e["success"]) for e in m["episode_records"]]) for m in members]
+    runs = _runs(members)
+
+    def nested(value: Any) -> list[list[np.ndarray]]:
+        return [[np.array([value(e) for e in m["episode_records"]], dtype=float) for m in run] for run in runs]
+
+    scores = nested(lambda e: e["driving_score"])
+    events = nested(_events)
+    families = [family for run in scores for family in run]
+    safety = stats.bootstrap_ci(events)
     row: dict[str, Any] = {
-        "n": len(members),
-        "episodes": sum(len(s) for s in scores),
+        "n": len(runs),
+        "families": len(families),
+        "episodes": sum(len(f) for f in families),
         "baseline": members[0].get("controller") is not None,
         "privileged": bool(members[0].get("privileged", False)),
-        "success_rate": stats.bootstrap_ci(success),
+        "safety_rate": tuple(1000.0 * v for v in safety),
+        "success_rate": stats.bootstrap_ci(nested(lambda e: float(e["success"]))),
         "driving_score": stats.bootstrap_ci(scores),
         "driving_score_iqm": stats.bootstrap_ci(scores, stats.iqm),
         "collisions_at_fault": int(sum(m["collisions_at_fault"] for m in members)),
         "collisions_not_at_fault": int(sum(m["collisions_not_at_fault"] for m in members)),
+        "right_of_way_violations": int(sum(m["right_of_way_violations"] for m in members)),
+        "family_interval": stats.family_prediction_interval(families) if len(families) >= 3 else None,
+        "families_inside": stats.leave_one_family_out(families) if len(families) >= 3 else None,
         "episode_scores": scores,
+        "episode_events": events,
     }
     for column in TABLE_III:
         per_run = [float(m["indicators"][column]) if column in INDICATORS else float(m["total"]) for m in members]
@@ -164,20 +206,38 @@ def markdown(table: dict[str, Any]) -> str:
         bold = not row["privileged"] and len(rows) > 1 and math.isclose(row[column][0], best[column])
         return f"**{text}**" if bold else text
 
-    header = ["row", "runs", "episodes", "success", "driving score", "collisions (at fault / not)"]
+    header = ["row", "runs x families", "episodes", "safety events / 1,000 crossings", "success", "driving score",
+              "collisions (at fault / not)", "right-of-way violations"]  # fmt: skip
     header += [HEADERS[c] for c in TABLE_III]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for name, row in rows.items():
         label = name + (" *(privileged)*" if row["privileged"] else "")
         collisions = f"{row['collisions_at_fault']} / {row['collisions_not_at_fault']}"
-        cells = [label, str(row["n"]), str(row["episodes"]), cell(row, "success_rate"), cell(row, "driving_score"),
-                 collisions, *(cell(row, c) for c in TABLE_III)]  # fmt: skip
+        point, low, high = row["safety_rate"]
+        safety = f"{point:.1f}" + (f" [{low:.1f}, {high:.1f}]" if high > low else "")
+        cells = [label, f"{row['n']} x {row['families'] // max(1, row['n'])}" if row["families"] % max(1, row["n"]) == 0
+                 else f"{row['n']} runs, {row['families']} families", str(row["episodes"]), safety,
+                 cell(row, "success_rate"), cell(row, "driving_score"), collisions, str(row["right_of_way_violations"]),
+                 *(cell(row, c) for c in TABLE_III)]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     notes = [
-        "Success and driving score: the mean over every episode of a row's runs, with a 95% bootstrap interval over "
-        "runs and episodes (agents.stats); Table III: the mean of the runs' values, with a 95% bootstrap interval "
-        "over runs; best per column in bold (privileged baselines excluded)."
+        "Rows ranked safety first: safety events (at-fault collisions + right-of-way violations) per 1,000 crossings, "
+        "then the driving score. Success and driving score: the mean over every episode of a row's runs, with a 95% "
+        "bootstrap interval over runs, test families and episodes (agents.stats); Table III: the mean of the results' "
+        "values, with a 95% bootstrap interval over them; best per column in bold (privileged baselines excluded)."
     ]
+    checks = [(n, r) for n, r in rows.items() if r["families_inside"]]
+    if checks:
+        lines += ["", "| fresh-family check (driving score) | a fresh family's mean should fall in | families inside "
+                  "the interval of the others |", "|---|---|---|"]  # fmt: skip
+        for name, row in checks:
+            low, high = row["family_interval"]
+            inside, total = row["families_inside"]
+            lines.append(f"| {name} | [{low:.4f}, {high:.4f}] | {inside} of {total} |")
+        notes.append(
+            "Fresh-family check: the 95% interval of one more family's mean (a family drawn, then its episodes), and "
+            "how many of the row's families fall in the interval computed without them."
+        )
     improvements = [(n, r) for n, r in rows.items() if r["improvement"]]
     if improvements:
         lines += ["", "| probability of improvement (driving score, per episode) | " + " | ".join(
@@ -185,13 +245,20 @@ def markdown(table: dict[str, Any]) -> str:
         lines.append("|---|" + "---|" * len(next(iter(improvements))[1]["improvement"]))
         for name, row in improvements:
             cells = []
-            for value in row["improvement"].values():
+            for base, value in row["improvement"].items():
                 text = f"{value[0]:.3f} [{value[1]:.3f}, {value[2]:.3f}]"
-                cells.append(f"**{text}** (beats)" if value[1] > 0.5 else text)
+                if row["beats"][base]:
+                    cells.append(f"**{text}** (beats)")
+                elif value[1] > 0.5:
+                    cells.append(f"{text} (less safe)")
+                else:
+                    cells.append(text)
             lines.append(f"| {name} over ... | " + " | ".join(cells) + " |")
         notes.append(
             "P(an episode of the row scores a higher driving score than an episode of the column; ties count one half), "
-            "with a 95% bootstrap interval; 'beats' where the whole interval is above 0.5."
+            "with a 95% bootstrap interval; 'beats' where the whole interval is above 0.5 and the row's safety rate is "
+            "shown not worse (the interval of its difference to the column's reaches no higher than 0); 'less safe' "
+            "where the score is better but the safety rate is not shown not worse."
         )
     return "\n".join(lines) + "\n\n" + "\n".join(notes) + "\n"
 
@@ -228,7 +295,8 @@ def chart(table: dict[str, Any], out: Path) -> None:
 
 
 def to_json(table: dict[str, Any]) -> dict[str, Any]:
-    rows = {name: {k: v for k, v in row.items() if k != "episode_scores"} for name, row in table["rows"].items()}
+    rows = {name: {k: v for k, v in row.items() if k not in ("episode_scores", "episode_events")}
+            for name, row in table["rows"].items()}  # fmt: skip
     return {**table, "rows": rows}
 
 

@@ -1,6 +1,6 @@
 """``evaluate``: test a trained model, a scripted baseline, or every baseline, on test seeds.
 
-Runs ``--episodes`` test episodes (50 by default) on seeds disjoint from every training,
+Runs ``--episodes`` test episodes (100 by default) on seeds disjoint from every training,
 demonstration and validation seed (:mod:`agents.seeds`), then writes ``eval.json``
 (every score and every episode) and ``eval.md`` (the table) and prints the table: the
 headline first (success rate and the driving score of :mod:`agents.scores`), then the
@@ -8,7 +8,14 @@ paper's Table III (eq. 13 and the AHP-weighted total, exactly), then the rest.
 
 * ``--baselines`` evaluates every scripted baseline (:data:`sumo_env.controllers.BASELINES`)
   on the same test seeds and prints them in one table (``compare``'s).
-* ``--seeds 0 1 2`` evaluates on several test families (a run's own seed is its family).
+* ``--seeds 0 1 2`` evaluates on several test families (a run's own seed is its family);
+  ``--families 5`` on five: the run's own family and the next four.
+* ``--policy module:attribute`` evaluates any object with SB3's
+  ``predict(obs, state=None, episode_start=None, deterministic=True) -> (action, state)``, or a
+  callable that takes the env and returns one (a user's own driver), like any other row.
+* A model whose run config lets SUMO drive or protect the ego (``sumo_safety``, ``autopilot``:
+  :data:`sumo_env.config.PRIVILEGED_OPTIONS`) is refused unless ``--privileged`` is given; its
+  result is then marked privileged, like the privileged baselines.
 * ``--demand 0.5,1,1.5`` evaluates at several traffic levels on the same seeds and plots
   success and driving score against demand (``robustness.png``).
 
@@ -17,6 +24,7 @@ Examples::
     evaluate runs/roundabout-sumo-trpo-s0 --episodes 100
     evaluate runs/roundabout-sumo-trpo-s0 --backend highway
     evaluate --controller lane-follower --scenario roundabout
+    evaluate --policy my_drivers:careful --scenario roundabout --families 5
     evaluate --baselines --scenario roundabout --episodes 100 --seeds 0 1 2
     evaluate runs/roundabout-sumo-trpo-s0 --demand 0.5,1,1.5
 
@@ -40,12 +48,15 @@ from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
+from sumo_env.config import privileged_options
 from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import Scenario, load_scenario
 
 #: demand_scale values ``--demand`` accepts.
 MAX_DEMAND = 5.0
+#: ``--families`` at most.
+MAX_FAMILIES = 100
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,12 +64,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("model", nargs="?", type=Path, help="run folder or model .zip")
     p.add_argument("--controller", choices=sorted(CONTROLLERS), help="evaluate a scripted controller instead of a model")
     p.add_argument("--baselines", action="store_true", help="evaluate every baseline: " + ", ".join(BASELINES))
+    p.add_argument("--policy", metavar="MODULE:ATTRIBUTE",
+                   help="evaluate your own driver: an object with predict(obs, state, episode_start, deterministic), or a "
+                   "callable that takes the env and returns one")  # fmt: skip
+    p.add_argument("--privileged", action="store_true",
+                   help="allow a model whose run config lets SUMO drive or protect the ego (sumo_safety, autopilot); "
+                   "its result is marked privileged")  # fmt: skip
     p.add_argument("--algo", choices=ALGOS, help="algorithm of a bare model .zip (read from config.yaml otherwise)")
     p.add_argument("--backend", choices=BACKENDS, help="default: the run's backend")
     p.add_argument("--scenario", help="default: the run's scenario")
-    p.add_argument("--episodes", type=int, default=50)
+    p.add_argument("--episodes", type=int, default=100, help="test episodes per family (default 100)")
     p.add_argument("--seed", type=int, help="test-seed family (default: the run's seed); never a training seed")
     p.add_argument("--seeds", type=int, nargs="+", help="several test-seed families, one evaluation each")
+    p.add_argument("--families", type=int, metavar="N",
+                   help="evaluate on N test families: the run's own (or --seed) and the next N-1")  # fmt: skip
     p.add_argument("--split", choices=seeds.SPLITS, default="test", help="test episodes (default) or validation episodes")
     p.add_argument("--demand", help="comma-separated demand scales (e.g. 0.5,1,1.5): one evaluation each, same seeds")
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
@@ -143,6 +162,7 @@ class Evaluation:
         self.args = args
         self.controller = controller if controller is not None else args.controller
         self.config: dict[str, Any] = {}
+        self.policy_spec: str | None = None
         if args.model is not None and self.controller is None:
             self.model_path, self.config = _load_run(args.model, args.algo)
             self.backend = args.backend or self.config.get("backend", "sumo")
@@ -150,6 +170,14 @@ class Evaluation:
             self.env_options = dict(self.config.get("env") or {})
             self.family = int(self.config.get("seed", 0))
             self.label = args.label or self.config["algo"]
+        elif args.policy is not None and self.controller is None:
+            self.policy_spec = args.policy
+            self.policy_object = import_policy(args.policy)
+            self.backend = args.backend or "sumo"
+            self.scenario = load_scenario(args.scenario or "roundabout")
+            self.env_options = dict(getattr(self.policy_object, "env_options", None) or {})
+            self.family = 0
+            self.label = args.label or args.policy.rpartition(":")[2]
         else:
             self.backend = args.backend or "sumo"
             self.scenario = load_scenario(args.scenario or "roundabout")
@@ -158,6 +186,15 @@ class Evaluation:
             self.label = (args.label if controller is None else None) or self.controller
         if args.seed is not None:
             self.family = args.seed
+        self.privileged_options = privileged_options(self.env_options)
+        if self.privileged_options and self.controller is None and not args.privileged:
+            where = f"{args.model}'s run config" if self.policy_spec is None else f"--policy {self.policy_spec}"
+            raise ConfigError(
+                f"{where} sets {', '.join(f'{k}={self.env_options[k]!r}' for k in self.privileged_options)}: SUMO drives or "
+                "protects the ego, so the result is privileged; evaluate it with --privileged (the row is then marked)"
+            )
+        if self.privileged_options and args.label is None and self.controller is None:
+            self.label += f" (privileged: {', '.join(self.privileged_options)})"
         trained_with = bool(self.config.get("safety_layer", False))
         self.safety_layer = trained_with if args.safety_layer is None else args.safety_layer == "on"
         if self.safety_layer != trained_with and args.label is None:
@@ -175,7 +212,9 @@ class Evaluation:
                        safety_layer=self.safety_layer)  # fmt: skip
         interrupted = False
         try:
-            if self.controller is None:
+            if self.policy_spec is not None:
+                policy = make_policy(self.policy_spec, self.policy_object, env)
+            elif self.controller is None:
                 policy = load_model(self.model_path, self.config["algo"], env)
             else:
                 policy = make_controller(self.controller, env)
@@ -197,10 +236,13 @@ class Evaluation:
                 "label": self.label,
                 "algo": self.config["algo"] if self.controller is None else None,
                 "controller": self.controller,
-                "privileged": bool(self.controller is not None and is_privileged(self.controller)),
+                "policy": self.policy_spec,
+                "privileged": bool((self.controller is not None and is_privileged(self.controller))
+                                   or self.privileged_options or getattr(policy, "privileged", False)),  # fmt: skip
+                "privileged_options": self.privileged_options,
                 "safety_layer": self.safety_layer,
                 "safety_layer_settings": safety.settings() if self.safety_layer else None,
-                "model": str(args.model) if self.controller is None else None,
+                "model": str(args.model) if self.controller is None and self.policy_spec is None else None,
                 "train_backend": self.config.get("backend"),
                 "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,
                 "train_seed": self.config.get("seed"),
@@ -231,6 +273,8 @@ class Evaluation:
 
     def default_out(self) -> Path:
         name = f"{self.scenario.name}-{self.backend}" + ("-validation" if self.args.split == "validation" else "")
+        if self.policy_spec is not None:
+            return Path("runs") / "custom" / name / self.label.replace("/", "_")
         if self.controller is None:
             run = self.args.model if self.args.model.is_dir() else self.args.model.parent
             return run / "eval" / name
@@ -256,13 +300,16 @@ def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
     for name in names:
         evaluation = Evaluation(args, controller=name) if args.baselines else Evaluation(args)
         families = args.seeds if args.seeds is not None else [evaluation.family]
+        if args.families is not None:
+            families = [evaluation.family + k for k in range(args.families)]
+            seeds.check_run_seed(families[-1], f"--families {args.families} from family {evaluation.family}: the last family")
         root = args.out or (evaluation.default_out().parent if args.baselines else evaluation.default_out())
         for family in families:
             for demand in demands:
                 out = root
                 if args.baselines:
                     out = out / name
-                if len(families) > 1 or args.seeds is not None:
+                if len(families) > 1 or args.seeds is not None or args.families is not None:
                     out = out / f"s{family}"
                 if args.demand is not None:
                     out = out / f"demand-{demand:g}"
@@ -271,18 +318,89 @@ def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
 
 
 def _check_args(args: argparse.Namespace) -> None:
-    given = sum(x is not None and x is not False for x in (args.model, args.controller, args.baselines or None))
+    given = sum(x is not None and x is not False for x in (args.model, args.controller, args.baselines or None, args.policy))
     if given != 1:
-        raise ConfigError("give a run folder / model file, --controller NAME or --baselines (one of them)")
+        raise ConfigError("give a run folder / model file, --controller NAME, --policy MODULE:ATTRIBUTE or --baselines (one)")
     if args.episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {args.episodes}")
     if args.video < 0 or args.plots < 0:
         raise ConfigError("--video and --plots take a number of episodes >= 0")
     if args.seed is not None and args.seeds is not None:
         raise ConfigError("give --seed or --seeds, not both")
+    if args.families is not None:
+        if args.seeds is not None:
+            raise ConfigError("give --seeds (the families themselves) or --families N, not both")
+        if not 1 <= args.families <= MAX_FAMILIES:
+            raise ConfigError(f"--families must be in [1, {MAX_FAMILIES}], got {args.families}")
+    if len(set(args.seeds or [])) != len(args.seeds or []):
+        raise ConfigError(f"--seeds names a family twice: {' '.join(map(str, args.seeds))}")
     for family in args.seeds or []:
         seeds.check_run_seed(family, "--seeds (test families)")
     load_weights(args.weights)  # a bad weights file fails now, not after the first evaluation
+
+
+def import_policy(spec: str) -> Any:
+    """The object ``module:attribute`` names (``module`` importable, or a ``.py`` file), or a one-line error."""
+    import importlib
+    import importlib.util
+
+    module_name, sep, attribute = spec.rpartition(":")
+    if not sep or not module_name or not attribute:
+        raise ConfigError(f"--policy takes MODULE:ATTRIBUTE (e.g. my_drivers:careful), got {spec!r}")
+    try:
+        if module_name.endswith(".py"):
+            path = Path(module_name)
+            if not path.is_file():
+                raise ConfigError(f"--policy {spec}: no file {path}")
+            loaded = importlib.util.spec_from_file_location(path.stem, path)
+            module = importlib.util.module_from_spec(loaded)  # type: ignore[arg-type]
+            loaded.loader.exec_module(module)  # type: ignore[union-attr]
+        else:
+            module = importlib.import_module(module_name)
+    except ConfigError:
+        raise
+    except ImportError as exc:
+        raise ConfigError(f"--policy {spec}: cannot import {module_name!r} ({_one_line(exc)})") from exc
+    except Exception as exc:  # noqa: BLE001 - the user's module failed while importing: say so in one line
+        raise ConfigError(f"--policy {spec}: importing {module_name!r} failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+    if not hasattr(module, attribute):
+        raise ConfigError(f"--policy {spec}: module {module_name!r} has no attribute {attribute!r}")
+    return getattr(module, attribute)
+
+
+def make_policy(spec: str, target: Any, env: Any) -> Any:
+    """The driver ``target`` is (an object with ``predict``) or makes (a class or callable given the env)."""
+    policy = target
+    if isinstance(target, type) or not callable(getattr(target, "predict", None)):
+        if not callable(target):
+            raise ConfigError(f"--policy {spec}: {type(target).__name__} object has no predict() and is not callable")
+        try:
+            policy = target(env)
+        except Exception as exc:  # noqa: BLE001 - the user's factory failed: one line naming it
+            raise ConfigError(f"--policy {spec}: calling it with the env failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+    if not callable(getattr(policy, "predict", None)):
+        raise ConfigError(f"--policy {spec}: {type(policy).__name__} has no predict(obs, state, episode_start, deterministic)")
+    return _CheckedPolicy(spec, policy)
+
+
+class _CheckedPolicy:
+    """A user's driver whose answers are checked: predict must return (action, state) with an action of the env's shape."""
+
+    def __init__(self, spec: str, policy: Any):
+        self.spec, self.policy = spec, policy
+        self.privileged = bool(getattr(policy, "privileged", False))
+
+    def predict(self, obs: Any, state: Any = None, episode_start: Any = None, deterministic: bool = True) -> tuple[Any, Any]:
+        try:
+            out = self.policy.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+        except Exception as exc:  # noqa: BLE001 - the user's driver failed: one line naming it
+            raise ConfigError(f"--policy {self.spec}: predict() failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+        if not (isinstance(out, tuple) and len(out) == 2):
+            raise ConfigError(f"--policy {self.spec}: predict() must return (action, state), got {type(out).__name__}")
+        action = np.asarray(out[0], dtype=np.float32)
+        if action.shape != (2,):
+            raise ConfigError(f"--policy {self.spec}: predict() returned an action of shape {action.shape}, expected (2,)")
+        return action, out[1]
 
 
 class _Interrupted(Exception):
@@ -368,7 +486,7 @@ def robustness_plot(results: list[dict[str, Any]], out: Path) -> Path:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        if not args.baselines and args.seeds is None and args.demand is None:
+        if not args.baselines and args.seeds is None and args.demand is None and args.families is None:
             evaluate(args)
             return 0
         results = evaluate_all(args)

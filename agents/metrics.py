@@ -11,8 +11,10 @@ which is one minus the collisions per thousand control steps; collisions per epi
 the success rate (arrived without collision) are reported beside it.
 
 The headline is the **driving score** (:mod:`agents.scores`: route completion times
-multipliers for at-fault collisions and leaving the road, times a weighted average of the
-paper's indicators) with the **success rate**; beside them collisions split by fault and
+multipliers for at-fault collisions, leaving the road and each infraction, times a weighted
+average of the paper's indicators) with the **success rate** and the **safety events per
+1,000 crossings** (at-fault collisions plus right-of-way violations, each episode one
+crossing: what the safety-first ranking of ``compare`` sorts by); beside them collisions split by fault and
 per hour and per 1,000 km of driving (eq. 13 counts per 0.5 s control step, so another
 control period gives the same driving another score), and the efficiency read three ways:
 against each lane's own limit (the paper's eq. 4, junction lanes included), against the
@@ -47,6 +49,7 @@ import numpy as np
 
 from agents import scores
 from agents.ahp import INDICATORS, total_score
+from sumo_env.frame import YIELD_GAP
 
 #: info["rewards"] term -> indicator
 STEP_TERMS = scores.STEP_TERMS
@@ -83,12 +86,19 @@ class EpisodeRecord:
     """The headline score of the episode (:mod:`agents.scores`)."""
     safety_interventions: int = 0
     """Actions the safety layer replaced (:mod:`agents.safety`; 0 without it)."""
+    right_of_way_violations: int = 0
+    """Conflict areas the ego entered ahead of a priority vehicle (:func:`sumo_env.frame.right_of_way_violation`)."""
     behaviour: dict[str, float] = field(default_factory=dict)
     """Per-episode lane-keeping means and lane-change count (see the module docstring)."""
 
     @property
     def not_at_fault_collision(self) -> bool:
         return self.collided and not self.at_fault_collision
+
+    @property
+    def safety_events(self) -> int:
+        """At-fault collisions and right-of-way violations: what the safety-first ranking counts."""
+        return int(self.at_fault_collision) + self.right_of_way_violations
 
     def subscores(self) -> dict[str, float]:
         """The driving score's weighted sub-scores."""
@@ -205,6 +215,7 @@ class EpisodeRecorder:
         r.collided |= bool(info["collided"])
         r.arrived |= bool(info["arrived"])
         r.off_road |= bool(info.get("off_road", False))
+        r.right_of_way_violations += bool(info.get("right_of_way_violation", False))
         r.time = float(info["time"])
         r.distance = float(info.get("progress", 0.0))
         r.route_length = float(info.get("route_length", 0.0))
@@ -229,7 +240,8 @@ class EpisodeRecorder:
             r.route_completion = 1.0
         elif r.route_length > 0:
             r.route_completion = scores.route_completion(r.distance, r.route_length)
-        r.driving_score = scores.driving_score(r.route_completion, r.at_fault_collision, r.off_road, r.subscores())
+        r.driving_score = scores.driving_score(r.route_completion, r.at_fault_collision, r.off_road, r.subscores(),
+                                               int(r.not_at_fault_collision), r.right_of_way_violations)  # fmt: skip
         r.behaviour = self.samples.episode_scores()
         return r
 
@@ -289,6 +301,8 @@ def headline(episodes: list[EpisodeRecord]) -> dict[str, Any]:
         "route_completion": float(np.mean([e.route_completion for e in episodes])),
         "collisions_at_fault": at_fault,
         "collisions_not_at_fault": collisions - at_fault,
+        "right_of_way_violations": sum(e.right_of_way_violations for e in episodes),
+        "safety_events_per_1000": 1000.0 * sum(e.safety_events for e in episodes) / len(episodes),
         "off_road_episodes": sum(e.off_road for e in episodes),
         "collisions_per_hour": collisions / hours if hours > 0 else 0.0,
         "collisions_per_1000_km": collisions / kilometres * 1000.0 if kilometres > 0 else 0.0,
@@ -324,11 +338,15 @@ def markdown_table(result: dict[str, Any], title: str = "") -> str:
     n = result["episodes"]
     lines += ["| headline | value |", "|---|---|"]
     lines.append(f"| **success rate** (arrived, no collision) | **{result['success_rate']:.1%}** |")
-    lines.append(f"| **driving score** (route completion x no at-fault collision x on road x quality) | "
+    lines.append(f"| **driving score** (route completion x no at-fault collision x on road x infractions x quality) | "
                  f"**{result['driving_score']:.4f}** |")  # fmt: skip
     lines.append(f"| route completion | {result['route_completion']:.1%} |")
+    lines.append(f"| **safety events per 1,000 crossings** (at-fault collisions + right-of-way violations) | "
+                 f"**{result['safety_events_per_1000']:.1f}** |")  # fmt: skip
     lines.append(f"| collisions: at fault / not at fault | {result['collisions_at_fault']} / {result['collisions_not_at_fault']} "
                  f"in {n} episodes |")  # fmt: skip
+    lines.append(f"| right-of-way violations (entered ahead of a priority car under {YIELD_GAP:g} s away) | "
+                 f"{result['right_of_way_violations']} in {n} episodes |")  # fmt: skip
     per_hour, per_km = result["collisions_per_hour"], result["collisions_per_1000_km"]
     lines.append(f"| collisions per hour / per 1,000 km | {per_hour:.2f} / {per_km:.1f} |")
     weights = result["weights"]

@@ -11,8 +11,11 @@ The progress terms sum to the route completion; every step then costs what it lo
 perfect one, scaled to an episode of :data:`REFERENCE_STEPS` steps, so waiting costs (a
 standing car's quality is about 0.64) as it lowers the score's time mean, and a standstill's
 return is negative. An at-fault collision costs ``collision_cost`` (the score's multiplier
-zeroes such an episode). The env's own reward stays in ``info["rewards"]``, so evaluation
-scores every model alike.
+zeroes such an episode); the score's other infractions cost what their multipliers take
+from a whole episode's worth: a collision the ego did not cause ``1 - 0.60``, a right-of-way
+violation ``1 - 0.70`` (:data:`agents.scores.INFRACTION_PENALTIES`), so training follows the
+same fault and infraction rules as the evaluation. The env's own reward stays in
+``info["rewards"]``, so evaluation scores every model alike.
 """
 
 from __future__ import annotations
@@ -49,8 +52,13 @@ class DrivingScoreReward(gym.Wrapper):
         share = 1.0 if info["is_success"] else _share(info)
         quality = scores.step_quality(info["rewards"], float(info["ttc"]))
         reward = max(0.0, share - self._share) - (1.0 - quality) / REFERENCE_STEPS
-        if info["collided"] and info.get("collision_at_fault", True):
-            reward -= self.collision_cost
+        if info["collided"]:
+            if info.get("collision_at_fault", True):
+                reward -= self.collision_cost
+            else:
+                reward -= 1.0 - scores.INFRACTION_PENALTIES["collision_not_at_fault"]
+        if info.get("right_of_way_violation", False):
+            reward -= 1.0 - scores.INFRACTION_PENALTIES["right_of_way_violation"]
         self._share = share
         return obs, float(reward), terminated, truncated, info
 

@@ -36,7 +36,7 @@ import yaml
 from agents import seeds
 from agents.atomic import write_text
 from sumo_env.backends import BACKENDS
-from sumo_env.config import EnvConfig, check_keys, check_types, from_mapping
+from sumo_env.config import EnvConfig, check_keys, check_types, from_mapping, privileged_options
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import Scenario, load_scenario
 
@@ -269,6 +269,9 @@ class RunConfig:
     objective: str = "env"
     """What training maximises: "env" (the env's reward: the paper's eq. 12 and its shaping) or "driving-score"
     (:mod:`agents.objective`)."""
+    privileged: bool = False
+    """The run may set env options that let SUMO drive or protect the ego (:data:`sumo_env.config.PRIVILEGED_OPTIONS`;
+    ``train --privileged``): its results are then privileged, and ``evaluate`` asks for ``--privileged`` too."""
     versions: dict[str, Any] = field(default_factory=dict)
     """Versions of the libraries the run was trained with."""
 
@@ -305,6 +308,12 @@ class RunConfig:
         if fixed:
             raise ConfigError(f"env option(s) {', '.join(fixed)} are set by --backend/--scenario, not in 'env'")
         check_keys(EnvConfig, self.env, where="env")
+        privileged = privileged_options(self.env)
+        if privileged and not self.privileged:
+            raise ConfigError(
+                f"env option(s) {', '.join(privileged)} let SUMO drive or protect the ego: a privileged run; train it with "
+                "--privileged (its results are then marked privileged)"
+            )
 
     @functools.cached_property
     def scenario_object(self) -> Scenario:

@@ -17,7 +17,17 @@ arriving. The driving score is built the way the field's closed-loop benchmarks 
 Per episode::
 
     driving score = route completion x [no at-fault collision] x [stayed on the road] x [made progress]
+                    x 0.60 ^ (collisions not at fault) x 0.70 ^ (right-of-way violations)
                     x (5 efficiency + 5 TTC-within-bound + 2 comfort + 1 energy + 1 lane-centering) / 14
+
+* **Infractions** multiply the score, CARLA's way (its leaderboard: collision with a vehicle
+  0.60, red light 0.70, stop sign 0.80 per infraction; :data:`INFRACTION_PENALTIES`): a
+  collision the ego did not cause still ends and penalises the episode (0.60), and entering a
+  conflict area it must give way in while a priority vehicle is under
+  :data:`sumo_env.frame.YIELD_GAP` seconds away (:func:`sumo_env.frame.right_of_way_violation`)
+  is treated like running a red light (0.70): it forces a car with the right of way to brake or
+  hit. A collision where the ego had to give way is at fault whoever struck whom
+  (:func:`sumo_env.frame.collision_at_fault`), and zeroes the episode.
 
 with every sub-score in [0, 1]: route completion = progress along the route / its length
 (1 on arrival); TTC within bound = the share of steps with TTC >= :data:`TTC_BOUND`
@@ -39,6 +49,9 @@ from collections.abc import Mapping
 WEIGHTS = {"efficiency": 5.0, "ttc_within_bound": 5.0, "comfort": 2.0, "energy": 1.0, "lane_centering": 1.0}
 #: A step's TTC is "within bound" at or above this (s).
 TTC_BOUND = 1.5
+#: The score's multiplier per infraction: a collision the ego did not cause (CARLA's "collision with a vehicle"),
+#: a right-of-way violation (CARLA's "red light").
+INFRACTION_PENALTIES = {"collision_not_at_fault": 0.60, "right_of_way_violation": 0.70}
 #: nuPlan's "ego is making progress" threshold: the share of the route an episode must complete to score at all.
 MIN_PROGRESS = 0.2
 
@@ -57,11 +70,21 @@ def weighted_average(subscores: Mapping[str, float]) -> float:
     return sum(WEIGHTS[k] * float(subscores[k]) for k in WEIGHTS) / sum(WEIGHTS.values())
 
 
-def driving_score(route_completion: float, at_fault_collision: bool, off_road: bool, subscores: Mapping[str, float]) -> float:
+def infraction_penalty(collisions_not_at_fault: int = 0, right_of_way_violations: int = 0) -> float:
+    """The product of :data:`INFRACTION_PENALTIES` over an episode's infractions (1 without any)."""
+    return (INFRACTION_PENALTIES["collision_not_at_fault"] ** collisions_not_at_fault
+            * INFRACTION_PENALTIES["right_of_way_violation"] ** right_of_way_violations)  # fmt: skip
+
+
+def driving_score(
+    route_completion: float, at_fault_collision: bool, off_road: bool, subscores: Mapping[str, float],
+    collisions_not_at_fault: int = 0, right_of_way_violations: int = 0,
+) -> float:  # fmt: skip
     """One episode's driving score (module docstring)."""
     if at_fault_collision or off_road or route_completion < MIN_PROGRESS:
         return 0.0
-    return min(1.0, max(0.0, route_completion)) * weighted_average(subscores)
+    penalty = infraction_penalty(collisions_not_at_fault, right_of_way_violations)
+    return min(1.0, max(0.0, route_completion)) * penalty * weighted_average(subscores)
 
 
 def step_quality(rewards: Mapping[str, float], ttc: float) -> float:

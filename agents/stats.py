@@ -8,10 +8,13 @@ method over another with its interval. A Student t interval over 3 runs (the pre
 ``compare``) gave intervals like 0.26 +- 1.11 on a [0, 1] score.
 
 Here a method's scores come in groups: one group per training seed (run), each holding
-that run's per-episode scores. The bootstrap is hierarchical ("over runs and episodes"):
-each replicate draws runs with replacement, then episodes with replacement within each
-drawn run, so both the seed-to-seed and the episode-to-episode variation reach the
-interval. With one run it reduces to the bootstrap over episodes. The probability of
+that run's per-episode scores, or (nested one level deeper) one group per run holding one
+group per **test family** (a family is one traffic seed range; family-to-family differences
+are larger than the episodes of one family suggest). The bootstrap is hierarchical ("over
+runs, then families, then episodes"): each replicate draws runs with replacement, then
+families within each drawn run, then episodes within each drawn family, so the seed-to-seed,
+family-to-family and episode-to-episode variation all reach the interval. With one run and
+one family it reduces to the bootstrap over episodes. The probability of
 improvement compares episodes: P(a random episode of X scores higher than a random episode
 of Y), ties counting one half (the Mann-Whitney U statistic over n x m pairs, as rliable's
 ``probability_of_improvement`` computes it over runs). Every interval is a 95% percentile
@@ -21,6 +24,7 @@ interval of :data:`REPLICATES` replicates with a fixed seed, so a table is repro
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +32,8 @@ REPLICATES = 2000
 LEVEL = 0.95
 SEED = 0
 
-Groups = Sequence[np.ndarray]
+#: Scores in groups: a list of per-episode arrays (runs), or of such lists (runs of families), nested freely.
+Groups = Sequence[Any]
 
 
 def iqm(values: np.ndarray) -> float:
@@ -42,21 +47,39 @@ def mean(values: np.ndarray) -> float:
     return float(np.mean(values))
 
 
-def _resample(groups: Groups, rng: np.random.Generator) -> np.ndarray:
-    """One hierarchical bootstrap replicate: runs with replacement, then episodes within each."""
+def _clean(groups: Any) -> Any:
+    """Leaves as float arrays, empty groups dropped (a group of empty groups too)."""
+    if isinstance(groups, np.ndarray) or (len(groups) and not isinstance(groups[0], list | tuple | np.ndarray)):
+        return np.asarray(groups, dtype=float)
+    out = [_clean(g) for g in groups]
+    return [g for g in out if len(g)]
+
+
+def _flatten(groups: Any) -> np.ndarray:
+    if isinstance(groups, np.ndarray):
+        return groups
+    return np.concatenate([_flatten(g) for g in groups])
+
+
+def _resample(groups: Any, rng: np.random.Generator) -> np.ndarray:
+    """One hierarchical bootstrap replicate: groups with replacement at each level, then episodes within each."""
+    if isinstance(groups, np.ndarray):
+        return groups[rng.integers(len(groups), size=len(groups))]
     picks = rng.integers(len(groups), size=len(groups))
-    return np.concatenate([groups[i][rng.integers(len(groups[i]), size=len(groups[i]))] for i in picks])
+    return np.concatenate([_resample(groups[i], rng) for i in picks])
 
 
 def bootstrap_ci(
     groups: Groups, statistic: Callable[[np.ndarray], float] = mean, replicates: int = REPLICATES, seed: int = SEED
 ) -> tuple[float, float, float]:
     """(statistic of all scores pooled, lower and upper 95% bound) by the hierarchical bootstrap."""
-    groups = [np.asarray(g, dtype=float) for g in groups if len(g)]
-    if not groups:
+    groups = _clean(list(groups))
+    if isinstance(groups, np.ndarray):
+        groups = [groups]
+    if not len(groups):
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    point = statistic(np.concatenate(groups))
+    point = statistic(_flatten(groups))
     draws = np.array([statistic(_resample(groups, rng)) for _ in range(replicates)])
     low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     return point, float(low), float(high)
@@ -77,12 +100,59 @@ def improvement_ci(
     x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED
 ) -> tuple[float, float, float]:
     """(P(X > Y), lower and upper 95% bound), X and Y resampled independently (hierarchical bootstrap)."""
-    x_groups = [np.asarray(g, dtype=float) for g in x_groups if len(g)]
-    y_groups = [np.asarray(g, dtype=float) for g in y_groups if len(g)]
-    if not x_groups or not y_groups:
+    x_groups, y_groups = _clean(list(x_groups)), _clean(list(y_groups))
+    x_groups = [x_groups] if isinstance(x_groups, np.ndarray) else x_groups
+    y_groups = [y_groups] if isinstance(y_groups, np.ndarray) else y_groups
+    if not len(x_groups) or not len(y_groups):
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    point = probability_of_improvement(np.concatenate(x_groups), np.concatenate(y_groups))
+    point = probability_of_improvement(_flatten(x_groups), _flatten(y_groups))
     draws = np.array([probability_of_improvement(_resample(x_groups, rng), _resample(y_groups, rng)) for _ in range(replicates)])
     low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     return point, float(low), float(high)
+
+
+def difference_ci(
+    x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED
+) -> tuple[float, float, float]:
+    """(mean of X - mean of Y, lower and upper 95% bound), X and Y resampled independently (hierarchical bootstrap)."""
+    x_groups, y_groups = _clean(list(x_groups)), _clean(list(y_groups))
+    x_groups = [x_groups] if isinstance(x_groups, np.ndarray) else x_groups
+    y_groups = [y_groups] if isinstance(y_groups, np.ndarray) else y_groups
+    if not len(x_groups) or not len(y_groups):
+        return float("nan"), float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    point = float(np.mean(_flatten(x_groups)) - np.mean(_flatten(y_groups)))
+    draws = np.array([np.mean(_resample(x_groups, rng)) - np.mean(_resample(y_groups, rng)) for _ in range(replicates)])
+    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+    return point, float(low), float(high)
+
+
+def family_prediction_interval(
+    families: Sequence[np.ndarray], replicates: int = REPLICATES, seed: int = SEED
+) -> tuple[float, float]:
+    """The 95% interval a *fresh* family's mean should fall in: a family drawn at random, then its episodes
+    resampled (what the mean of one more family of the same size would read), from ``families`` of one method."""
+    families = [np.asarray(f, dtype=float) for f in families if len(f)]
+    if not families:
+        return float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(replicates):
+        family = families[int(rng.integers(len(families)))]
+        draws.append(float(np.mean(family[rng.integers(len(family), size=len(family))])))
+    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+    return float(low), float(high)
+
+
+def leave_one_family_out(families: Sequence[np.ndarray]) -> tuple[int, int]:
+    """(families whose mean falls inside the prediction interval of the others, families checked): the check that
+    the interval holds on a family it did not see. Needs at least 3 families (else (0, 0))."""
+    families = [np.asarray(f, dtype=float) for f in families if len(f)]
+    if len(families) < 3:
+        return 0, 0
+    inside = 0
+    for i, family in enumerate(families):
+        low, high = family_prediction_interval(families[:i] + families[i + 1 :])
+        inside += low - 1e-12 <= float(np.mean(family)) <= high + 1e-12
+    return inside, len(families)

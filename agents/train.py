@@ -68,6 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eval-episodes", type=int, help="validation episodes per evaluation (default 30)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
     p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
+    p.add_argument("--privileged", action="store_true", help="allow env options that let SUMO drive or protect the ego "
+                   "(sumo_safety, autopilot); the run's results are marked privileged")  # fmt: skip
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -250,7 +252,7 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
         _value(args, "algo"), _value(args, "backend"), scenario, args.config,
         seed=_value(args, "seed"), total_timesteps=args.total_timesteps, n_envs=_value(args, "n_envs"),
         vec_env=_value(args, "vec_env"), checkpoint_freq=_value(args, "checkpoint_freq"),
-        eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"),
+        eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"), privileged=args.privileged,
     )  # fmt: skip
     run_dir = args.out if args.out is not None else run_dir_for(config)
     if run_dir.exists() and not run_dir.is_dir():
@@ -291,7 +293,8 @@ def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
             )
     if args.scenario is not None and load_scenario(args.scenario).spec != config.scenario:
         raise ConfigError(f"--resume {args.resume}: --scenario {args.scenario} is not the run's scenario {config.scenario}")
-    for flag, given in (("--config", args.config), ("--out", args.out), ("--force", args.force or None)):
+    for flag, given in (("--config", args.config), ("--out", args.out), ("--force", args.force or None),
+                        ("--privileged", args.privileged or None)):  # fmt: skip
         if given is not None:
             raise ConfigError(f"--resume {args.resume}: {flag} cannot be combined with --resume")
 

@@ -31,6 +31,9 @@ OBSERVATIONS = ("table1", "extended")
 MAX_DEMAND_SCALE = 10.0
 MAX_EPISODE_TIME = 3600.0
 SUMO_INTERFACES = ("auto", "libsumo", "traci")
+#: Env options that let the simulator drive or protect the ego, with their honest defaults: a result that sets one is
+#: privileged (marked in every table), and ``evaluate`` / ``train`` refuse them unless told ``--privileged``.
+PRIVILEGED_OPTIONS = {"sumo_safety": False, "autopilot": False}
 STEERING_MODES = ("lateral", "angle")
 
 
@@ -191,6 +194,11 @@ class EnvConfig:
     def substeps(self) -> int:
         """Simulator steps per env step."""
         return round(self.control_period / self.step_length)
+
+
+def privileged_options(env_options: Mapping[str, Any]) -> list[str]:
+    """The :data:`PRIVILEGED_OPTIONS` that ``env_options`` sets away from their honest defaults."""
+    return sorted(k for k, honest in PRIVILEGED_OPTIONS.items() if k in env_options and env_options[k] != honest)
 
 
 def from_mapping(cls: type[T], values: Mapping[str, Any], where: str = "") -> T:

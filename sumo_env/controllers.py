@@ -12,12 +12,22 @@ name                     what it does                                           
 ``lane-follower``        keeps the route lane's centre at 7 m/s, a time gap to the   no
                          car ahead, yields to converging traffic
 ``lane-follower-tuned``  the same at 11 m/s (its best speed on the SUMO roundabout)  no
+``map-limit``            the lane follower at the limit of the lane it is on and     no: reads the limits from
+                         slowing ahead of a slower next lane, read from the          the extended observation
+                         extended observation (road signs, the map)                  (road signs, the map)
+``no-yield``             adversarial: car-following at the map's limits, never       no
+                         gives way (tests that the score punishes it)
+``late-yield``           adversarial: as map-limit, but gives way only to a car      no
+                         under 1.5 s from crossing its path
 ``speed-limit``          the lane follower at each lane's speed limit, slowing       yes: reads the limits,
                          ahead of a slower next lane                                 which Table I lacks
 ``sumo-driver``          SUMO's own car-following and right-of-way model drives the  yes: all of SUMO's
                          ego on its route (SUMO only; the human reference)           state
 ``reckless``             full throttle, no steering (tests)                          no
 =======================  ==========================================================  ==========
+
+``map-limit``, ``no-yield`` and ``late-yield`` need ``observation="extended"`` (their
+:func:`env_options_for`); the others read Table I only, and any observation that has it.
 
 A privileged driver reads the env itself (its last :class:`~sumo_env.frame.Frame`), so it
 is a reference to compare with, never a result a policy acting from the observation could
@@ -72,12 +82,14 @@ class LaneFollower:
         self.centering_time = centering_time
         self.corridor = corridor
         self.yield_time = yield_time
+        #: The extended observation's context row sits between the ego row and the neighbours.
+        self.first_row = 2 if config.observation == "extended" else 1
 
     def desired_speed(self, obs: np.ndarray) -> float:
         pos, spd = self.config.position_scale, self.config.speed_scale
         speed = float(obs[0, 3]) * spd
         desired = self.target_speed
-        for row in obs[1:]:
+        for row in obs[self.first_row :]:
             if row[0] < 0.5:
                 continue
             dx, dy = row[1] * pos, row[2] * pos
@@ -126,10 +138,54 @@ class SpeedLimitDriver(LaneFollower):
         frame = self.env.unwrapped.last_frame
         if frame is not None:
             ego = frame.ego
-            ahead = ego.next_speed_limit or ego.speed_limit
-            reach = math.sqrt(ahead * ahead + 2.0 * self.COMFORT_DECEL * max(0.0, ego.lane_end_distance - 2.0))
-            self.target_speed = min(ego.speed_limit, reach)
+            self.target_speed = limit_speed(ego.speed_limit, ego.next_speed_limit, ego.lane_end_distance, self.COMFORT_DECEL)
         return super().desired_speed(obs)
+
+
+def limit_speed(speed_limit: float, next_speed_limit: float, lane_end_distance: float, decel: float) -> float:
+    """The speed to drive now: the lane's limit, or less, so that braking at ``decel`` m/s^2 reaches the next lane's
+    (lower) limit where the lane ends (2 m before it)."""
+    ahead = next_speed_limit or speed_limit
+    reach = math.sqrt(ahead * ahead + 2.0 * decel * max(0.0, lane_end_distance - 2.0))
+    return min(speed_limit, reach)
+
+
+class MapLimitDriver(LaneFollower):
+    """The lane follower at the limit of the lane it is on, slowing ahead of a slower next lane, with every figure
+    read from the extended observation's context row (the limits of road signs and the map, and the distance to the
+    lane's end): the honest, non-privileged counterpart of :class:`SpeedLimitDriver`."""
+
+    privileged = False
+    env_options = {"observation": "extended"}
+    COMFORT_DECEL = 2.0
+
+    def __init__(self, config: EnvConfig, yield_time: float = 3.0):
+        if config.observation != "extended":
+            raise ConfigError(f"{type(self).__name__} reads the extended observation: make the env with observation='extended'")
+        super().__init__(config, yield_time=yield_time)
+
+    def desired_speed(self, obs: np.ndarray) -> float:
+        context = obs[1]
+        spd, pos = self.config.speed_scale, self.config.position_scale
+        self.target_speed = limit_speed(float(context[1]) * spd, float(context[2]) * spd, float(context[3]) * pos,
+                                        self.COMFORT_DECEL)  # fmt: skip
+        return super().desired_speed(obs)
+
+
+class NoYieldDriver(MapLimitDriver):
+    """Adversarial: car-following at the map's limits that never gives way to converging traffic (a ring car)."""
+
+    def __init__(self, config: EnvConfig):
+        super().__init__(config, yield_time=0.0)
+
+
+class LateYieldDriver(MapLimitDriver):
+    """Adversarial: the map-limit driver that gives way only to a car under :data:`LATE_YIELD_TIME` s from its path."""
+
+    LATE_YIELD_TIME = 1.5
+
+    def __init__(self, config: EnvConfig):
+        super().__init__(config, yield_time=self.LATE_YIELD_TIME)
 
 
 class _Constant:
@@ -169,12 +225,19 @@ CONTROLLERS: dict[str, Any] = {
     "standstill": Standstill,
     "lane-follower": LaneFollower,
     "lane-follower-tuned": LaneFollower,
+    "map-limit": MapLimitDriver,
+    "no-yield": NoYieldDriver,
+    "late-yield": LateYieldDriver,
     "speed-limit": SpeedLimitDriver,
     "sumo-driver": SimulatorDriver,
     "reckless": Reckless,
 }
-#: The baselines of ``evaluate --baselines``, in table order.
-BASELINES = ("standstill", "lane-follower", "lane-follower-tuned", "speed-limit", "sumo-driver")
+#: The baselines of ``evaluate --baselines``, in table order: trivial, honest, adversarial (written to exploit the
+#: score: they must rank below the honest ones), privileged.
+BASELINES = ("standstill", "lane-follower", "lane-follower-tuned", "map-limit", "no-yield", "late-yield", "speed-limit",
+             "sumo-driver")  # fmt: skip
+#: The baselines written to exploit the score (never giving way, giving way at the last moment).
+ADVERSARIAL = ("no-yield", "late-yield")
 #: The lane follower's speed in "lane-follower-tuned" (m/s): the best of 6-12 m/s by driving score on 100
 #: validation episodes of the SUMO roundabout (python -m tools.tune_lane_follower; docs/results.md).
 TUNED_SPEED = 11.0
@@ -202,4 +265,6 @@ def make_controller(name: str, env: Any) -> Any:
         return SpeedLimitDriver(config, env)
     if name == "sumo-driver" and not config.autopilot:
         raise ConfigError("controller 'sumo-driver' needs an env made with autopilot=True (SUMO drives the ego)")
+    if name in ("map-limit", "no-yield", "late-yield"):
+        return CONTROLLERS[name](config)
     return CONTROLLERS[name]()

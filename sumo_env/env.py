@@ -14,7 +14,7 @@ from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping
 from sumo_env.errors import ConfigError, UsageError
-from sumo_env.frame import Frame, collision_at_fault, leader
+from sumo_env.frame import Frame, collision_at_fault, leader, right_of_way_violation
 from sumo_env.render import info_text, overlay_text
 from sumo_env.scenarios import Scenario
 
@@ -39,7 +39,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     :mod:`sumo_env.reward`.
 
     **Termination**: collision (reported on the step it happens), arrival at the target
-    exit, or running out of a lane that cannot continue the route. **Truncation**: the
+    exit, running out of a lane that cannot continue the route, or leaving the road. **Truncation**: the
     scenario's ``max_time`` (or ``max_episode_time``), or SUMO teleporting the stuck ego.
 
     **Arguments** (``gym.make`` keywords): every field of
@@ -54,7 +54,9 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     (rad, to the lane), ``leader_gap`` / ``leader_speed`` (vehicle ahead in the lane, None if
     none; :func:`sumo_env.frame.leader`), ``speed``, ``speed_limit``,
     ``acceleration``, ``vsp``, ``collided``, ``collision_at_fault`` (None without a collision;
-    :func:`sumo_env.frame.collision_at_fault`), ``arrived``, ``wrong_lane``, ``off_road``, ``teleported``,
+    :func:`sumo_env.frame.collision_at_fault`: right of way first), ``right_of_way_violation`` (the ego entered a
+    conflict area it must give way in ahead of a priority vehicle under :data:`sumo_env.frame.YIELD_GAP` s away;
+    :func:`sumo_env.frame.right_of_way_violation`) and ``right_of_way_gap`` (that vehicle's seconds), ``arrived``, ``wrong_lane``, ``off_road``, ``teleported``,
     ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
     backend's episode facts (``entry``, ``exit``, ``route``...).
 
@@ -121,7 +123,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
         self._previous_action = applied
         vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
-        terminated = frame.collided or frame.arrived or frame.wrong_lane
+        terminated = frame.collided or frame.arrived or frame.wrong_lane or frame.off_road
         truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
         before = self._frame
         previous = before.progress / before.route_length if before.route_length > 0 else 0.0
@@ -165,6 +167,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             "vsp": vsp if vsp is not None else 0.0,
             "collided": frame.collided,
             "collision_at_fault": collision_at_fault(frame),
+            "right_of_way_violation": right_of_way_violation(frame),
+            "right_of_way_gap": frame.right_of_way_gap,
             "arrived": frame.arrived,
             "wrong_lane": frame.wrong_lane,
             "off_road": frame.off_road,

@@ -95,6 +95,14 @@ class Frame(NamedTuple):
     """Distance driven along the route since the start of the episode (m)."""
     route_length: float = 0.0
     """Length of the ego's route (m)."""
+    right_of_way_gap: float = math.inf
+    """Set on the step the ego entered a conflict area where it must give way (a junction link that yields, e.g. a
+    roundabout entry joining the ring): the seconds the nearest vehicle with priority over it, coming towards the
+    conflict point and behind the ego, needed to reach that point at its speed (0 if it was in the area already);
+    inf when the ego entered no such area during the step, or no priority vehicle was coming (:data:`YIELD_GAP`)."""
+    collision_must_yield: bool | None = None
+    """On a collision in a junction's conflict area: True when the ego had to give way to the vehicle it collided
+    with, False when that vehicle had to give way to the ego; None for every other collision (and without one)."""
 
 
 #: Bumper-to-bumper correction of :func:`leader` gaps: both backends place vehicles so that the
@@ -135,7 +143,13 @@ STANDING_SPEED = 0.5
 def collision_at_fault(frame: Frame) -> bool | None:
     """On a collision frame: whether the ego caused it (None when the frame has no collision).
 
-    The rule of nuPlan's closed-loop metrics, from the frame alone (both backends): the
+    **Right of way first**: a collision in a junction's conflict area between the ego and a
+    vehicle one of them had to give way to (:attr:`Frame.collision_must_yield`, which the
+    backend reads from the road's priorities) is the fault of the one that had to give way,
+    whoever struck whom: an ego that enters the ring in front of a ring car and is hit in the
+    side is at fault, and so is one that stands in the ring car's path.
+
+    Otherwise the rule of nuPlan's closed-loop metrics, from the frame alone (both backends): the
     ego is *not* at fault when it was standing (under :data:`STANDING_SPEED`), or when the
     other vehicle, the nearest one, drove into it: the ego is ahead of it along the other's
     heading while the other is not ahead of the ego along the ego's heading (rear-ended,
@@ -144,6 +158,8 @@ def collision_at_fault(frame: Frame) -> bool | None:
     """
     if not frame.collided:
         return None
+    if frame.collision_must_yield is not None:
+        return frame.collision_must_yield
     ego = frame.ego
     if ego.speed < STANDING_SPEED or not frame.neighbours:
         return ego.speed >= STANDING_SPEED
@@ -152,6 +168,18 @@ def collision_at_fault(frame: Frame) -> bool | None:
     ego_ahead_of_other = dx * math.cos(other[7]) + dy * math.sin(other[7]) > 0.0
     other_ahead_of_ego = -dx * math.cos(ego.heading) - dy * math.sin(ego.heading) > 0.0
     return not (ego_ahead_of_other and not other_ahead_of_ego)
+
+
+#: Entering a conflict area where the ego must give way while a priority vehicle is less than this many seconds
+#: from the conflict point is a right-of-way violation (:func:`right_of_way_violation`): a car coming round the
+#: ring at 8.3 m/s is then under 17 m away. SUMO's own drivers accept gaps down to about 1 s (its jmTimegapMinor);
+#: 2 s leaves that margin, so that a driver who merely takes a tight gap is not the one punished.
+YIELD_GAP = 2.0
+
+
+def right_of_way_violation(frame: Frame, gap: float = YIELD_GAP) -> bool:
+    """The ego entered a conflict area it must give way in while a priority vehicle was under ``gap`` seconds away."""
+    return frame.right_of_way_gap < gap
 
 
 #: A vehicle counts as in the ego's path when its centre line is this close (m) to the ego's: two 1.8 m

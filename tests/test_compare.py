@@ -9,13 +9,19 @@ from agents.ahp import PAPER_WEIGHTS
 from sumo_env.errors import ConfigError
 
 
-def _result(label, scores, successes, controller=None, privileged=False, total=0.9, collision=1.0, seed=0):
-    records = [{"driving_score": s, "success": ok} for s, ok in zip(scores, successes, strict=True)]
+def _result(label, scores, successes, controller=None, privileged=False, total=0.9, collision=1.0, seed=0, events=None,
+            family=None):  # fmt: skip
+    events = events or [0] * len(scores)
+    records = [{"driving_score": s, "success": ok, "at_fault_collision": bool(e == 1), "right_of_way_violations": e // 2}
+               for s, ok, e in zip(scores, successes, events, strict=True)]  # fmt: skip
     return {
         "label": label, "controller": controller, "privileged": privileged, "backend": "sumo", "scenario": "roundabout",
-        "seed": seed, "weights": PAPER_WEIGHTS, "total": total, "driving_score": sum(scores) / len(scores),
+        "seed": seed if family is None else family, "weights": PAPER_WEIGHTS, "total": total,
+        "driving_score": sum(scores) / len(scores),
         "indicators": {"collision": collision, "lane_centering": 1.0, "efficiency": 0.5, "comfort": 0.9, "energy": 0.9},
-        "collisions_at_fault": 0, "collisions_not_at_fault": 1, "episode_records": records,
+        "collisions_at_fault": sum(e == 1 for e in events), "collisions_not_at_fault": 1,
+        "right_of_way_violations": sum(e // 2 for e in events), "episode_records": records,
+        "model": None if controller else f"runs/{label}-s{seed}", "train_seed": None if controller else seed,
     }  # fmt: skip
 
 
@@ -33,12 +39,12 @@ def test_headline_leads_table_iii_follows_and_the_maximum_is_bold():
     header = text.splitlines()[0]
     assert header.index("success") < header.index("driving score") < header.index("collision (eq. 13)")
     ppo = next(line for line in text.splitlines() if line.startswith("| ppo |"))
-    assert "| ppo | 2 | 20 | **100.0%** | **0.8500 [" in ppo and "**0.9400 [0.9300, 0.9500]**" in ppo  # total: max, bold
+    assert "| ppo | 2 x 1 | 20 | 0.0 | **100.0%** | **0.8500 [" in ppo and "**0.9400 [0.9300, 0.9500]**" in ppo  # max: bold
     standstill = next(line for line in text.splitlines() if line.startswith("| standstill |"))
     assert "| 0.0000 |" in standstill and "0.8570" in standstill and "**0.8570" not in standstill  # the minimum: not bold
     privileged = next(line for line in text.splitlines() if line.startswith("| speed-limit *(privileged)* |"))
     assert "**" not in privileged.replace("*(privileged)*", "")  # never bolded, though highest
-    assert "| ppo over ... | **1.000 [1.000, 1.000]** (beats) | 0.000 [0.000, 0.000] |" in text
+    assert "| ppo over ... | 0.000 [0.000, 0.000] | **1.000 [1.000, 1.000]** (beats) |" in text  # speed-limit ranks first
 
 
 def test_results_scored_with_other_weights_are_not_averaged(tmp_path):
@@ -75,3 +81,43 @@ def test_a_real_round_trip_through_files(tmp_path):
     saved = json.loads((tmp_path / "cmp" / "compare.json").read_text())
     assert saved["rows"]["ppo"]["improvement"]["lane-follower"][0] == 1.0
     assert (tmp_path / "cmp" / "compare.png").stat().st_size > 5000
+
+
+def test_rows_are_ranked_safety_first_and_a_less_safe_row_never_beats():
+    """A driver that scores higher but causes more safety events (a no-yield driver) ranks below and beats nobody."""
+    honest = _result("map-limit", [0.85] * 100, [True] * 100, controller="map-limit")
+    reckless = _result("fast", [0.95] * 96 + [0.0] * 4, [True] * 96 + [False] * 4, events=[0] * 96 + [1, 1, 2, 2])
+    table = compare.table_from_results([reckless, honest])
+    assert list(table["rows"]) == ["map-limit", "fast"]  # safety first, though its driving score is higher
+    fast = table["rows"]["fast"]
+    assert fast["safety_rate"][0] == 40.0 and fast["improvement"]["map-limit"][1] > 0.5
+    assert fast["beats"]["map-limit"] is False
+    assert "(less safe)" in compare.markdown(table) and "(beats)" not in compare.markdown(table)
+    safe = _result("safe", [0.95] * 100, [True] * 100)
+    assert compare.table_from_results([safe, honest])["rows"]["safe"]["beats"]["map-limit"] is True
+
+
+def test_families_are_a_level_of_the_bootstrap_and_a_fresh_family_is_checked():
+    """Five families of one baseline: the interval spans their spread, and the leave-one-out check is reported."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    families = [_result("lf", list(np.clip(rng.normal(0.8 + 0.02 * f, 0.05, 100), 0, 1)), [True] * 100,
+                        controller="lane-follower", family=f) for f in range(5)]  # fmt: skip
+    row = compare.table_from_results(families)["rows"]["lf"]
+    assert (row["n"], row["families"], row["episodes"]) == (1, 5, 500)
+    pooled = compare.stats.bootstrap_ci([np.concatenate([np.array([e["driving_score"] for e in r["episode_records"]])
+                                                         for r in families])])  # fmt: skip
+    assert row["driving_score"][2] - row["driving_score"][1] > pooled[2] - pooled[1]  # families widen it
+    inside, total = row["families_inside"]
+    assert total == 5 and 0 <= inside <= 5
+    assert "fresh-family check" in compare.markdown(compare.table_from_results(families))
+
+
+def test_an_eval_json_from_before_the_right_of_way_rules_is_refused(tmp_path):
+    old = _result("ppo", [0.5], [True])
+    del old["right_of_way_violations"]
+    path = tmp_path / "eval.json"
+    path.write_text(json.dumps(old))
+    with pytest.raises(ConfigError, match="before the right-of-way rules"):
+        compare.compare([path])

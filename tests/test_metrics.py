@@ -8,13 +8,14 @@ from agents.metrics import EpisodeRecorder, aggregate, collision_score, markdown
 
 def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0,
           offset=0.0, heading=0.0, gap=None, leader_speed=None, progress=0.0, route_length=100.0, at_fault=None,
-          off_road=False, speed_limit=10.0):  # fmt: skip
+          off_road=False, speed_limit=10.0, right_of_way_violation=False):  # fmt: skip
     return {
         "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
         "collided": collided, "arrived": arrived, "speed": speed, "ttc": ttc, "time": time,
         "lane_offset": offset, "lane_width": 3.5, "heading_error": heading, "leader_gap": gap, "leader_speed": leader_speed,
         "progress": progress, "route_length": route_length, "off_road": off_road, "speed_limit": speed_limit,
         "collision_at_fault": (True if at_fault is None else at_fault) if collided else None,
+        "right_of_way_violation": right_of_way_violation,
     }  # fmt: skip
 
 
@@ -107,10 +108,22 @@ def test_standing_still_rolling_a_little_an_at_fault_collision_or_leaving_the_ro
     assert _episode([_info(progress=80.0), _info(progress=90.0, off_road=True)]).driving_score == 0.0
 
 
-def test_a_collision_the_ego_did_not_cause_keeps_partial_credit():
+def test_a_collision_the_ego_did_not_cause_keeps_partial_credit_times_the_collision_penalty():
     e = _episode([_info(progress=40.0), _info(progress=50.0, collided=True, at_fault=False)])
     assert not e.at_fault_collision and e.not_at_fault_collision and not e.success
-    assert e.driving_score == pytest.approx(0.5 * (5 * 0.5 + 5 * 1.0 + 2 * 1.0 + 0.9 + 1.0) / 14)
+    assert e.driving_score == pytest.approx(0.60 * 0.5 * (5 * 0.5 + 5 * 1.0 + 2 * 1.0 + 0.9 + 1.0) / 14)
+
+
+def test_each_right_of_way_violation_multiplies_the_score_by_070_and_counts_as_a_safety_event():
+    clean = _episode([_info(progress=50.0), _info(progress=100.0, arrived=True)])
+    once = _episode([_info(progress=50.0, right_of_way_violation=True), _info(progress=100.0, arrived=True)])
+    twice = _episode([_info(progress=50.0, right_of_way_violation=True),
+                      _info(progress=100.0, arrived=True, right_of_way_violation=True)])  # fmt: skip
+    assert once.success and once.right_of_way_violations == 1 and twice.right_of_way_violations == 2
+    assert once.driving_score == pytest.approx(0.70 * clean.driving_score)
+    assert twice.driving_score == pytest.approx(0.70**2 * clean.driving_score)
+    result = aggregate([clean, once, twice], PAPER_WEIGHTS)
+    assert result["right_of_way_violations"] == 3 and result["safety_events_per_1000"] == pytest.approx(1000.0)
 
 
 def test_an_episode_that_arrives_after_a_collision_is_no_success():

@@ -13,7 +13,8 @@ PERFECT = {"efficient": 1.0, "comfort": 1.0, "energy": 1.0, "lane_centering": 1.
 
 
 class _Scripted(gym.Env):
-    """Replays a list of (progress, rewards, ttc, collided, at_fault, arrived) steps on a 100 m route."""
+    """Replays a list of (progress, rewards, ttc, collided, at_fault, arrived[, right-of-way violation]) steps on a 100 m
+    route."""
 
     observation_space = gym.spaces.Box(-1, 1, (1,))
     action_space = gym.spaces.Box(-1, 1, (2,))
@@ -26,10 +27,11 @@ class _Scripted(gym.Env):
         return np.zeros(1, np.float32), {"progress": 0.0, "route_length": 100.0}
 
     def step(self, action):
-        progress, rewards, ttc, collided, at_fault, arrived = self.steps[self.k]
+        progress, rewards, ttc, collided, at_fault, arrived, *violation = self.steps[self.k]
         self.k += 1
         info = {"progress": progress, "route_length": 100.0, "rewards": rewards, "ttc": ttc, "collided": collided,
-                "collision_at_fault": at_fault, "is_success": arrived and not collided}  # fmt: skip
+                "collision_at_fault": at_fault, "is_success": arrived and not collided,
+                "right_of_way_violation": bool(violation and violation[0])}  # fmt: skip
         done = collided or arrived or self.k == len(self.steps)
         return np.zeros(1, np.float32), -99.0, done, False, info
 
@@ -59,7 +61,7 @@ def test_each_step_costs_its_quality_loss_and_an_at_fault_collision_costs_an_epi
     ttc_loss = (1.0 - scores.step_quality(PERFECT, 0.0)) / REFERENCE_STEPS
     assert _return(crash) == pytest.approx(0.6 - ttc_loss - COLLISION_COST)
     rear_ended = [(50.0, PERFECT, 10.0, False, False, False), (50.0, PERFECT, 10.0, True, False, False)]
-    assert _return(rear_ended) == pytest.approx(0.5)  # not at fault: no collision cost
+    assert _return(rear_ended) == pytest.approx(0.5 - 0.4)  # not at fault: what its 0.60 multiplier takes
 
 
 def test_standing_still_has_a_negative_return():
@@ -70,3 +72,9 @@ def test_standing_still_has_a_negative_return():
 def test_an_unknown_objective_is_refused():
     with pytest.raises(ConfigError, match="objective must be one of"):
         runconfig.build("ppo", "sumo", load_scenario("tiny"), {"objective": "speed"})
+
+
+def test_a_right_of_way_violation_costs_what_its_multiplier_takes_from_an_episode():
+    clean = [(50.0, PERFECT, 10.0, False, False, False), (100.0, PERFECT, 10.0, False, False, True)]
+    violated = [(50.0, PERFECT, 10.0, False, False, False, True), (100.0, PERFECT, 10.0, False, False, True)]
+    assert _return(clean) - _return(violated) == pytest.approx(1.0 - scores.INFRACTION_PENALTIES["right_of_way_violation"])

@@ -20,8 +20,11 @@ STATE_POOL_SIZE = 4
 STATE_POOL_SPACING = 5.0
 #: Every this many unseeded resets the pool moves on (the newest state simulated on, over the oldest).
 POOL_REFRESH_EVERY = 4
-#: Seeds drawn for an unseeded first reset are below this (SUMO's seed is a signed 32-bit integer).
+#: Simulator seeds are below this (SUMO's seed is a signed 32-bit integer).
 MAX_SIMULATOR_SEED = 2**31 - 1
+#: An unseeded first reset draws its simulator seed below this: the training range of the seed partition
+#: (``agents.seeds.TRAIN_SEED_LIMIT``, tested equal), so an unseeded env never meets a test episode.
+UNSEEDED_SEED_LIMIT = 1_000_000
 
 
 class PoolHost(Protocol):
@@ -60,7 +63,7 @@ class StatePool:
     def begin_episode(self, seed: int | None, rng: np.random.Generator) -> None:
         """Load the traffic state an episode starts from (re-warming on a seed or at the first reset)."""
         if self.seed is None or seed is not None:
-            self._fill(int(seed) if seed is not None else int(rng.integers(MAX_SIMULATOR_SEED)))
+            self._fill(int(seed) if seed is not None else int(rng.integers(UNSEEDED_SEED_LIMIT)))
         else:
             self._unseeded_resets += 1
             if self._unseeded_resets % POOL_REFRESH_EVERY == 0:

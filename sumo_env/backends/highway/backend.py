@@ -14,9 +14,9 @@ from sumo_env.action import Command, integrate_speed
 from sumo_env.backends.base import WRONG_LANE_HORIZON
 from sumo_env.backends.highway import control
 from sumo_env.backends.highway.render import Viewer, road_geometry
-from sumo_env.backends.highway.road import Edge, build_road, edge, edge_name, lanes_of
+from sumo_env.backends.highway.road import RING_NODES, Edge, build_road, edge, edge_name, lanes_of
 from sumo_env.backends.highway.route import RoutePosition, RouteTracker, route_edges
-from sumo_env.backends.highway.traffic import SPAWN_CLEARANCE, Traffic
+from sumo_env.backends.highway.traffic import SPAWN_CLEARANCE, Traffic, entry_geometry, in_lane, is_entry_lane
 from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError, UsageError
@@ -58,6 +58,8 @@ class HighwayBackend:
         self._route: RouteTracker | None = None
         self._position: RoutePosition | None = None
         self._route_length = 0.0
+        self._inside = False
+        """The ego was in a conflict area it must give way in after the last simulation step."""
         self._time = 0.0
         self._episode: dict[str, Any] = {}
         self._last: Frame | None = None
@@ -127,6 +129,7 @@ class HighwayBackend:
             "simulator_seed": self.pool.seed,
         }
         self._position = tracker.update(ego.position)
+        self._inside = self._in_conflict_area()
         self._last = self._frame(collided=False, arrived=False, acceleration=0.0)
         return self._last
 
@@ -144,6 +147,7 @@ class HighwayBackend:
         road, ego, tracker = self._road, self._ego, self._route
         speed0 = float(ego.speed)
         collided = reached = False
+        gap = math.inf
         for _ in range(self.config.substeps):
             target_speed = integrate_speed(float(ego.speed), command.acceleration, self.dt, self.config.max_speed)
             ego.action = {
@@ -161,8 +165,13 @@ class HighwayBackend:
             reached = self._position.progress >= self._route_length
             if collided or reached:
                 break
+            inside = self._in_conflict_area()
+            if inside and not self._inside:  # the ego enters a conflict area it must give way in
+                gap = min(gap, self._priority_gap())
+            self._inside = inside
         arrived = reached and not collided
-        frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period)
+        frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period,
+                            gap=gap)  # fmt: skip
         self._last = None if (collided or arrived or frame.wrong_lane) else frame
         return frame
 
@@ -177,7 +186,67 @@ class HighwayBackend:
             control.lane_curvature(target, s_t), ego.LENGTH,
         )  # fmt: skip
 
-    def _frame(self, collided: bool, arrived: bool, acceleration: float) -> Frame:
+    # ------------------------------------------------------------ right of way
+    def _in_conflict_area(self) -> bool:
+        """The ego is on a roundabout entry lane past its yield point (its body reaches the ring's lanes)."""
+        ego = self._ego
+        index = ego.lane_index
+        if index is None or not is_entry_lane(index):
+            return False
+        line, _ring = entry_geometry(self._road.network, index, ego.LENGTH)
+        return float(ego.lane.local_coordinates(ego.position)[0]) > line
+
+    def _priority_vehicles(self, index: tuple) -> list[tuple[Any, float]]:
+        """(vehicle, metres it has to go along the ring to the merge point) of every vehicle on the ring lanes before
+        entry lane ``index``'s merge node that drives through that node (not one that leaves the ring before it)."""
+        network = self._road.network
+        node = index[1]
+        _line, ring_lanes = entry_geometry(network, index, self._ego.LENGTH)
+        out = []
+        for v in self._road.vehicles:
+            if v is self._ego:
+                continue
+            for ring, before in ring_lanes:
+                s_v, lat_v = ring.local_coordinates(v.position)
+                if not in_lane(ring, v, s_v, lat_v):
+                    continue
+                route = [r[:2] for r in (getattr(v, "route", None) or [])]
+                through = before == 0.0 or any(e[1] == node and e[0] in RING_NODES for e in route)
+                if through:
+                    out.append((v, before + ring.length - float(s_v)))
+                break
+        return out
+
+    def _priority_gap(self) -> float:
+        """Seconds the nearest priority vehicle behind the ego needs to reach the merge point of the ego's entry."""
+        ego = self._ego
+        lane = ego.lane
+        to_go = float(lane.length) - float(lane.local_coordinates(ego.position)[0])
+        gap = math.inf
+        for v, distance in self._priority_vehicles(ego.lane_index):
+            if distance > to_go:  # behind the ego along the merge (one ahead of it the ego follows)
+                gap = min(gap, distance / max(float(v.speed), 0.1))
+        return gap
+
+    def _collision_must_yield(self) -> bool | None:
+        """Whether the ego had to give way to the car it collided with (True), that car to the ego (False), or neither."""
+        ego, road = self._ego, self._road
+        crashed = [v for v in road.vehicles if v is not ego and v.crashed]
+        if not crashed:
+            return None
+        other = min(crashed, key=lambda v: float(np.linalg.norm(v.position - ego.position)))
+        if self._in_conflict_area() and any(v is other for v, _d in self._priority_vehicles(ego.lane_index)):
+            return True
+        index = other.lane_index
+        if index is not None and is_entry_lane(index):
+            line, _ring = entry_geometry(road.network, index, other.LENGTH)
+            if float(other.lane.local_coordinates(other.position)[0]) > line:
+                ring_lanes = [ring for ring, _before in entry_geometry(road.network, index, other.LENGTH)[1]]
+                if any(road.network.get_lane(ego.lane_index) is ring for ring in ring_lanes):
+                    return False
+        return None
+
+    def _frame(self, collided: bool, arrived: bool, acceleration: float, gap: float = math.inf) -> Frame:
         ego, position = self._ego, self._position
         lane, s, lat = position.lane, position.s, position.lateral
         speed = float(ego.speed)
@@ -199,6 +268,7 @@ class HighwayBackend:
             time=self._time, ego=ego_state, neighbours=neighbours, ttc=0.0 if collided else ttc,
             collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived), off_road=bool(off_road),
             progress=min(position.progress, self._route_length), route_length=self._route_length,
+            right_of_way_gap=gap, collision_must_yield=self._collision_must_yield() if collided else None,
         )  # fmt: skip
 
     def episode_info(self) -> dict[str, Any]:

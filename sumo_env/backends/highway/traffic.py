@@ -73,11 +73,6 @@ class HumanDriver(IDMVehicle):
 
     #: (network, lane index, next edge) -> lane id taken on the next edge; the geometry never changes.
     _next_ids: weakref.WeakKeyDictionary[RoadNetwork, dict[tuple, int]] = weakref.WeakKeyDictionary()
-    #: (network, entry lane index) -> (position s of its yield point, [(ring lane arriving at its end, distance from
-    #: that lane's end to the merge point)]).
-    _yields: weakref.WeakKeyDictionary[RoadNetwork, dict[tuple, tuple[float, list[tuple[Any, float]]]]] = (
-        weakref.WeakKeyDictionary()
-    )
 
     def act(self, action: dict | str | None = None) -> None:
         """IDMVehicle.act with the leader found along the route (:meth:`leader_on_route`)."""
@@ -123,7 +118,7 @@ class HumanDriver(IDMVehicle):
                 continue  # too far, or behind: never a leader (cheap test before the lane projections)
             for lane, offset in lanes:
                 s_v, lat_v = lane.local_coordinates(v.position)
-                if not _in_lane(lane, v, s_v, lat_v):
+                if not in_lane(lane, v, s_v, lat_v):
                     continue
                 s_v += offset
                 if s <= s_v < best_s:
@@ -136,7 +131,7 @@ class HumanDriver(IDMVehicle):
 
     def _yield_point(self, network: RoadNetwork, lane_index: tuple, s: float) -> float | None:
         """On an entry lane whose merge with the ring is not free: where to stop (a gap in ``s`` coordinates)."""
-        if not (lane_index[1] in RING_NODES and lane_index[0] not in RING_NODES):
+        if not is_entry_lane(lane_index):
             return None
         line, ring_lanes = self._entry_geometry(network, lane_index)
         lane = network.get_lane(lane_index)
@@ -150,7 +145,7 @@ class HumanDriver(IDMVehicle):
             for ring, before in ring_lanes:
                 s_v, lat_v = ring.local_coordinates(v.position)
                 to_go = before + ring.length - s_v  # along the ring to the merge point
-                if not (-v.LENGTH <= to_go <= YIELD_LOOKBACK and -v.LENGTH <= s_v) or not _in_lane(ring, v, s_v, lat_v):
+                if not (-v.LENGTH <= to_go <= YIELD_LOOKBACK and -v.LENGTH <= s_v) or not in_lane(ring, v, s_v, lat_v):
                     continue
                 arrival = to_go / max(float(v.speed), 0.1)
                 if arrival < clear_time + CRITICAL_GAP:
@@ -159,28 +154,7 @@ class HumanDriver(IDMVehicle):
         return None
 
     def _entry_geometry(self, network: RoadNetwork, lane_index: tuple) -> tuple[float, list[tuple[Any, float]]]:
-        """(the yield point: the last position on the entry lane whose car body stays clear of the ring,
-        the ring lanes of the two segments before the entry's merge node, each with its distance to it)."""
-        cache = self._yields.setdefault(network, {})
-        if lane_index not in cache:
-            lane = network.get_lane(lane_index)
-            node = lane_index[1]
-            last = [(start, ln) for start, tos in network.graph.items() if start in RING_NODES
-                    for end, lanes in tos.items() if end == node for ln in lanes]  # fmt: skip
-            ring_lanes = [(ln, 0.0) for _start, ln in last]
-            for start, ln in last:
-                ring_lanes += [(before, ln.length) for s0, tos in network.graph.items() if s0 in RING_NODES
-                               for end, lanes in tos.items() if end == start for before in lanes]  # fmt: skip
-            line = 0.0
-            for s in np.arange(lane.length, 0.0, -0.5):
-                point = lane.position(float(s), 0.0)
-                clear = all(abs(ring.local_coordinates(point)[1]) > ring.width_at(0.0) / 2 + self.LENGTH / 2 + STOP_MARGIN
-                            for ring, _before in ring_lanes)  # fmt: skip
-                if clear:
-                    line = float(s)
-                    break
-            cache[lane_index] = (line, ring_lanes)
-        return cache[lane_index]
+        return entry_geometry(network, lane_index, self.LENGTH)
 
     def _lanes_ahead(self, network: RoadNetwork, lane_index: tuple, s: float) -> list[tuple[Any, float]]:
         """``[(lane, offset of its start in the first lane's coordinates)]``: the lane, then the route's next ones
@@ -210,6 +184,43 @@ class HumanDriver(IDMVehicle):
                 end = network.get_lane(lane_index).position(network.get_lane(lane_index).length, 0.0)
                 cache[key] = min(range(len(ahead)), key=lambda i: float(np.linalg.norm(ahead[i].position(0.0, 0.0) - end)))
         return cache[key]
+
+
+#: (network, entry lane index, car length) -> :func:`entry_geometry`; the geometry never changes.
+_ENTRY_GEOMETRY: weakref.WeakKeyDictionary[RoadNetwork, dict[tuple, tuple[float, list[tuple[Any, float]]]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def is_entry_lane(lane_index: tuple) -> bool:
+    """A lane that joins a roundabout's ring from outside it (where a driver must give way)."""
+    return lane_index[1] in RING_NODES and lane_index[0] not in RING_NODES
+
+
+def entry_geometry(network: RoadNetwork, lane_index: tuple, length: float) -> tuple[float, list[tuple[Any, float]]]:
+    """(the yield point of an entry lane: the last position on it whose car body (``length`` m) stays clear of the
+    ring, the ring lanes of the two segments before the entry's merge node, each with its distance to it)."""
+    cache = _ENTRY_GEOMETRY.setdefault(network, {})
+    key = (lane_index, length)
+    if key not in cache:
+        lane = network.get_lane(lane_index)
+        node = lane_index[1]
+        last = [(start, ln) for start, tos in network.graph.items() if start in RING_NODES
+                for end, lanes in tos.items() if end == node for ln in lanes]  # fmt: skip
+        ring_lanes = [(ln, 0.0) for _start, ln in last]
+        for start, ln in last:
+            ring_lanes += [(before, ln.length) for s0, tos in network.graph.items() if s0 in RING_NODES
+                           for end, lanes in tos.items() if end == start for before in lanes]  # fmt: skip
+        line = 0.0
+        for s in np.arange(lane.length, 0.0, -0.5):
+            point = lane.position(float(s), 0.0)
+            clear = all(abs(ring.local_coordinates(point)[1]) > ring.width_at(0.0) / 2 + length / 2 + STOP_MARGIN
+                        for ring, _before in ring_lanes)  # fmt: skip
+            if clear:
+                line = float(s)
+                break
+        cache[key] = (line, ring_lanes)
+    return cache[key]
 
 
 class Traffic:
@@ -281,7 +292,7 @@ class Traffic:
                 v.speed = 0.0
 
 
-def _in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
+def in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
     """Whether ``vehicle`` (at lane coordinates ``s``, ``lateral``) reaches into ``lane`` with its body."""
     length = vehicle.LENGTH
     if not -length <= s < lane.length + length:

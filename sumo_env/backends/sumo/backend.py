@@ -16,7 +16,12 @@ Episode life cycle:
    the lane; SUMO's safe-speed and right-of-way checks are off unless
    ``sumo_safety=True``.
 4. Each step reports collisions (junctions included), arrival, a lane that cannot
-   continue the route, and a teleport of the ego.
+   continue the route, leaving the road, a teleport of the ego, and right of way: when the
+   ego enters a junction link that must give way (:attr:`RoundaboutNetwork.yield_links`,
+   from the junctions' request matrices), the time the nearest priority vehicle coming
+   towards the conflict point needs to reach it (:attr:`~sumo_env.frame.Frame.right_of_way_gap`),
+   and, on a collision there, which of the two had to give way
+   (:attr:`~sumo_env.frame.Frame.collision_must_yield`).
 """
 
 from __future__ import annotations
@@ -64,7 +69,7 @@ EGO_VARIABLES = (
     VAR_LANEPOSITION,
     VAR_DISTANCE,
 )
-NEIGHBOUR_VARIABLES = (VAR_POSITION, VAR_SPEED, VAR_ANGLE, VAR_SPEED_LAT, VAR_LANEPOSITION_LAT)
+NEIGHBOUR_VARIABLES = (VAR_POSITION, VAR_SPEED, VAR_ANGLE, VAR_SPEED_LAT, VAR_LANEPOSITION_LAT, VAR_LANE_ID, VAR_LANEPOSITION)
 
 #: Speed mode with SUMO's checks off (only "disregard right of way in intersections" set).
 SPEED_MODE_UNSAFE = 32
@@ -109,6 +114,12 @@ def remove_stale_folders() -> None:
             shutil.rmtree(folder, ignore_errors=True)
         except PermissionError:  # another user's live process
             pass
+
+
+def off_road(lane_offset: float, lane_width: float, lane_left: bool, lane_right: bool) -> bool:
+    """The ego's centre is beyond its lane's edge on a side with no other lane (+ offset = left)."""
+    half = lane_width / 2
+    return (lane_offset > half and not lane_left) or (lane_offset < -half and not lane_right)
 
 
 def simulator_errors() -> tuple[type[BaseException], ...]:
@@ -164,6 +175,9 @@ class SumoBackend:
         self._renderer: TopDownRenderer | None = None
         self._crashed_humans: set[str] = set()
         self._view_centre = self.reference_point
+        self._approach: dict[str, dict[str, float]] = {}
+        self._sides: dict[str, tuple[bool, bool]] = {}
+        self._ego_lane = ""
 
     # ------------------------------------------------------------------ set-up
     def _ego_pairs(self) -> list[tuple[str, str]]:
@@ -355,6 +369,7 @@ class SumoBackend:
         self._ego_min_gap = sim.vehicle.getMinGap(EGO)
         self._route_length = sum(self.network.edge_length(e) for e in edges)
         self._episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
+        self._ego_lane = sim.vehicle.getSubscriptionResults(EGO)[VAR_LANE_ID]
         self._last = self._frame(collided=False)
         return self._last
 
@@ -366,7 +381,10 @@ class SumoBackend:
         dt = self.config.step_length
         speed0 = speed = self._last.ego.speed
         collided = arrived = teleported = False
+        partner: str | None = None
+        gap = math.inf
         autopilot = self.config.autopilot
+        yield_links = self.network.yield_links
         if not autopilot:
             vehicle.changeSublane(EGO, command.lateral_speed * self.config.control_period)
         for _ in range(self.config.substeps):
@@ -377,12 +395,19 @@ class SumoBackend:
             for collision in simulation.getCollisions():
                 if collision.collider == EGO or collision.victim == EGO:
                     collided = True
+                    if partner is None:
+                        partner = collision.victim if collision.collider == EGO else collision.collider
             if EGO in simulation.getArrivedIDList():
                 arrived = True
             if EGO in simulation.getStartingTeleportIDList():
                 teleported = True
             if collided or arrived or teleported:
                 break
+            if yield_links:
+                lane = vehicle.getSubscriptionResults(EGO)[VAR_LANE_ID]
+                if lane != self._ego_lane and lane in yield_links:  # the ego enters a conflict area it must yield in
+                    gap = min(gap, self._priority_gap(lane))
+                self._ego_lane = lane
         if arrived or teleported:  # the ego has left the simulation: its last seen state stands
             last = self._last
             self._last = None
@@ -397,11 +422,79 @@ class SumoBackend:
                 progress=self._route_length if arrived else last.progress,
                 route_length=self._route_length,
             )
-        frame = self._frame(collided, speed0=speed0)
-        self._last = None if (collided or frame.wrong_lane) else frame
+        frame = self._frame(collided, speed0=speed0, partner=partner, gap=gap)
+        self._last = None if (collided or frame.wrong_lane or frame.off_road) else frame
         return frame
 
-    def _frame(self, collided: bool, speed0: float | None = None) -> Frame:
+    # ------------------------------------------------------------ right of way
+    def _approach_lanes(self, via: str) -> dict[str, float]:
+        """For a via lane that must yield: every lane a priority vehicle can be on, coming towards the conflict point,
+        -> the metres from that lane's end to the conflict point (the end of the priority link's via lane, where the
+        two paths have joined). The priority links' via and incoming lanes, and the lanes feeding those."""
+        table = self._approach.get(via)
+        if table is None:
+            table = {}
+
+            def add(lane: str, base: float) -> None:
+                table[lane] = min(base, table.get(lane, math.inf))
+
+            for from_lane, p_via in self.network.yield_links[via]:
+                add(p_via, 0.0)
+                to_from = self._lane_length(p_via)
+                add(from_lane, to_from)
+                to_upstream = to_from + self._lane_length(from_lane)
+                for up_lane, up_via in self.network.incoming_lanes(from_lane):
+                    add(up_via, to_upstream)
+                    add(up_lane, to_upstream + self._lane_length(up_via))
+            self._approach[via] = table
+        return table
+
+    def _priority_gap(self, via: str) -> float:
+        """Seconds the nearest priority vehicle behind the ego needs to reach the conflict point of ``via``."""
+        sim = self._sim
+        ego = sim.vehicle.getSubscriptionResults(EGO)
+        to_conflict = self._lane_length(via) - ego[VAR_LANEPOSITION]
+        approach = self._approach_lanes(via)
+        priority_vias = {p_via for _lane, p_via in self.network.yield_links[via]}
+        gap = math.inf
+        for vid, v in sim.vehicle.getContextSubscriptionResults(EGO).items():
+            lane = v[VAR_LANE_ID]
+            base = approach.get(lane) if vid != EGO else None
+            if base is None:
+                continue
+            distance = base + self._lane_length(lane) - v[VAR_LANEPOSITION]
+            if distance <= to_conflict:  # it reaches the conflict point before the ego: the ego follows it
+                continue
+            if lane not in priority_vias and not self._passes(vid, priority_vias):
+                continue  # it turns off before the conflict (a ring car taking this exit)
+            gap = min(gap, distance / max(float(v[VAR_SPEED]), 0.1))
+        return gap
+
+    def _passes(self, vid: str, vias: set[str]) -> bool:
+        """Whether vehicle ``vid``'s next junction links (its next two) go through one of the via lanes ``vias``."""
+        return any(link[4] in vias for link in self._sim.vehicle.getNextLinks(vid)[:2])
+
+    def _collision_must_yield(self, partner: str | None, ego_lane: str) -> bool | None:
+        """Whether the ego had to give way to ``partner`` (True), ``partner`` to the ego (False), or neither (None)."""
+        if partner is None:
+            return None
+        try:
+            other_lane = self._sim.vehicle.getLaneID(partner)
+        except simulator_errors():  # the other car is gone already
+            return None
+        links = self.network.yield_links
+        if ego_lane in links and other_lane in self._approach_lanes(ego_lane):
+            vias = {p_via for _lane, p_via in links[ego_lane]}
+            if other_lane in vias or self._passes(partner, vias):
+                return True
+        if other_lane in links and ego_lane in self._approach_lanes(other_lane):
+            vias = {p_via for _lane, p_via in links[other_lane]}
+            if ego_lane in vias or self._passes(EGO, vias):
+                return False
+        return None
+
+    def _frame(self, collided: bool, speed0: float | None = None, partner: str | None = None,
+               gap: float = math.inf) -> Frame:  # fmt: skip
         """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
         sim = self._sim
         ego = sim.vehicle.getSubscriptionResults(EGO)
@@ -433,6 +526,7 @@ class SumoBackend:
         if not continues:
             wrong_lane = ego_state.lane_end_distance < max(2.0, speed * WRONG_LANE_HORIZON)
         neighbours = self._neighbours(context, x, y)
+        side = self._lane_side(lane)
         return Frame(
             time=sim.simulation.getTime() - self._t0,
             ego=ego_state,
@@ -440,9 +534,25 @@ class SumoBackend:
             ttc=0.0 if collided else min(self._ttc(context, speed), path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
             collided=collided,
             wrong_lane=wrong_lane,
+            off_road=off_road(lane_offset, lane_width, *side),
             progress=ego[VAR_DISTANCE],
             route_length=self._route_length,
+            right_of_way_gap=gap,
+            collision_must_yield=self._collision_must_yield(partner, lane) if collided else None,
         )
+
+    def _lane_side(self, lane: str) -> tuple[bool, bool]:
+        """(a lane to the left of ``lane``, a lane to the right): where a lateral offset beyond the lane is still road."""
+        sides = self._sides.get(lane)
+        if sides is None:
+            if lane.startswith(":"):  # inside a junction: its whole area is road
+                sides = (True, True)
+            else:
+                edge_id, _, index = lane.rpartition("_")
+                i = int(index) if index.isdigit() else 0
+                sides = (i < self._sim.edge.getLaneNumber(edge_id) - 1, i > 0)  # SUMO numbers lanes from the right
+            self._sides[lane] = sides
+        return sides
 
     def _lane_length(self, lane: str) -> float:
         length = self._lane_lengths.get(lane)

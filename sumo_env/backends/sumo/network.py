@@ -121,6 +121,38 @@ class RoundaboutNetwork:
     def edge_length(self, edge: str) -> float:
         return float(self.net.getEdge(edge).getLength())
 
+    @cached_property
+    def yield_links(self) -> dict[str, tuple[tuple[str, str], ...]]:
+        """Right of way, from the junctions' request matrices: for every connection that must give way to another
+        (a roundabout entry joining the ring, a minor road), its internal (via) lane -> the (incoming lane, via lane)
+        of each connection it must give way to. A vehicle on such a via lane is inside a conflict area it must yield
+        in; the vehicles on the listed lanes, or coming towards them, have priority over it there."""
+        links: dict[str, tuple[tuple[str, str], ...]] = {}
+        for node in self.net.getNodes():
+            connections = [c for c in node.getConnections() if c.getViaLaneID()]
+            for c in connections:
+                prohibitors = tuple(
+                    (p.getFromLane().getID(), p.getViaLaneID())
+                    for p in connections
+                    if p is not c and node.forbids(p, c)
+                )
+                if prohibitors:
+                    links[c.getViaLaneID()] = prohibitors
+        return links
+
+    def incoming_lanes(self, lane: str) -> tuple[tuple[str, str], ...]:
+        """(incoming lane, via lane) of every connection into ``lane`` (a normal lane), for looking upstream."""
+        edge_id, _, index = lane.rpartition("_")
+        if not self.net.hasEdge(edge_id):
+            return ()
+        target = self.net.getEdge(edge_id).getLane(int(index))
+        return tuple(
+            (c.getFromLane().getID(), c.getViaLaneID())
+            for incoming in target.getIncoming()
+            for c in incoming.getOutgoing()
+            if c.getToLane() is target and c.getViaLaneID()
+        )
+
 
 def _drivable(edge: sumolib.net.edge.Edge) -> bool:
     return bool(edge.allows(PASSENGER))
