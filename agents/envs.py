@@ -19,10 +19,12 @@ def make_env(
     safety_layer: bool = False,
     objective: str = "env",
     safety_penalty: float = 0.0,
+    lagrangian: Any = None,
 ) -> gym.Env:
     """One driving env (the env checker is Gymnasium's default: on), behind the safety layer if asked, with the
     training objective's reward (:mod:`agents.objective`), less ``safety_penalty`` per action the layer
-    replaced (training only)."""
+    replaced, less the Lagrangian cost of its safety events (``lagrangian``: a
+    :class:`~agents.lagrangian.LagrangianConfig`, outermost; training only)."""
     env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
     if safety_layer:
         from agents.safety import SafetyLayer
@@ -36,6 +38,10 @@ def make_env(
         from agents.safety import InterventionCost
 
         env = InterventionCost(env, safety_penalty)
+    if lagrangian is not None:
+        from agents.lagrangian import LagrangianCost
+
+        env = LagrangianCost(env, lagrangian)
     return env
 
 
@@ -47,6 +53,7 @@ def env_factory(
     safety_layer: bool = False,
     objective: str = "env",
     safety_penalty: float = 0.0,
+    lagrangian: Any = None,
 ) -> Callable[[], gym.Env]:
     """A picklable factory for vector-env workers (each worker process owns one simulation).
 
@@ -55,7 +62,7 @@ def env_factory(
     other worker's core, and on a machine with as many cores as envs that costs a good part of
     the second env's speed-up (the benchmark, ``python -m tools.bench``, measures both).
     """
-    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer, objective, safety_penalty)
+    return _Factory(backend, scenario, dict(env_options or {}), rank, safety_layer, objective, safety_penalty, lagrangian)
 
 
 class _Factory:
@@ -68,9 +75,11 @@ class _Factory:
         safety_layer: bool,
         objective: str,
         safety_penalty: float = 0.0,
+        lagrangian: Any = None,
     ):
         self.backend, self.scenario, self.env_options, self.rank = backend, scenario, env_options, rank
         self.safety_layer, self.objective, self.safety_penalty = safety_layer, objective, safety_penalty
+        self.lagrangian = lagrangian
 
     def __call__(self) -> gym.Env:
         import multiprocessing
@@ -82,7 +91,7 @@ class _Factory:
             _limit_threads()
             _pin(self.rank)
         return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer, objective=self.objective,
-                        safety_penalty=self.safety_penalty)  # fmt: skip
+                        safety_penalty=self.safety_penalty, lagrangian=self.lagrangian)  # fmt: skip
 
 
 def _pin(rank: int) -> None:

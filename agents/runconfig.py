@@ -12,6 +12,7 @@ optional ``--config`` file (YAML)::
     safety_layer: true         # the action inspector of agents.safety, in training and evaluation
     safety_penalty: 0.01       # training reward charged per action the layer replaced (agents.safety)
     objective: driving-score   # train on the driving score itself (agents.objective) instead of the env's reward
+    lagrangian: {cost_limit: 0.01}   # constrained RL: a learned multiplier on the safety events (agents.lagrangian)
 
 Everything is checked for type and range before anything starts (unknown keys,
 hyperparameters and env options, a string where a number goes, a negative step count):
@@ -35,6 +36,7 @@ import yaml
 
 from agents import seeds
 from agents.atomic import write_text
+from agents.lagrangian import LagrangianConfig
 from sumo_env.backends import BACKENDS
 from sumo_env.config import EnvConfig, check_keys, check_types, from_mapping, privileged_options
 from sumo_env.errors import ConfigError, SumoEnvError
@@ -43,7 +45,7 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective")
+CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective", "lagrangian")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
@@ -269,6 +271,9 @@ class RunConfig:
     objective: str = "env"
     """What training maximises: "env" (the env's reward: the paper's eq. 12 and its shaping) or "driving-score"
     (:mod:`agents.objective`)."""
+    lagrangian: LagrangianConfig | None = None
+    """Constrained RL: safety events cost a learned multiplier times their scale, within a budget
+    (:mod:`agents.lagrangian`); None: no constraint."""
     privileged: bool = False
     """The run may set env options that let SUMO drive or protect the ego (:data:`sumo_env.config.PRIVILEGED_OPTIONS`;
     ``train --privileged``): its results are then privileged, and ``evaluate`` asks for ``--privileged`` too."""
@@ -333,9 +338,10 @@ class RunConfig:
 
     def to_dict(self) -> dict[str, Any]:
         out = {f.name: getattr(self, f.name) for f in fields(self)}
-        out["pretrain"] = asdict(self.pretrain) if self.pretrain is not None else None
-        if out["pretrain"] is None:
-            del out["pretrain"]
+        for key in ("pretrain", "lagrangian"):
+            out[key] = asdict(getattr(self, key)) if getattr(self, key) is not None else None
+            if out[key] is None:
+                del out[key]
         return out
 
     def write(self, run_dir: Path) -> None:
@@ -354,6 +360,7 @@ def build(
     overrides: dict[str, Any] = {}
     env_options: dict[str, Any] = {}
     pretrain: PretrainConfig | None = None
+    lagrangian: LagrangianConfig | None = None
     safety_layer = False
     safety_penalty = 0.0
     objective = "env"
@@ -368,13 +375,15 @@ def build(
             )
         if "algo" in data and data["algo"] != algo:
             raise ConfigError(f"config file {config_file} is for algo {data['algo']!r} but --algo is {algo!r}")
-        for key in ("hyperparams", "env", "pretrain"):
+        for key in ("hyperparams", "env", "pretrain", "lagrangian"):
             if data.get(key) is not None and not isinstance(data[key], Mapping):
                 raise ConfigError(f"config file {config_file}: '{key}' must be a mapping, got {data[key]!r}")
         overrides = dict(data.get("hyperparams") or {})
         env_options = dict(data.get("env") or {})
         if data.get("pretrain") is not None:
             pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
+        if data.get("lagrangian") is not None:
+            lagrangian = from_mapping(LagrangianConfig, data["lagrangian"], where="lagrangian")
         safety_layer = data.get("safety_layer", False)
         safety_penalty = data.get("safety_penalty", 0.0)
         objective = data.get("objective", "env")
@@ -384,7 +393,7 @@ def build(
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(
         algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain,
-        safety_layer=safety_layer, safety_penalty=safety_penalty, objective=objective, **run,
+        safety_layer=safety_layer, safety_penalty=safety_penalty, objective=objective, lagrangian=lagrangian, **run,
     )  # fmt: skip
     config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
     config.env_config()  # every env option checked for type and range now, not in a worker

@@ -41,7 +41,8 @@ from sumo_env.scenarios import load_scenario
 DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
             "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
-RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json")
+RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json", "lagrangian.json",
+             "validation.json")  # fmt: skip
 RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected", "best")
 
 
@@ -108,7 +109,8 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
 
     n = config.n_envs
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
-                             objective=config.objective, safety_penalty=config.safety_penalty) for i in range(n)]  # fmt: skip
+                             objective=config.objective, safety_penalty=config.safety_penalty,
+                             lagrangian=config.lagrangian) for i in range(n)]  # fmt: skip
     if config.vec_env == "hybrid" and config.algo != "ddpg":  # one env too: its rollouts go the fast way (vecenv)
         venv = HybridVecEnv(factories)
     elif n == 1:
@@ -385,6 +387,12 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
         if config.eval_freq > 0:
             callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
         demos = pretrained.pop("_demonstrations", None) if pretrained is not None else None
+        if config.lagrangian is not None:
+            from agents.lagrangian import last_multiplier, multiplier_callback
+
+            start = last_multiplier(run_dir) if resumed else None
+            start = config.lagrangian.multiplier_init if start is None else start
+            callbacks.insert(0, multiplier_callback(config.lagrangian, run_dir, start))
         if demos is not None and config.pretrain.anchor_steps > 0:
             from agents.pretrain import anchor_callback
 

@@ -53,6 +53,10 @@ class RewardConfig:
     """Weight of R_arrive in R_total (eq. 12)."""
     collision: float = 0.0
     """Extra reward on the step of a collision (the paper has none: 0). Use a negative value to penalise."""
+    right_of_way: float = 0.0
+    """Extra reward on a step with a right-of-way violation (:func:`sumo_env.frame.right_of_way_violation`: entering a
+    conflict area ahead of a priority vehicle under 2 s away; the paper has none: 0). Negative to penalise: it tells
+    a learner a gap was too short on every such entry, not only on the few that end in a collision."""
     offset: float = 0.0
     """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
     paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""

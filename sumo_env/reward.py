@@ -26,10 +26,11 @@ import math
 
 from sumo_env.action import MAX_ACCEL
 from sumo_env.config import RewardConfig
-from sumo_env.frame import Frame
+from sumo_env.frame import Frame, right_of_way_violation
 
 #: Keys of ``info["rewards"]``, in this order.
-TERMS = ("lane_centering", "ttc", "safe", "efficient", "comfort", "energy", "arrive", "collision", "progress", "total")
+TERMS = ("lane_centering", "ttc", "safe", "efficient", "comfort", "energy", "arrive", "collision", "right_of_way", "progress",
+         "total")  # fmt: skip
 
 
 def lane_centering_reward(lane_offset: float, lane_width: float) -> float:
@@ -100,7 +101,8 @@ def rewards(
     previous_progress: float = 0.0,
     done: bool = False,
 ) -> dict[str, float]:
-    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, offset and progress terms).
+    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, right-of-way, offset and progress
+    terms).
 
     ``action_change`` is the absolute change of (throttle, steering) since the last step and
     ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``;
@@ -116,6 +118,7 @@ def rewards(
     r_energy = energy_reward(vsp, max_vehicle_specific_power(max_speed))
     r_arrive = arrive_reward(frame.arrived and not frame.collided)
     r_collision = 1.0 if frame.collided else 0.0
+    r_right_of_way = 1.0 if right_of_way_violation(frame) else 0.0
     share = frame.progress / frame.route_length if frame.route_length > 0 else 0.0
     r_progress = progress_shaping(previous_progress, 0.0 if done else share, config.gamma)
     total = (
@@ -125,6 +128,7 @@ def rewards(
         + config.energy * r_energy
         + config.arrive * r_arrive
         + config.collision * r_collision
+        + config.right_of_way * r_right_of_way
         + config.progress * r_progress
         + config.offset
     )
@@ -137,6 +141,7 @@ def rewards(
         "energy": r_energy,
         "arrive": r_arrive,
         "collision": r_collision,
+        "right_of_way": r_right_of_way,
         "progress": r_progress,
         "total": total,
     }

@@ -129,3 +129,12 @@ def test_progress_shaping_is_potential_based_by_hand():
     total = sum(gamma**t * reward.progress_shaping(a, 0.0 if t == len(shares) - 2 else b, gamma)
                 for t, (a, b) in enumerate(zip(shares, shares[1:], strict=False)))  # fmt: skip
     assert total == pytest.approx(-shares[0])
+
+
+def test_a_right_of_way_violation_gets_the_optional_penalty_and_nothing_by_default():
+    frame = _frame(ttc=10.0, right_of_way_gap=1.0)  # entered ahead of a priority car 1 s away
+    terms = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(right_of_way=-50.0), max_speed=20.0)
+    plain = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), max_speed=20.0)
+    assert terms["right_of_way"] == 1.0 and terms["total"] == pytest.approx(plain["total"] - 50.0)
+    clear = reward.rewards(_frame(ttc=10.0, right_of_way_gap=3.0), (0.0, 0.0), 0.0, RewardConfig(right_of_way=-50.0), 20.0)
+    assert clear["right_of_way"] == 0.0 and clear["total"] == pytest.approx(plain["total"])

@@ -1,0 +1,144 @@
+"""Constrained RL on top of SB3: a cost per safety event, a cost budget, and a learned Lagrange multiplier.
+
+The problem is ``max E[return]`` subject to ``E[cost per episode] <= cost_limit``, where the
+cost of a step is the number of safety events in it: an at-fault collision
+(:func:`sumo_env.frame.collision_at_fault`) and a right-of-way violation
+(:func:`sumo_env.frame.right_of_way_violation`), the events the evaluation's safety rate
+counts. Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the
+policy with ``lambda`` fixed, and minimised in ``lambda >= 0`` by gradient steps, the way
+PPO-Lagrangian does it (Ray, Achiam & Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's
+``PPOLag``):
+
+* every step the training reward becomes ``r - lambda * cost_scale * cost``
+  (:class:`LagrangianCost`, the outermost env wrapper, so that it works the same in the
+  training process and in the parallel-rollout workers);
+* after every rollout :class:`MultiplierUpdate` sets
+  ``lambda <- max(0, lambda + multiplier_lr * (mean episode cost of the rollout - cost_limit))``
+  and hands it to every env; ``lagrangian.json`` in the run folder keeps its history, and
+  ``--resume`` continues from the last value.
+
+With ``cost_scale`` the multiplier is in units of the shaped reward's collision cost
+(``lambda = 1``: an event costs ``cost_scale``); the multiplier rises while the policy
+causes more events than the budget allows and falls back once it causes fewer, so the
+penalty is as large as the budget needs instead of fixed by hand. Evaluation never uses it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from agents.atomic import write_text
+from sumo_env.config import check_types
+from sumo_env.errors import ConfigError
+
+HISTORY_FILE = "lagrangian.json"
+
+
+@dataclass(frozen=True)
+class LagrangianConfig:
+    """``lagrangian:`` of a run config: the cost budget and how the multiplier learns."""
+
+    cost_limit: float = 0.01
+    """The budget: safety events per training episode the policy may cause on average."""
+    multiplier_init: float = 1.0
+    """The multiplier's first value."""
+    multiplier_lr: float = 2.0
+    """Its step per rollout, per event per episode above (or below) the budget."""
+    cost_scale: float = 100.0
+    """Reward units one event costs at multiplier 1."""
+    max_multiplier: float = 100.0
+    """An upper bound on the multiplier (a policy that cannot meet the budget must not blow the reward up)."""
+
+    def __post_init__(self) -> None:
+        check_types(self, "lagrangian")
+        if not self.cost_limit >= 0 or not self.multiplier_init >= 0 or not self.multiplier_lr > 0:
+            raise ConfigError(
+                "lagrangian: cost_limit and multiplier_init must be >= 0 and multiplier_lr > 0, got "
+                f"{self.cost_limit}, {self.multiplier_init}, {self.multiplier_lr}"
+            )
+        if not 0 < self.cost_scale <= 1e4 or not self.multiplier_init <= self.max_multiplier <= 1e4:
+            raise ConfigError(
+                f"lagrangian: cost_scale must be in (0, 1e4] and max_multiplier in [multiplier_init, 1e4], got "
+                f"{self.cost_scale}, {self.max_multiplier}"
+            )
+
+
+def step_cost(info: dict[str, Any]) -> float:
+    """Safety events of one step: an at-fault collision and a right-of-way violation count one each."""
+    cost = 0.0
+    if info.get("collided") and info.get("collision_at_fault", True):
+        cost += 1.0
+    if info.get("right_of_way_violation"):
+        cost += 1.0
+    return cost
+
+
+class LagrangianCost(gym.Wrapper):
+    """Training reward minus ``multiplier * cost_scale * cost``; ``info["cost"]`` is the step's cost."""
+
+    def __init__(self, env: gym.Env, config: LagrangianConfig, multiplier: float | None = None):
+        super().__init__(env)
+        self.cost_scale = config.cost_scale
+        self.multiplier = config.multiplier_init if multiplier is None else float(multiplier)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        cost = step_cost(info)
+        info["cost"] = cost
+        return obs, float(reward) - self.multiplier * self.cost_scale * cost, terminated, truncated, info
+
+
+def last_multiplier(run_dir: Path) -> float | None:
+    """The multiplier a run had reached (``lagrangian.json``), None for a run without one."""
+    path = run_dir / HISTORY_FILE
+    if not path.is_file():
+        return None
+    try:
+        return float(json.loads(path.read_text())["multiplier"])
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ConfigError(f"{path}: not a multiplier history written by train ({exc})") from exc
+
+
+def multiplier_callback(config: LagrangianConfig, run_dir: Path, multiplier: float) -> Any:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class MultiplierUpdate(BaseCallback):
+        """After each rollout: the multiplier's gradient step from the rollout's episode costs, sent to every env."""
+
+        def _init_callback(self) -> None:
+            self.multiplier = multiplier
+            self.running = np.zeros(self.training_env.num_envs)
+            self.finished: list[float] = []
+            path = run_dir / HISTORY_FILE
+            self.history = json.loads(path.read_text()).get("history", []) if path.is_file() else []
+            self.training_env.set_attr("multiplier", self.multiplier)
+
+        def _on_step(self) -> bool:
+            for i, (info, done) in enumerate(zip(self.locals["infos"], self.locals["dones"], strict=True)):
+                self.running[i] += float(info.get("cost", 0.0))
+                if done:
+                    self.finished.append(float(self.running[i]))
+                    self.running[i] = 0.0
+            return True
+
+        def _on_rollout_end(self) -> None:
+            if not self.finished:
+                return
+            cost = float(np.mean(self.finished))
+            self.multiplier = float(np.clip(self.multiplier + config.multiplier_lr * (cost - config.cost_limit), 0.0,
+                                            config.max_multiplier))  # fmt: skip
+            self.training_env.set_attr("multiplier", self.multiplier)
+            self.logger.record("lagrangian/multiplier", self.multiplier)
+            self.logger.record("lagrangian/episode_cost", cost)
+            self.history.append({"steps": int(self.num_timesteps), "episode_cost": cost, "episodes": len(self.finished),
+                                 "multiplier": self.multiplier})  # fmt: skip
+            self.finished = []
+            write_text(run_dir / HISTORY_FILE, json.dumps({"multiplier": self.multiplier, "history": self.history}) + "\n")
+
+    return MultiplierUpdate()

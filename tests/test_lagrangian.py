@@ -1,0 +1,67 @@
+"""Constrained RL (agents.lagrangian): the step cost, the penalised reward, the multiplier's update, its history, resume."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from helpers import train_run
+
+from agents import runconfig, train
+from agents.lagrangian import HISTORY_FILE, LagrangianConfig, LagrangianCost, step_cost
+from sumo_env.errors import ConfigError
+from sumo_env.scenarios import load_scenario
+
+
+def test_a_step_costs_one_per_safety_event():
+    assert step_cost({"collided": False}) == 0.0
+    assert step_cost({"collided": True, "collision_at_fault": True}) == 1.0
+    assert step_cost({"collided": True, "collision_at_fault": False}) == 0.0  # not the ego's doing
+    assert step_cost({"collided": True, "collision_at_fault": True, "right_of_way_violation": True}) == 2.0
+
+
+class _OneCollision(gym.Env):
+    observation_space = gym.spaces.Box(-1, 1, (1,))
+    action_space = gym.spaces.Box(-1, 1, (2,))
+
+    def reset(self, *, seed=None, options=None):
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action):
+        return np.zeros(1, np.float32), 1.0, True, False, {"collided": True, "collision_at_fault": True}
+
+
+def test_the_reward_is_charged_the_multiplier_times_the_scale_per_event():
+    env = LagrangianCost(_OneCollision(), LagrangianConfig(multiplier_init=0.5, cost_scale=100.0))
+    env.reset()
+    _obs, reward, *_rest, info = env.step(np.zeros(2, np.float32))
+    assert info["cost"] == 1.0 and reward == pytest.approx(1.0 - 50.0)
+    env.multiplier = 0.0  # what the update sets in every env
+    assert env.step(np.zeros(2, np.float32))[1] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    "content, match",
+    [("lagrangian: {cost_limit: -1}\n", "cost_limit"), ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
+     ("lagrangian: {budget: 1}\n", "unknown option lagrangian.budget"), ("lagrangian: {cost_scale: .nan}\n", "finite")],
+)  # fmt: skip
+def test_bad_lagrangian_sections_are_one_line_errors(tmp_path, content, match):
+    path = tmp_path / "c.yml"
+    path.write_text(content)
+    with pytest.raises(ConfigError, match=match):
+        runconfig.build("ppo", "sumo", load_scenario("tiny"), path)
+
+
+def test_training_updates_the_multiplier_records_it_and_resume_continues_from_it(tmp_path):
+    config = tmp_path / "lag.yml"
+    # a budget of 0 with a large step: any episode with an event moves the multiplier up at once
+    config.write_text("hyperparams: {n_steps: 128}\nlagrangian: {cost_limit: 0.0, multiplier_init: 0.0, multiplier_lr: 5.0}\n")
+    run = train_run(tmp_path, "ppo", "--config", str(config), steps=512)
+    history = json.loads((run / HISTORY_FILE).read_text())
+    assert len(history["history"]) >= 1 and all(h["multiplier"] >= 0.0 for h in history["history"])
+    assert history["multiplier"] == history["history"][-1]["multiplier"]
+    saved = runconfig.load(run)
+    assert saved.lagrangian == LagrangianConfig(cost_limit=0.0, multiplier_init=0.0, multiplier_lr=5.0)
+    before = len(history["history"])
+    assert train.main(["--resume", str(run), "--total-timesteps", "768", "--no-progress"]) == 0
+    assert len(json.loads((run / HISTORY_FILE).read_text())["history"]) > before
