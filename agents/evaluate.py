@@ -234,7 +234,7 @@ class Evaluation:
         result.update(
             {
                 "label": self.label,
-                "algo": self.config["algo"] if self.controller is None else None,
+                "algo": self.config.get("algo"),
                 "controller": self.controller,
                 "policy": self.policy_spec,
                 "privileged": bool((self.controller is not None and is_privileged(self.controller))
@@ -369,13 +369,20 @@ def import_policy(spec: str) -> Any:
 
 
 def make_policy(spec: str, target: Any, env: Any) -> Any:
-    """The driver ``target`` is (an object with ``predict``) or makes (a class or callable given the env)."""
+    """The driver ``target`` is (an object with ``predict``) or makes (a class or callable, given the env when it takes
+    an argument)."""
     policy = target
     if isinstance(target, type) or not callable(getattr(target, "predict", None)):
         if not callable(target):
             raise ConfigError(f"--policy {spec}: {type(target).__name__} object has no predict() and is not callable")
+        import inspect
+
         try:
-            policy = target(env)
+            takes_env = bool(inspect.signature(target).parameters)
+        except (TypeError, ValueError):  # a builtin without a signature: give it the env
+            takes_env = True
+        try:
+            policy = target(env) if takes_env else target()
         except Exception as exc:  # noqa: BLE001 - the user's factory failed: one line naming it
             raise ConfigError(f"--policy {spec}: calling it with the env failed ({type(exc).__name__}: {_one_line(exc)})") from exc
     if not callable(getattr(policy, "predict", None)):

@@ -19,7 +19,7 @@ def test_compare_table_and_chart(tmp_path):
     out = tmp_path / "cmp"
     assert compare.main([*(str(r / "eval") for r in runs), str(base / "eval.json"), "--out", str(out)]) == 0
     text = (out / "compare.md").read_text()
-    assert "| ppo | 2 | 4 |" in text and "| lane-follower | 1 | 2 |" in text and "| ppo over ... |" in text
+    assert "| ppo | 2 x 1 | 4 |" in text and "| lane-follower | 1 x 1 | 2 |" in text and "| ppo over ... |" in text
     assert (out / "compare.png").stat().st_size > 5000
 
 
@@ -67,11 +67,12 @@ def test_baselines_in_one_table_on_the_same_seeds(tmp_path, capsys):
     assert evaluate.main(["--baselines", "--scenario", "tiny", "--episodes", "2", "--out", str(out), "--no-progress",
                           "--plots", "0"]) == 0  # fmt: skip
     text = capsys.readouterr().out
-    for name in ("standstill", "lane-follower", "lane-follower-tuned", "speed-limit", "sumo-driver"):
+    for name in ("standstill", "lane-follower", "lane-follower-tuned", "map-limit", "no-yield", "late-yield", "speed-limit",
+                 "sumo-driver"):  # fmt: skip
         result = json.loads((out / name / "eval.json").read_text())
         assert [r["seed"] for r in result["episode_records"]] == [1_000_000, 1_000_001]
     assert "| speed-limit *(privileged)* |" in text and "| sumo-driver *(privileged)* |" in text
-    assert "| standstill | 1 | 2 | 0.0% | 0.0000 |" in text
+    assert "| standstill | 1 x 1 | 2 | 0.0 | 0.0% | 0.0000 |" in text
 
 
 def test_robustness_against_demand_on_the_same_seeds(tmp_path):
@@ -84,3 +85,87 @@ def test_robustness_against_demand_on_the_same_seeds(tmp_path):
     assert low["episode_records"][0]["seed"] == high["episode_records"][0]["seed"]
     assert (out / "robustness.png").stat().st_size > 5000
     assert evaluate.main(["--controller", "lane-follower", "--demand", "fast", "--out", str(out)]) == 2
+
+
+def test_families_evaluates_the_run_family_and_the_next_ones(tmp_path):
+    out = tmp_path / "fam"
+    assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--episodes", "1", "--families", "3",
+                          "--seed", "7", "--out", str(out), "--no-progress", "--plots", "0"]) == 0  # fmt: skip
+    seeds = [json.loads((out / f"s{f}" / "eval.json").read_text())["episode_records"][0]["seed"] for f in (7, 8, 9)]
+    assert seeds == [1_700_000, 1_800_000, 1_900_000]
+
+
+POLICY = """
+import numpy as np
+
+class Careful:
+    \"\"\"Creeps forward at a fifth of the throttle (a user's own driver).\"\"\"
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.array([0.2, 0.0], dtype=np.float32), state
+
+careful = Careful()
+
+def make(env):
+    assert env.observation_space.shape[0] == 9
+    return Careful()
+
+not_a_driver = 42
+
+class Wrong:
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.zeros(3), None
+"""
+
+
+def test_a_users_own_policy_is_evaluated_like_any_row(tmp_path, monkeypatch):
+    (tmp_path / "my_drivers.py").write_text(POLICY)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    for spec, label in (("my_drivers:careful", "careful"), ("my_drivers:make", "make"),
+                        (f"{tmp_path / 'my_drivers.py'}:Careful", "Careful")):  # fmt: skip
+        out = tmp_path / label
+        assert evaluate.main(["--policy", spec, "--scenario", "tiny", "--episodes", "1", "--out", str(out), "--no-progress",
+                              "--plots", "0"]) == 0  # fmt: skip
+        result = json.loads((out / "eval.json").read_text())
+        assert result["label"] == label and result["policy"] == spec and result["privileged"] is False
+        assert result["episode_records"][0]["seed"] == 1_000_000
+
+
+@pytest.mark.parametrize(
+    "spec, match",
+    [("nocolon", "takes MODULE:ATTRIBUTE"), ("no_such_module_xyz:f", "cannot import 'no_such_module_xyz'"),
+     ("my_drivers:missing", "has no attribute 'missing'"), ("my_drivers:not_a_driver", "has no predict"),
+     ("my_drivers:Wrong", "shape (3,)")],
+)  # fmt: skip
+def test_a_bad_policy_is_a_one_line_error(tmp_path, monkeypatch, capsys, spec, match):
+    (tmp_path / "my_drivers.py").write_text(POLICY)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert evaluate.main(["--policy", spec, "--scenario", "tiny", "--episodes", "1", "--out", str(tmp_path / "o"),
+                          "--no-progress", "--plots", "0"]) == 2  # fmt: skip
+    err = capsys.readouterr().err.strip()
+    assert match in err and "\n" not in err and err.startswith("evaluate: error:")
+
+
+@pytest.mark.parametrize("families", ["0", "-2", "101"])
+def test_families_out_of_range_is_a_one_line_error(tmp_path, capsys, families):
+    assert evaluate.main(["--controller", "lane-follower", "--families", families, "--out", str(tmp_path / "x")]) == 2
+    assert "--families must be in [1, 100]" in capsys.readouterr().err
+
+
+def test_a_model_trained_with_sumo_protecting_the_ego_is_refused_unless_privileged(tmp_path, capsys):
+    config = tmp_path / "safe.yml"
+    config.write_text("env: {sumo_safety: true}\n")
+    from agents import train
+
+    assert train.main(["--scenario", "tiny", "--total-timesteps", "128", "--config", str(config), "--out",
+                       str(tmp_path / "refused"), "--no-progress"]) == 2  # fmt: skip
+    assert "train it with --privileged" in capsys.readouterr().err
+    run = train_run(tmp_path, "ppo", "--config", str(config), "--privileged")
+    assert evaluate.main([str(run), "--episodes", "1", "--no-progress", "--plots", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "sets sumo_safety=True" in err and "--privileged" in err
+    out = tmp_path / "priv"
+    assert evaluate.main([str(run), "--episodes", "1", "--no-progress", "--plots", "0", "--privileged", "--out", str(out)]) == 0
+    result = json.loads((out / "eval.json").read_text())
+    assert result["privileged"] is True and result["privileged_options"] == ["sumo_safety"]
+    assert "privileged: sumo_safety" in result["label"]
