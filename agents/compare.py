@@ -17,7 +17,8 @@ episode is one crossing), then by the driving score. Columns:
 * the paper's **Table III**, exactly: each run's eq. 13 collision score, lane-centering,
   efficiency, comfort, energy and weighted total, averaged over runs, with a bootstrap
   interval over runs;
-* the **probability of improvement** of every model over every baseline: P(an episode of
+* the **probability of improvement** of every model over every baseline of the same scenario,
+  backend and demand (never across them): P(an episode of
   the model scores a higher driving score than an episode of the baseline), with its
   interval. "Beats" is said only where the whole interval is above 1/2 **and** the model's
   safety rate is shown not worse: the interval of (its rate - the baseline's) reaches no
@@ -126,6 +127,8 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
         if row["baseline"]:
             continue
         for base in baselines:
+            if rows[base]["where"] != row["where"]:  # another scenario, backend or demand: no comparison
+                continue
             improvement = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
             difference = stats.difference_ci(row["episode_events"], rows[base]["episode_events"])
             row["improvement"][base] = improvement
@@ -167,6 +170,7 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
         "families": len(families),
         "episodes": sum(len(f) for f in families),
         "baseline": members[0].get("controller") is not None,
+        "where": (members[0]["scenario"], members[0]["backend"], float(members[0].get("demand_scale", 1.0))),
         "privileged": bool(members[0].get("privileged", False)),
         "safety_rate": tuple(1000.0 * v for v in safety),
         "success_rate": stats.bootstrap_ci(nested(lambda e: float(e["success"]))),
@@ -239,13 +243,17 @@ def markdown(table: dict[str, Any]) -> str:
             "how many of the row's families fall in the interval computed without them."
         )
     improvements = [(n, r) for n, r in rows.items() if r["improvement"]]
+    bases = list(dict.fromkeys(base for _n, r in improvements for base in r["improvement"]))
     if improvements:
-        lines += ["", "| probability of improvement (driving score, per episode) | " + " | ".join(
-            next(iter(improvements))[1]["improvement"]) + " |"]  # fmt: skip
-        lines.append("|---|" + "---|" * len(next(iter(improvements))[1]["improvement"]))
+        lines += ["", "| probability of improvement (driving score, per episode) | " + " | ".join(bases) + " |"]
+        lines.append("|---|" + "---|" * len(bases))
         for name, row in improvements:
             cells = []
-            for base, value in row["improvement"].items():
+            for base in bases:
+                if base not in row["improvement"]:
+                    cells.append("-")  # another scenario, backend or demand
+                    continue
+                value = row["improvement"][base]
                 text = f"{value[0]:.3f} [{value[1]:.3f}, {value[2]:.3f}]"
                 if row["beats"][base]:
                     cells.append(f"**{text}** (beats)")

@@ -152,6 +152,8 @@ def parse_demands(text: str | None) -> list[float | None]:
         raise ConfigError(f"--demand takes comma-separated numbers, got {text!r}") from None
     if not values or not all(0 <= v <= MAX_DEMAND for v in values):
         raise ConfigError(f"--demand values must be in [0, {MAX_DEMAND:g}], got {text!r}")
+    if len(set(values)) != len(values):
+        raise ConfigError(f"--demand names a value twice: {text!r}")
     return values
 
 
@@ -490,8 +492,20 @@ def robustness_plot(results: list[dict[str, Any]], out: Path) -> Path:
     return out
 
 
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    import signal
+    import threading
+
+    # Ctrl-C and a polite kill stop the evaluation with the finished episodes written, even when started from a shell
+    # that ignores SIGINT for background jobs (nohup, CI)
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, _interrupt)
+        signal.signal(signal.SIGTERM, _interrupt)
     try:
         if not args.baselines and args.seeds is None and args.demand is None and args.families is None:
             evaluate(args)

@@ -16,7 +16,9 @@ Example::
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import platform
 import re
 import shutil
@@ -39,6 +41,7 @@ from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
 DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
+            "total_timesteps": 100_000,
             "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
 RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json", "lagrangian.json",
@@ -51,7 +54,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--backend", choices=BACKENDS, help="simulator (default sumo)")
     p.add_argument("--algo", choices=ALGOS, help="algorithm (default ppo)")
     p.add_argument("--scenario", help="a shipped scenario's name or a path (default roundabout)")
-    p.add_argument("--total-timesteps", type=int, default=100_000, help="env steps in all (with --resume: the new total)")
+    p.add_argument("--total-timesteps", type=int,
+                   help="env steps in all (default 100000; with --resume: a new total, else the run's own)")  # fmt: skip
     p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default 0)")
     p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
     p.add_argument(
@@ -252,14 +256,14 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     scenario = load_scenario(_value(args, "scenario"))
     config = runconfig.build(
         _value(args, "algo"), _value(args, "backend"), scenario, args.config,
-        seed=_value(args, "seed"), total_timesteps=args.total_timesteps, n_envs=_value(args, "n_envs"),
+        seed=_value(args, "seed"), total_timesteps=_value(args, "total_timesteps"), n_envs=_value(args, "n_envs"),
         vec_env=_value(args, "vec_env"), checkpoint_freq=_value(args, "checkpoint_freq"),
         eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"), privileged=args.privileged,
     )  # fmt: skip
     run_dir = args.out if args.out is not None else run_dir_for(config)
     if run_dir.exists() and not run_dir.is_dir():
         raise ConfigError(f"run folder {run_dir} is a file")
-    if run_dir.is_dir() and any(run_dir.iterdir()):
+    if run_dir.is_dir() and any(p.name != LOCK_FILE for p in run_dir.iterdir()):
         is_run = any((run_dir / name).exists() for name in (*RUN_FILES, "checkpoints"))
         if not is_run:
             raise ConfigError(f"run folder {run_dir} holds other files: choose a new --out")
@@ -323,6 +327,51 @@ def _steps_of(path: Path) -> int:
     return int(match.group(1)) if match else -1
 
 
+#: A run folder's owner: the pid of the train process that writes it (removed when it ends).
+LOCK_FILE = ".train.lock"
+
+
+@contextlib.contextmanager
+def run_lock(run_dir: Path) -> Any:
+    """Hold ``run_dir`` for this process: a second train (or --resume) into it is refused in one line; the lock of a
+    process that died (killed with SIGKILL) is taken over."""
+    path = run_dir / LOCK_FILE
+    for _attempt in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                owner = int(path.read_text().strip() or "0")
+            except (OSError, ValueError):
+                owner = 0
+            if owner > 0 and owner != os.getpid() and _alive(owner):
+                raise ConfigError(f"run folder {run_dir} is being written by another train (pid {owner}): wait for it, "
+                                  "or stop it first") from None  # fmt: skip
+            path.unlink(missing_ok=True)  # a stale lock: its process is gone
+            continue
+        except OSError as exc:
+            raise ConfigError(f"run folder {run_dir}: cannot be written ({exc.strerror or exc})") from exc
+        with os.fdopen(fd, "w") as handle:
+            handle.write(f"{os.getpid()}\n")
+        break
+    else:
+        raise ConfigError(f"run folder {run_dir}: could not take its lock {path}")
+    try:
+        yield
+    finally:
+        path.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
 def train(args: argparse.Namespace) -> Path:
     """Run (or resume) training; returns the run folder."""
     import torch
@@ -330,11 +379,38 @@ def train(args: argparse.Namespace) -> Path:
     if args.torch_threads < 1:
         raise ConfigError(f"--torch-threads must be >= 1, got {args.torch_threads}")
     torch.set_num_threads(args.torch_threads)
+    run_dir = args.resume if args.resume is not None else _run_dir_of(args)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ConfigError(f"run folder {run_dir} is a file")
+    existed = run_dir.is_dir()
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"run folder {run_dir}: cannot be created ({exc.strerror or exc})") from exc
+    try:
+        with run_lock(run_dir):
+            return _train(args)
+    except BaseException:
+        if not existed and not (run_dir / "config.yaml").exists():  # a new run that never started: no stub left behind
+            shutil.rmtree(run_dir, ignore_errors=True)
+        raise
+
+
+def _run_dir_of(args: argparse.Namespace) -> Path:
+    """The folder a new run writes (the configuration is only built, and checked, inside the lock)."""
+    if args.out is not None:
+        return args.out
+    scenario = load_scenario(_value(args, "scenario"))
+    return Path("runs") / f"{scenario.name}-{_value(args, 'backend')}-{_value(args, 'algo')}-s{_value(args, 'seed')}"
+
+
+def _train(args: argparse.Namespace) -> Path:
     if args.resume is not None:
         run_dir = args.resume
         config = runconfig.load(run_dir)
         _check_resume_flags(args, config)
-        config = config.updated(total_timesteps=args.total_timesteps)
+        if args.total_timesteps is not None:  # else the run keeps the target it recorded
+            config = config.updated(total_timesteps=args.total_timesteps)
         part = len(list(run_dir.glob("part*.monitor.csv"))) + 1
         model_path = latest_model(run_dir)
     else:

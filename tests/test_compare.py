@@ -121,3 +121,12 @@ def test_an_eval_json_from_before_the_right_of_way_rules_is_refused(tmp_path):
     path.write_text(json.dumps(old))
     with pytest.raises(ConfigError, match="before the right-of-way rules"):
         compare.compare([path])
+
+
+def test_no_row_beats_a_baseline_of_another_scenario():
+    model = _result("ppo", [0.9] * 10, [True] * 10)
+    model["scenario"] = "tiny"
+    base = _result("lane-follower", [0.5] * 10, [True] * 10, controller="lane-follower")
+    table = compare.table_from_results([model, base])
+    assert table["rows"]["ppo (tiny, sumo)"]["improvement"] == {}
+    assert "beats" not in compare.markdown(table)

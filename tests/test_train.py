@@ -188,3 +188,32 @@ def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
     assert evaluate.main([str(out), "--backend", "highway", "--episodes", "1", "--no-progress"]) == 0
     result = json.loads((out / "eval" / "roundabout-highway" / "eval.json").read_text())
     assert result["backend"] == "highway" and result["train_backend"] == "sumo" and result["episodes"] == 1
+
+
+def test_a_run_folder_in_use_by_another_train_is_refused_and_a_stale_lock_is_taken_over(tmp_path, capsys):
+    run = tmp_path / "locked"
+    run.mkdir()
+    (run / train.LOCK_FILE).write_text(f"{os.getppid()}\n")  # a live process holds it
+    argv = ["--scenario", "tiny", "--total-timesteps", "128", "--out", str(run), "--no-progress"]
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err
+    assert "being written by another train" in err and "\n" not in err.strip()
+    assert not (run / "config.yaml").exists()
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, check=True)
+    (run / train.LOCK_FILE).write_text(dead.stdout)  # its process has exited: the lock is stale
+    assert train.main(argv) == 0
+    assert (run / "model.zip").is_file() and not (run / train.LOCK_FILE).exists()
+
+
+def test_resume_without_a_total_keeps_the_runs_own_target_and_a_failed_new_run_leaves_no_stub(tmp_path):
+    run = train_run(tmp_path, "ppo", steps=256)
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    config["total_timesteps"] = 384  # the target the run recorded (e.g. a run cut short by the end of a session)
+    (run / "config.yaml").write_text(yaml.safe_dump(config))
+    assert train.main(["--resume", str(run), "--no-progress"]) == 0
+    assert yaml.safe_load((run / "config.yaml").read_text())["total_timesteps"] == 384
+    stub = tmp_path / "stub"
+    bad = tmp_path / "bad.yml"
+    bad.write_text("hyperparams: {n_steps: 1, batch_size: 1}\n")  # refused by PPO when the model is built
+    assert train.main(["--scenario", "tiny", "--config", str(bad), "--out", str(stub), "--no-progress"]) == 2
+    assert not stub.exists()
