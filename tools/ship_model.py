@@ -8,6 +8,7 @@ what is shipped is what was measured. An existing folder is never replaced: remo
 Usage::
 
     python -m tools.ship_model runs/exp/teacher-v1-s0 --episodes 100     # -> models/roundabout-sumo-ppo/
+    python -m tools.ship_model models/roundabout-sumo-ppo --refresh     # its report measured again, in place
 """
 
 from __future__ import annotations
@@ -62,18 +63,45 @@ def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = No
     return target
 
 
+def refresh(folder: Path, episodes: int, label: str | None = None) -> Path:
+    """Measure a shipped model's report again (after the scoring rules changed), in place; the label is kept."""
+    if not (folder / "model.zip").is_file() or not (folder / "config.yaml").is_file():
+        raise SumoEnvError(f"{folder} is not a shipped model folder (needs model.zip and config.yaml)")
+    if label is None and (folder / "report.json").is_file():
+        try:
+            label = json.loads((folder / "report.json").read_text()).get("label")
+        except ValueError:
+            label = None
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "eval"
+        argv = [str(folder), "--episodes", str(episodes), "--plots", "0", "--no-progress", "--out", str(out)]
+        with contextlib.redirect_stdout(io.StringIO()):
+            result = evaluate.evaluate(evaluate.build_parser().parse_args(argv + (["--label", label] if label else [])))
+        result.pop("episode_records", None)
+        result["model"] = f"models/{folder.name}"
+        atomic.write_text(folder / "report.json", json.dumps(result, indent=2) + "\n")
+        atomic.write_text(folder / "report.md", (out / "eval.md").read_text())
+    print((folder / "report.md").read_text())
+    return folder
+
+
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.ship_model", description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path, help="a run folder, or a model .zip inside one or in its checkpoints/")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--label", default=None, help="the row name in the report")
     p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
+    p.add_argument("--refresh", action="store_true",
+                   help="RUN is a shipped model folder: measure its report again in place (after the scores changed)")  # fmt: skip
     args = p.parse_args(argv)
     try:
         if args.episodes < 1:
             raise SumoEnvError(f"--episodes must be >= 1, got {args.episodes}")
-        args.models.mkdir(parents=True, exist_ok=True)
-        target = ship(args.run, args.episodes, args.models, args.label)
+        if args.refresh:
+            target = refresh(args.run, args.episodes, args.label)
+        else:
+            args.models.mkdir(parents=True, exist_ok=True)
+            target = ship(args.run, args.episodes, args.models, args.label)
     except SumoEnvError as exc:
         print(f"ship_model: error: {exc}", file=sys.stderr)
         return 2
