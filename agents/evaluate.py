@@ -239,8 +239,11 @@ class Evaluation:
                 "algo": self.config.get("algo"),
                 "controller": self.controller,
                 "policy": self.policy_spec,
-                "privileged": bool((self.controller is not None and is_privileged(self.controller))
-                                   or self.privileged_options or getattr(policy, "privileged", False)),  # fmt: skip
+                "privileged": bool(
+                    (self.controller is not None and is_privileged(self.controller))
+                    or self.privileged_options
+                    or getattr(policy, "privileged", False)
+                ),  # fmt: skip
                 "privileged_options": self.privileged_options,
                 "safety_layer": self.safety_layer,
                 "safety_layer_settings": safety.settings() if self.safety_layer else None,
@@ -386,7 +389,8 @@ def make_policy(spec: str, target: Any, env: Any) -> Any:
         try:
             policy = target(env) if takes_env else target()
         except Exception as exc:  # noqa: BLE001 - the user's factory failed: one line naming it
-            raise ConfigError(f"--policy {spec}: calling it with the env failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+            reason = f"{type(exc).__name__}: {_one_line(exc)}"
+            raise ConfigError(f"--policy {spec}: calling it with the env failed ({reason})") from exc
     if not callable(getattr(policy, "predict", None)):
         raise ConfigError(f"--policy {spec}: {type(policy).__name__} has no predict(obs, state, episode_start, deterministic)")
     return _CheckedPolicy(spec, policy)

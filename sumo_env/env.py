@@ -56,7 +56,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     ``acceleration``, ``vsp``, ``collided``, ``collision_at_fault`` (None without a collision;
     :func:`sumo_env.frame.collision_at_fault`: right of way first), ``right_of_way_violation`` (the ego entered a
     conflict area it must give way in ahead of a priority vehicle under :data:`sumo_env.frame.YIELD_GAP` s away;
-    :func:`sumo_env.frame.right_of_way_violation`) and ``right_of_way_gap`` (that vehicle's seconds), ``arrived``, ``wrong_lane``, ``off_road``, ``teleported``,
+    :func:`sumo_env.frame.right_of_way_violation`) and ``right_of_way_gap`` (that vehicle's seconds), ``arrived``,
+    ``wrong_lane``, ``off_road``, ``teleported``,
     ``time``, ``progress``, ``x``, ``y``, ``is_success`` (arrived without collision), and at reset the
     backend's episode facts (``entry``, ``exit``, ``route``...).
 

@@ -62,7 +62,7 @@ def test_sumo_right_of_way_is_read_from_the_junctions_request_matrices():
     links = net.yield_links
     assert len(links) == 4  # one entry per arm, each giving way to the ring
     for via, prohibitors in links.items():
-        (ring_lane, ring_via), = prohibitors
+        ((ring_lane, ring_via),) = prohibitors
         assert ring_lane.startswith("ring") and ring_via.startswith(via.rsplit("_", 2)[0])
     netedit = RoundaboutNetwork(load_scenario("netedit").network)
     assert netedit.yield_links  # a network saved by netedit, its ids unlike ours: the same structure found

@@ -91,8 +91,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--label", default=None, help="the row name in the report")
     p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
-    p.add_argument("--refresh", action="store_true",
-                   help="RUN is a shipped model folder: measure its report again in place (after the scores changed)")  # fmt: skip
+    p.add_argument(
+        "--refresh",
+        action="store_true",
+        help="RUN is a shipped model folder: measure its report again, in place (after the scores changed)",
+    )
     args = p.parse_args(argv)
     try:
         if args.episodes < 1:

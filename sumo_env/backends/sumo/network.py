@@ -132,9 +132,7 @@ class RoundaboutNetwork:
             connections = [c for c in node.getConnections() if c.getViaLaneID()]
             for c in connections:
                 prohibitors = tuple(
-                    (p.getFromLane().getID(), p.getViaLaneID())
-                    for p in connections
-                    if p is not c and node.forbids(p, c)
+                    (p.getFromLane().getID(), p.getViaLaneID()) for p in connections if p is not c and node.forbids(p, c)
                 )
                 if prohibitors:
                     links[c.getViaLaneID()] = prohibitors
