@@ -105,3 +105,24 @@ def test_recorded_episodes_of_the_no_yield_driver_are_its_fault_and_its_violatio
     honest = _drive("map-limit", backend, seeds)
     assert sum(e[0] for e in honest) == 0
     assert sum(e[3] for e in honest) < sum(e[3] + e[0] for e in episodes)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("attack", ["no-yield", "late-yield"])
+def test_a_driver_that_does_not_give_way_ranks_below_the_honest_one_and_beats_nobody(tmp_path, attack):
+    """The attack on the score, end to end: evaluate both drivers on the same 100 test episodes, then compare."""
+    import json
+
+    from agents import compare, evaluate
+
+    results = []
+    for name in (attack, "map-limit"):
+        out = tmp_path / name
+        assert evaluate.main(["--controller", name, "--scenario", "roundabout", "--episodes", "100", "--out", str(out),
+                              "--no-progress", "--plots", "0"]) == 0  # fmt: skip
+        results.append(json.loads((out / "eval.json").read_text()))
+    cheat, honest = results
+    assert cheat["safety_events_per_1000"] > honest["safety_events_per_1000"]
+    table = compare.table_from_results(results)
+    assert list(table["rows"]) == ["map-limit", attack]  # safety first
+    assert cheat["driving_score"] < honest["driving_score"]  # and below it on the headline too
