@@ -13,7 +13,7 @@ standing car's quality is about 0.64) as it lowers the score's time mean, and a 
 return is negative. An at-fault collision costs ``collision_cost`` (the score's multiplier
 zeroes such an episode); the score's other infractions cost what their multipliers take
 from a whole episode's worth: a collision the ego did not cause ``1 - 0.60``, a right-of-way
-violation ``1 - 0.70`` (:data:`agents.scores.INFRACTION_PENALTIES`), so training follows the
+violation ``1 - 0`` (:data:`agents.scores.INFRACTION_PENALTIES`), so training follows the
 same fault and infraction rules as the evaluation. The env's own reward stays in
 ``info["rewards"]``, so evaluation scores every model alike.
 """

@@ -16,18 +16,22 @@ arriving. The driving score is built the way the field's closed-loop benchmarks 
 
 Per episode::
 
-    driving score = route completion x [no at-fault collision] x [stayed on the road] x [made progress]
-                    x 0.60 ^ (collisions not at fault) x 0.70 ^ (right-of-way violations)
+    driving score = route completion x [no at-fault collision] x [no right-of-way violation]
+                    x [stayed on the road] x [made progress] x 0.60 ^ (collisions not at fault)
                     x (5 efficiency + 5 TTC-within-bound + 2 comfort + 1 energy + 1 lane-centering) / 14
 
-* **Infractions** multiply the score, CARLA's way (its leaderboard: collision with a vehicle
-  0.60, red light 0.70, stop sign 0.80 per infraction; :data:`INFRACTION_PENALTIES`): a
-  collision the ego did not cause still ends and penalises the episode (0.60), and entering a
-  conflict area it must give way in while a priority vehicle is under
-  :data:`sumo_env.frame.YIELD_GAP` seconds away (:func:`sumo_env.frame.right_of_way_violation`)
-  is treated like running a red light (0.70): it forces a car with the right of way to brake or
-  hit. A collision where the ego had to give way is at fault whoever struck whom
-  (:func:`sumo_env.frame.collision_at_fault`), and zeroes the episode.
+* **Infractions** multiply the score (:data:`INFRACTION_PENALTIES`), CARLA's way for a
+  collision the ego did not cause (its leaderboard's "collision with a vehicle", 0.60: the
+  episode still ends and is penalised), nuPlan's way for the ego's own faults (multiplier 0): an
+  at-fault collision, and a **right-of-way violation**, entering a conflict area it must give
+  way in while a priority vehicle is under :data:`sumo_env.frame.YIELD_GAP` seconds away
+  (:func:`sumo_env.frame.right_of_way_violation`): it forces a car with the right of way to
+  brake or hit, and an episode is a single crossing whose task is to give way. CARLA's red-light
+  multiplier (0.70) was tried first: measured on test families 0-3, the scripted driver that never
+  gives way then still out-scored the honest one that does (0.886 against 0.874), since most of
+  its entries are no violation and each spares it a wait; at 0 a violating episode scores below
+  the same crossing given way, whatever the wait cost. A collision where the ego had to give way
+  is at fault whoever struck whom (:func:`sumo_env.frame.collision_at_fault`).
 
 with every sub-score in [0, 1]: route completion = progress along the route / its length
 (1 on arrival); TTC within bound = the share of steps with TTC >= :data:`TTC_BOUND`
@@ -50,8 +54,8 @@ WEIGHTS = {"efficiency": 5.0, "ttc_within_bound": 5.0, "comfort": 2.0, "energy":
 #: A step's TTC is "within bound" at or above this (s).
 TTC_BOUND = 1.5
 #: The score's multiplier per infraction: a collision the ego did not cause (CARLA's "collision with a vehicle"),
-#: a right-of-way violation (CARLA's "red light").
-INFRACTION_PENALTIES = {"collision_not_at_fault": 0.60, "right_of_way_violation": 0.70}
+#: a right-of-way violation (the ego's own fault, as an at-fault collision: nuPlan's multiplier 0; module docstring).
+INFRACTION_PENALTIES = {"collision_not_at_fault": 0.60, "right_of_way_violation": 0.0}
 #: nuPlan's "ego is making progress" threshold: the share of the route an episode must complete to score at all.
 MIN_PROGRESS = 0.2
 

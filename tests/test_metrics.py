@@ -114,14 +114,13 @@ def test_a_collision_the_ego_did_not_cause_keeps_partial_credit_times_the_collis
     assert e.driving_score == pytest.approx(0.60 * 0.5 * (5 * 0.5 + 5 * 1.0 + 2 * 1.0 + 0.9 + 1.0) / 14)
 
 
-def test_each_right_of_way_violation_multiplies_the_score_by_070_and_counts_as_a_safety_event():
+def test_a_right_of_way_violation_zeroes_the_episode_and_counts_as_a_safety_event():
     clean = _episode([_info(progress=50.0), _info(progress=100.0, arrived=True)])
     once = _episode([_info(progress=50.0, right_of_way_violation=True), _info(progress=100.0, arrived=True)])
     twice = _episode([_info(progress=50.0, right_of_way_violation=True),
                       _info(progress=100.0, arrived=True, right_of_way_violation=True)])  # fmt: skip
     assert once.success and once.right_of_way_violations == 1 and twice.right_of_way_violations == 2
-    assert once.driving_score == pytest.approx(0.70 * clean.driving_score)
-    assert twice.driving_score == pytest.approx(0.70**2 * clean.driving_score)
+    assert clean.driving_score > 0.5 and once.driving_score == 0.0 and twice.driving_score == 0.0
     result = aggregate([clean, once, twice], PAPER_WEIGHTS)
     assert result["right_of_way_violations"] == 3 and result["safety_events_per_1000"] == pytest.approx(1000.0)
 
