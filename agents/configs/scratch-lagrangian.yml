@@ -12,8 +12,11 @@ env:
   reward:
     collision: -100.0
     progress: 20.0
+# A first try with multiplier_lr 2.0 and no tighter bound drove the multiplier to 16.8 within 140k steps and the policy
+# to stand still (0% success, no events): a slower step and a bound of 3 (an event costing at most 300) instead.
 lagrangian:
   cost_limit: 0.01
   multiplier_init: 0.5
-  multiplier_lr: 2.0
+  multiplier_lr: 0.1
   cost_scale: 100.0
+  max_multiplier: 3.0
