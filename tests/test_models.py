@@ -23,8 +23,10 @@ def test_models_are_shipped():
 def test_a_model_folder_holds_the_model_its_config_and_its_report(folder):
     assert {"model.zip", "config.yaml", "report.md", "report.json"} <= {p.name for p in folder.iterdir()}
     report = json.loads((folder / "report.json").read_text())
-    scenario, backend, algo = folder.name.rsplit("-", 2)
+    name = folder.name.removesuffix("-scratch")
+    scenario, backend, algo = name.rsplit("-", 2)
     assert (report["scenario"], report["backend"], report["algo"]) == (scenario, backend, algo)
+    assert "right_of_way_violations" in report  # measured under the current rules (tools.ship_model --refresh)
     assert report["split"] == "test" and report["episodes"] >= 100
     assert (folder / "model.zip").stat().st_size < 1_000_000
 

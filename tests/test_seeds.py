@@ -55,3 +55,30 @@ def test_families_of_100_episodes_or_more_do_not_overlap():
 def test_out_of_range_is_refused(call, match):
     with pytest.raises(ConfigError, match=match):
         call()
+
+
+def test_an_unseeded_first_reset_draws_a_training_seed_never_a_test_seed():
+    import numpy as np
+
+    from agents import seeds
+    from sumo_env.backends.pool import UNSEEDED_SEED_LIMIT, StatePool
+
+    assert UNSEEDED_SEED_LIMIT == seeds.TRAIN_SEED_LIMIT
+
+    class Host:
+        def restart(self, seed):
+            self.seed = seed
+
+        def simulate(self, seconds):
+            pass
+
+        def save(self, slot):
+            pass
+
+        def load(self, slot):
+            pass
+
+    for k in range(200):
+        host = Host()
+        StatePool(host, warmup=0.0).begin_episode(None, np.random.default_rng(k))
+        assert seeds.purpose(host.seed) == "training"

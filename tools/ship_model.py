@@ -9,6 +9,7 @@ Usage::
 
     python -m tools.ship_model runs/exp/teacher-v1-s0 --episodes 100     # -> models/roundabout-sumo-ppo/
     python -m tools.ship_model models/roundabout-sumo-ppo --refresh     # its report measured again, in place
+    python -m tools.ship_model runs/scratch-row-s0 --suffix scratch     # -> models/roundabout-sumo-ppo-scratch/
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import argparse
 import contextlib
 import io
 import json
+import re
 import shutil
 import sys
 import tempfile
@@ -31,7 +33,7 @@ from sumo_env.scenarios import load_scenario
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
-def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = None) -> Path:
+def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = None, suffix: str | None = None) -> Path:
     model = run if run.suffix == ".zip" else run / "model.zip"
     run_dir = run if run.suffix != ".zip" else run.parent.parent if run.parent.name == "checkpoints" else run.parent
     config_path = run_dir / "config.yaml"
@@ -40,6 +42,8 @@ def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = No
     try:
         config = yaml.safe_load(config_path.read_text())
         name = f"{load_scenario(config['scenario']).name}-{config.get('backend', 'sumo')}-{config['algo']}"
+        if suffix:
+            name += f"-{suffix}"
     except (yaml.YAMLError, KeyError, TypeError) as exc:
         raise SumoEnvError(f"{config_path} is not a run config ({type(exc).__name__}: {exc})") from None
     target = models / name
@@ -91,6 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--label", default=None, help="the row name in the report")
     p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
+    p.add_argument("--suffix", help="appended to the folder name: models/<scenario>-<backend>-<algo>-<suffix>/ (e.g. scratch)")
     p.add_argument(
         "--refresh",
         action="store_true",
@@ -104,7 +109,9 @@ def main(argv: list[str] | None = None) -> int:
             target = refresh(args.run, args.episodes, args.label)
         else:
             args.models.mkdir(parents=True, exist_ok=True)
-            target = ship(args.run, args.episodes, args.models, args.label)
+            if args.suffix is not None and not re.fullmatch(r"[a-z0-9][a-z0-9-]{0,30}", args.suffix):
+                raise SumoEnvError(f"--suffix takes lower-case letters, digits and dashes, got {args.suffix!r}")
+            target = ship(args.run, args.episodes, args.models, args.label, args.suffix)
     except SumoEnvError as exc:
         print(f"ship_model: error: {exc}", file=sys.stderr)
         return 2
