@@ -1,6 +1,7 @@
 """Faults: dead, frozen and killed workers end cleanly with one line; bad input everywhere is one line, rc 2."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -207,3 +208,27 @@ def test_a_corrupt_run_config_is_one_line(tmp_path, capsys):
     assert evaluate.main([str(tmp_path), "--episodes", "1"]) == 2
     errs = capsys.readouterr().err.strip().splitlines()
     assert len(errs) == 2 and all("config.yaml" in e and "not valid YAML" in e for e in errs)
+
+
+@pytest.mark.parametrize("how, match", [("os.kill(os.getpid(), signal.SIGSEGV)", "SUMO crashes on it during the warm-up (signal 11)"),
+                                        ("sys.stderr.write('Error: lane index out of range\\n'); sys.exit(1)",
+                                         "SUMO refused it: Error: lane index out of range")])  # fmt: skip
+def test_a_network_sumo_crashes_on_fails_in_a_child_process_not_in_ours(tmp_path, monkeypatch, how, match):
+    """The warm-up runs first in a child SUMO: a segfault there is a one-line error naming the file."""
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env.backends.sumo import backend as sumo_backend
+    from sumo_env.errors import ScenarioError
+
+    fake = tmp_path / "sumo"
+    fake.write_text(f"#!{sys.executable}\nimport os, signal, sys\n{how}\n")
+    fake.chmod(0o755)
+    monkeypatch.setattr(sumo_backend, "sumo_binary", lambda: str(fake))
+    env = gym.make(sumo_env.ENV_ID, backend="sumo", scenario="tiny")
+    try:
+        with pytest.raises(ScenarioError, match=re.escape(match)) as caught:
+            env.reset(seed=0)
+        assert "tiny.net.xml" in str(caught.value) and "\n" not in str(caught.value)
+    finally:
+        env.close()

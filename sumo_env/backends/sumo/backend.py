@@ -29,6 +29,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import dataclasses
+import hashlib
 import io
 import math
 import os
@@ -114,6 +115,17 @@ def remove_stale_folders() -> None:
             shutil.rmtree(folder, ignore_errors=True)
         except PermissionError:  # another user's live process
             pass
+
+
+#: Seconds the child SUMO of :meth:`SumoBackend._probe` may take for a warm-up.
+PROBE_TIMEOUT = 120.0
+
+
+def sumo_binary() -> str:
+    """The ``sumo`` executable of the eclipse-sumo wheel."""
+    import sumo as sumo_wheel
+
+    return str(Path(sumo_wheel.SUMO_HOME) / "bin" / "sumo")
 
 
 def off_road(lane_offset: float, lane_width: float, lane_left: bool, lane_right: bool) -> bool:
@@ -245,6 +257,7 @@ class SumoBackend:
         seed = seed % MAX_SIMULATOR_SEED
         args = self._sumo_args(seed)
         if self._sim is None:
+            self._probe(args)
             owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
             libsumo_free = owner is None or owner is self
             interface = self.config.sumo_interface
@@ -285,6 +298,43 @@ class SumoBackend:
             self._sim.load(args)
         self._seed = seed
         self._crashed_humans: set[str] = set()
+
+    def _probe(self, args: list[str]) -> None:
+        """Run the warm-up once in a child SUMO before this process loads the network into libsumo: a network SUMO
+        crashes on (a hand-edited file can make it segfault) then fails in the child, with a one-line error naming
+        the file, instead of killing the training process. Done once per network, routes and demand on this machine
+        (a marker file in the temporary folder)."""
+        identity = [self.scenario.network, *([self.scenario.routes] if self.scenario.routes is not None else [])]
+        try:
+            key = repr(([(str(p), p.stat().st_size, p.stat().st_mtime_ns) for p in identity], self.scenario.traffic,
+                        self.config.demand_scale, self.config.step_length, sumo_binary()))  # fmt: skip
+        except OSError as exc:
+            raise ScenarioError(f"scenario {self.scenario.name}: {exc}") from exc
+        marker = Path(tempfile.gettempdir()) / "sumo_env_probed" / hashlib.sha1(key.encode()).hexdigest()
+        if marker.exists():
+            return
+        seconds = self.pool.warmup + self.pool.spacing * self.pool.size
+        try:
+            done = subprocess.run([sumo_binary(), *args, "--end", f"{seconds:g}"], capture_output=True, text=True,
+                                  timeout=PROBE_TIMEOUT, check=False)  # fmt: skip
+        except subprocess.TimeoutExpired:
+            raise ScenarioError(
+                f"network {self.scenario.network}: SUMO did not finish a {seconds:g} s warm-up within {PROBE_TIMEOUT:g} s"
+            ) from None
+        except OSError as exc:
+            raise ScenarioError(f"SUMO could not be started ({exc})") from exc
+        said = " ".join(line.strip() for line in done.stderr.splitlines() if "rror" in line)[:300]
+        code = done.returncode
+        if code < 0 or code >= 128:
+            number = -code if code < 0 else code - 128
+            raise ScenarioError(
+                f"network {self.scenario.network}: SUMO crashes on it during the warm-up (signal {number})"
+                + (f": {said}" if said else "; check the file, e.g. by opening it in netedit")
+            )
+        if code != 0:
+            raise ScenarioError(f"network {self.scenario.network}: SUMO refused it: {said or f'exit status {code}'}")
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        marker.touch()
 
     def simulate(self, seconds: float) -> None:
         """Human traffic only (the pool's warm-up and refresh); collisions among humans are counted."""
