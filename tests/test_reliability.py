@@ -210,9 +210,11 @@ def test_a_corrupt_run_config_is_one_line(tmp_path, capsys):
     assert len(errs) == 2 and all("config.yaml" in e and "not valid YAML" in e for e in errs)
 
 
-@pytest.mark.parametrize("how, match", [("os.kill(os.getpid(), signal.SIGSEGV)", "SUMO crashes on it during the warm-up (signal 11)"),
-                                        ("sys.stderr.write('Error: lane index out of range\\n'); sys.exit(1)",
-                                         "SUMO refused it: Error: lane index out of range")])  # fmt: skip
+@pytest.mark.parametrize(
+    "how, match",
+    [("os.kill(os.getpid(), signal.SIGSEGV)", "SUMO crashes on it during the warm-up (signal 11)"),
+     ("sys.stderr.write('Error: lane index out of range\\n'); sys.exit(1)", "SUMO refused it: Error: lane index out of range")],
+)  # fmt: skip
 def test_a_network_sumo_crashes_on_fails_in_a_child_process_not_in_ours(tmp_path, monkeypatch, how, match):
     """The warm-up runs first in a child SUMO: a segfault there is a one-line error naming the file."""
     import gymnasium as gym
