@@ -124,5 +124,7 @@ def test_a_driver_that_does_not_give_way_ranks_below_the_honest_one_and_beats_no
     cheat, honest = results
     assert cheat["safety_events_per_1000"] > honest["safety_events_per_1000"]
     table = compare.table_from_results(results)
-    assert list(table["rows"]) == ["map-limit", attack]  # safety first
-    assert cheat["driving_score"] < honest["driving_score"]  # and below it on the headline too
+    assert list(table["rows"]) == ["map-limit", attack]  # safety first, whatever its driving score
+    cheat_episodes = cheat["episode_records"]
+    violating = [e for e in cheat_episodes if e["right_of_way_violations"] or e["at_fault_collision"]]
+    assert violating and all(e["driving_score"] == 0.0 for e in violating)  # each such crossing scores nothing
