@@ -3,8 +3,9 @@
 Rows are models and baselines (the ``label`` of each eval.json; with scenario, backend
 or demand added when the inputs mix them); several results under one label are its runs
 (training seeds) and, within a run, its test families. Rows are ranked **safety first**: by
-the safety events per 1,000 crossings (at-fault collisions plus right-of-way violations; an
-episode is one crossing), then by the driving score. Columns:
+the safety events per 1,000 crossings (at-fault collisions plus right-of-way violations; a
+crossing is an episode that reached the exit or ended in a collision, so a car that never
+moves crosses nothing and ranks last), then by the driving score. Columns:
 
 * **safety**: the safety events per 1,000 crossings with a 95% interval;
 * the **headline**: success rate and driving score (:mod:`agents.scores`), the mean over
@@ -130,9 +131,12 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
             if rows[base]["where"] != row["where"]:  # another scenario, backend or demand: no comparison
                 continue
             improvement = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
-            difference = stats.difference_ci(row["episode_events"], rows[base]["episode_events"])
             row["improvement"][base] = improvement
-            row["safety_difference"][base] = tuple(1000.0 * v for v in difference)
+            if not math.isfinite(rows[base]["safety_rate"][0]):  # a baseline that never crossed: no rate to be worse than
+                row["beats"][base] = bool(improvement[1] > 0.5)
+                continue
+            difference = stats.difference_ci(row["episode_events"], rows[base]["episode_events"], statistic=_per_1000)
+            row["safety_difference"][base] = difference
             row["beats"][base] = bool(improvement[1] > 0.5 and difference[2] <= 0.0)
     first = results[0]
     return {
@@ -151,8 +155,16 @@ def _runs(members: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
     return list(runs.values())
 
 
-def _events(record: dict[str, Any]) -> float:
-    return float(bool(record["at_fault_collision"])) + float(record.get("right_of_way_violations", 0))
+def _events(record: dict[str, Any]) -> tuple[float, float]:
+    """(safety events, crossings) of one episode: a crossing is an episode that reached the exit or ended in a
+    collision; one that timed out short of the exit (a car that never moves) crossed nothing."""
+    events = float(bool(record["at_fault_collision"])) + float(record.get("right_of_way_violations", 0))
+    crossed = bool(record.get("arrived", record.get("success", False))) or bool(record.get("collided", False))
+    return events, float(crossed or events > 0)
+
+
+def _per_1000(pairs: np.ndarray) -> float:
+    return 1000.0 * stats.ratio(pairs)
 
 
 def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
@@ -162,9 +174,9 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
         return [[np.array([value(e) for e in m["episode_records"]], dtype=float) for m in run] for run in runs]
 
     scores = nested(lambda e: e["driving_score"])
-    events = nested(_events)
+    events = nested(_events)  # (events, crossed) per episode
     families = [family for run in scores for family in run]
-    safety = stats.bootstrap_ci(events)
+    safety = stats.bootstrap_ci(events, _per_1000)
     row: dict[str, Any] = {
         "n": len(runs),
         "families": len(families),
@@ -172,7 +184,8 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
         "baseline": members[0].get("controller") is not None,
         "where": (members[0]["scenario"], members[0]["backend"], float(members[0].get("demand_scale", 1.0))),
         "privileged": bool(members[0].get("privileged", False)),
-        "safety_rate": tuple(1000.0 * v for v in safety),
+        "safety_rate": safety,
+        "crossings": int(sum(f[:, 1].sum() for run in events for f in run)),
         "success_rate": stats.bootstrap_ci(nested(lambda e: float(e["success"]))),
         "driving_score": stats.bootstrap_ci(scores),
         "driving_score_iqm": stats.bootstrap_ci(scores, stats.iqm),
@@ -199,6 +212,14 @@ def _cell(value: tuple[float, float, float], percent: bool = False) -> str:
     return text
 
 
+def safety_text(rate: tuple[float, float, float]) -> str:
+    """A safety rate per 1,000 crossings with its interval, or "no crossing" for a driver that never crossed."""
+    point, low, high = rate
+    if not math.isfinite(point):
+        return "no crossing"
+    return f"{point:.1f}" + (f" [{low:.1f}, {high:.1f}]" if high > low and math.isfinite(high) else "")
+
+
 def markdown(table: dict[str, Any]) -> str:
     rows = table["rows"]
     learned = {n: r for n, r in rows.items() if not r["privileged"]}
@@ -217,16 +238,15 @@ def markdown(table: dict[str, Any]) -> str:
     for name, row in rows.items():
         label = name + (" *(privileged)*" if row["privileged"] else "")
         collisions = f"{row['collisions_at_fault']} / {row['collisions_not_at_fault']}"
-        point, low, high = row["safety_rate"]
-        safety = f"{point:.1f}" + (f" [{low:.1f}, {high:.1f}]" if high > low else "")
+        safety = safety_text(row["safety_rate"])
         cells = [label, f"{row['n']} x {row['families'] // max(1, row['n'])}" if row["families"] % max(1, row["n"]) == 0
                  else f"{row['n']} runs, {row['families']} families", str(row["episodes"]), safety,
                  cell(row, "success_rate"), cell(row, "driving_score"), collisions, str(row["right_of_way_violations"]),
                  *(cell(row, c) for c in TABLE_III)]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     notes = [
-        "Rows ranked safety first: safety events (at-fault collisions + right-of-way violations) per 1,000 crossings, "
-        "then the driving score. Success and driving score: the mean over every episode of a row's runs, with a 95% "
+        "Rows ranked safety first: safety events (at-fault collisions + right-of-way violations) per 1,000 crossings "
+        "(episodes that reached the exit or ended in a collision), then the driving score. Success and driving score: the mean over every episode of a row's runs, with a 95% "
         "bootstrap interval over runs, test families and episodes (agents.stats); Table III: the mean of the results' "
         "values, with a 95% bootstrap interval over them; best per column in bold (privileged baselines excluded)."
     ]

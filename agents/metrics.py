@@ -96,6 +96,11 @@ class EpisodeRecord:
         return self.collided and not self.at_fault_collision
 
     @property
+    def crossed(self) -> bool:
+        """The episode is a crossing: it reached the exit or ended in a collision (a time-out short of it is none)."""
+        return self.arrived or self.collided or self.safety_events > 0
+
+    @property
     def safety_events(self) -> int:
         """At-fault collisions and right-of-way violations: what the safety-first ranking counts."""
         return int(self.at_fault_collision) + self.right_of_way_violations
@@ -302,7 +307,8 @@ def headline(episodes: list[EpisodeRecord]) -> dict[str, Any]:
         "collisions_at_fault": at_fault,
         "collisions_not_at_fault": collisions - at_fault,
         "right_of_way_violations": sum(e.right_of_way_violations for e in episodes),
-        "safety_events_per_1000": 1000.0 * sum(e.safety_events for e in episodes) / len(episodes),
+        "crossings": sum(e.crossed for e in episodes),
+        "safety_events_per_1000": _per_1000(sum(e.safety_events for e in episodes), sum(e.crossed for e in episodes)),
         "off_road_episodes": sum(e.off_road for e in episodes),
         "collisions_per_hour": collisions / hours if hours > 0 else 0.0,
         "collisions_per_1000_km": collisions / kilometres * 1000.0 if kilometres > 0 else 0.0,
@@ -312,6 +318,11 @@ def headline(episodes: list[EpisodeRecord]) -> dict[str, Any]:
         "mean_travel_time": float(np.mean([e.time for e in arrived] or [0.0])),
         "travel_times": {route: float(np.mean([e.time for e in group])) for route, group in sorted(per_route.items())},
     }
+
+
+def _per_1000(events: int, crossings: int) -> float | None:
+    """Events per 1,000 crossings; None without a crossing (a car that never moves)."""
+    return 1000.0 * events / crossings if crossings else None
 
 
 def records_as_dicts(episodes: list[EpisodeRecord]) -> list[dict[str, Any]]:
@@ -341,8 +352,9 @@ def markdown_table(result: dict[str, Any], title: str = "") -> str:
     lines.append(f"| **driving score** (route completion x no at-fault collision x on road x infractions x quality) | "
                  f"**{result['driving_score']:.4f}** |")  # fmt: skip
     lines.append(f"| route completion | {result['route_completion']:.1%} |")
+    rate = result["safety_events_per_1000"]
     lines.append(f"| **safety events per 1,000 crossings** (at-fault collisions + right-of-way violations) | "
-                 f"**{result['safety_events_per_1000']:.1f}** |")  # fmt: skip
+                 f"**{'no crossing' if rate is None else f'{rate:.1f}'}** ({result['crossings']} crossings) |")  # fmt: skip
     lines.append(f"| collisions: at fault / not at fault | {result['collisions_at_fault']} / {result['collisions_not_at_fault']} "
                  f"in {n} episodes |")  # fmt: skip
     lines.append(f"| right-of-way violations (entered ahead of a priority car under {YIELD_GAP:g} s away) | "

@@ -81,7 +81,8 @@ def bootstrap_ci(
     rng = np.random.default_rng(seed)
     point = statistic(_flatten(groups))
     draws = np.array([statistic(_resample(groups, rng)) for _ in range(replicates)])
-    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+    with np.errstate(invalid="ignore"):  # a rate with no denominator is inf in every draw
+        low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     return point, float(low), float(high)
 
 
@@ -112,18 +113,27 @@ def improvement_ci(
     return point, float(low), float(high)
 
 
+def ratio(pairs: np.ndarray) -> float:
+    """Sum of the first column over the sum of the second (``inf`` when that is 0): a rate per unit of the second."""
+    pairs = np.asarray(pairs, dtype=float).reshape(-1, 2)
+    total = float(pairs[:, 1].sum())
+    return float(pairs[:, 0].sum()) / total if total > 0 else float("inf")
+
+
 def difference_ci(
-    x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED
-) -> tuple[float, float, float]:
-    """(mean of X - mean of Y, lower and upper 95% bound), X and Y resampled independently (hierarchical bootstrap)."""
+    x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED,
+    statistic: Callable[[np.ndarray], float] = mean,
+) -> tuple[float, float, float]:  # fmt: skip
+    """(statistic of X - statistic of Y, lower and upper 95% bound), X and Y resampled independently (hierarchical
+    bootstrap)."""
     x_groups, y_groups = _clean(list(x_groups)), _clean(list(y_groups))
     x_groups = [x_groups] if isinstance(x_groups, np.ndarray) else x_groups
     y_groups = [y_groups] if isinstance(y_groups, np.ndarray) else y_groups
     if not len(x_groups) or not len(y_groups):
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    point = float(np.mean(_flatten(x_groups)) - np.mean(_flatten(y_groups)))
-    draws = np.array([np.mean(_resample(x_groups, rng)) - np.mean(_resample(y_groups, rng)) for _ in range(replicates)])
+    point = float(statistic(_flatten(x_groups)) - statistic(_flatten(y_groups)))
+    draws = np.array([statistic(_resample(x_groups, rng)) - statistic(_resample(y_groups, rng)) for _ in range(replicates)])
     low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     return point, float(low), float(high)
 

@@ -87,8 +87,10 @@ def test_rows_are_ranked_safety_first_and_a_less_safe_row_never_beats():
     """A driver that scores higher but causes more safety events (a no-yield driver) ranks below and beats nobody."""
     honest = _result("map-limit", [0.85] * 100, [True] * 100, controller="map-limit")
     reckless = _result("fast", [0.95] * 96 + [0.0] * 4, [True] * 96 + [False] * 4, events=[0] * 96 + [1, 1, 2, 2])
-    table = compare.table_from_results([reckless, honest])
-    assert list(table["rows"]) == ["map-limit", "fast"]  # safety first, though its driving score is higher
+    standstill = _result("standstill", [0.0] * 100, [False] * 100, controller="standstill")
+    table = compare.table_from_results([standstill, reckless, honest])
+    # safety first, though "fast" scores higher; a car that never moves crosses nothing and ranks last
+    assert list(table["rows"]) == ["map-limit", "fast", "standstill"]
     fast = table["rows"]["fast"]
     assert fast["safety_rate"][0] == 40.0 and fast["improvement"]["map-limit"][1] > 0.5
     assert fast["beats"]["map-limit"] is False

@@ -72,7 +72,7 @@ def test_baselines_in_one_table_on_the_same_seeds(tmp_path, capsys):
         result = json.loads((out / name / "eval.json").read_text())
         assert [r["seed"] for r in result["episode_records"]] == [1_000_000, 1_000_001]
     assert "| speed-limit *(privileged)* |" in text and "| sumo-driver *(privileged)* |" in text
-    assert "| standstill | 1 x 1 | 2 | 0.0 | 0.0% | 0.0000 |" in text
+    assert "| standstill | 1 x 1 | 2 | no crossing | 0.0% | 0.0000 |" in text  # a car that never moves crosses nothing
 
 
 def test_robustness_against_demand_on_the_same_seeds(tmp_path):
