@@ -94,7 +94,8 @@ def test_rows_are_ranked_safety_first_and_a_less_safe_row_never_beats():
     fast = table["rows"]["fast"]
     assert fast["safety_rate"][0] == 40.0 and fast["improvement"]["map-limit"][1] > 0.5
     assert fast["beats"]["map-limit"] is False
-    assert "(less safe)" in compare.markdown(table) and "(beats)" not in compare.markdown(table)
+    assert "(less safe)" in compare.markdown(table)
+    assert fast["beats"] == {"map-limit": False, "standstill": True}  # a car that never crossed is no safety bar
     safe = _result("safe", [0.95] * 100, [True] * 100)
     assert compare.table_from_results([safe, honest])["rows"]["safe"]["beats"]["map-limit"] is True
 
