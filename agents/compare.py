@@ -322,6 +322,36 @@ def chart(table: dict[str, Any], out: Path) -> None:
     plt.close(fig)
 
 
+def safety_chart(table: dict[str, Any], out: Path) -> None:
+    """Safety events per 1,000 crossings (x, lower is better) against the driving score (y), with both intervals:
+    the safety-first view of the table (rows that never crossed are left out)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(13, 6))
+    markers = {"privileged": "s", "baseline": "o", "model": "^"}
+    for i, (name, row) in enumerate(table["rows"].items()):
+        rate, score = row["safety_rate"], row["driving_score"]
+        if not math.isfinite(rate[0]):
+            continue
+        kind = "privileged" if row["privileged"] else "baseline" if row["baseline"] else "model"
+        ax.errorbar(rate[0], score[0], xerr=[[rate[0] - rate[1]], [max(0.0, rate[2] - rate[0])]],
+                    yerr=[[score[0] - score[1]], [score[2] - score[0]]], fmt=markers[kind], capsize=2,
+                    color=f"C{i % 10}", label=name + (" (privileged)" if row["privileged"] else ""),
+                    mfc="none" if kind == "privileged" else None)  # fmt: skip
+    ax.set_xlabel("safety events per 1,000 crossings (at-fault collisions + right-of-way violations; lower is better)")
+    ax.set_ylabel("driving score")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    where = f" on {table['scenario']} ({table['backend']})" if table["scenario"] else ""
+    ax.set_title(f"Safety first{where}: rows ranked by x, then y; bars: 95% bootstrap intervals", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
 def to_json(table: dict[str, Any]) -> dict[str, Any]:
     rows = {name: {k: v for k, v in row.items() if k not in ("episode_scores", "episode_events")}
             for name, row in table["rows"].items()}  # fmt: skip
@@ -331,7 +361,8 @@ def to_json(table: dict[str, Any]) -> dict[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="compare", description="Compare evaluation results: headline, Table III, who beats whom.")
     p.add_argument("results", nargs="+", type=Path, help="eval.json files or folders holding them")
-    p.add_argument("--out", type=Path, default=Path("runs/compare"), help="folder for compare.md, compare.json, compare.png")
+    p.add_argument("--out", type=Path, default=Path("runs/compare"),
+                   help="folder for compare.md, compare.json, compare.png, safety.png")  # fmt: skip
     args = p.parse_args(argv)
     try:
         table = compare(args.results)
@@ -342,8 +373,9 @@ def main(argv: list[str] | None = None) -> int:
     write_text(args.out / "compare.md", text)
     write_text(args.out / "compare.json", json.dumps(to_json(table), indent=2) + "\n")
     chart(table, args.out / "compare.png")
+    safety_chart(table, args.out / "safety.png")
     print(text)
-    print(f"written: {args.out / 'compare.md'}, {args.out / 'compare.png'}")
+    print(f"written: {args.out / 'compare.md'}, {args.out / 'compare.png'}, {args.out / 'safety.png'}")
     return 0
 
 

@@ -28,12 +28,17 @@ env:
     offset: -0.8
     collision: -100.0
     arrive: 20.0
-    right_of_way: -50.0
     progress: 20.0
   observation: extended
 safety_layer: false
 safety_penalty: 0.0
 objective: env
+lagrangian:
+  cost_limit: 0.01
+  multiplier_init: 0.5
+  multiplier_lr: 0.1
+  cost_scale: 100.0
+  max_multiplier: 3.0
 privileged: false
 versions:
   python: 3.11.7
