@@ -247,8 +247,9 @@ def markdown(table: dict[str, Any]) -> str:
     notes = [
         "Rows ranked safety first: safety events (at-fault collisions + right-of-way violations) per 1,000 crossings "
         "(episodes that reached the exit or ended in a collision), then the driving score. Success and driving score: "
-        "the mean over every episode of a row's runs, with a 95% bootstrap interval over runs, test families and episodes (agents.stats); Table III: the mean of the results' "
-        "values, with a 95% bootstrap interval over them; best per column in bold (privileged baselines excluded)."
+        "the mean over every episode of a row's runs, with a 95% bootstrap interval over runs, test families and "
+        "episodes (agents.stats); Table III: the mean of the results' values, with a 95% bootstrap interval over "
+        "them; best per column in bold (privileged baselines excluded)."
     ]
     checks = [(n, r) for n, r in rows.items() if r["families_inside"]]
     if checks:
