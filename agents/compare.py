@@ -48,7 +48,7 @@ import numpy as np
 from agents import stats
 from agents.ahp import INDICATORS
 from agents.atomic import write_text
-from agents.metrics import LABELS
+from agents.metrics import LABELS, crossing
 from sumo_env.errors import ConfigError, SumoEnvError
 
 TABLE_III = (*INDICATORS, "total")
@@ -155,14 +155,6 @@ def _runs(members: list[dict[str, Any]]) -> list[list[dict[str, Any]]]:
     return list(runs.values())
 
 
-def _events(record: dict[str, Any]) -> tuple[float, float]:
-    """(safety events, crossings) of one episode: a crossing is an episode that reached the exit or ended in a
-    collision; one that timed out short of the exit (a car that never moves) crossed nothing."""
-    events = float(bool(record["at_fault_collision"])) + float(record.get("right_of_way_violations", 0))
-    crossed = bool(record.get("arrived", record.get("success", False))) or bool(record.get("collided", False))
-    return events, float(crossed or events > 0)
-
-
 def _per_1000(pairs: np.ndarray) -> float:
     return 1000.0 * stats.ratio(pairs)
 
@@ -174,7 +166,7 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
         return [[np.array([value(e) for e in m["episode_records"]], dtype=float) for m in run] for run in runs]
 
     scores = nested(lambda e: e["driving_score"])
-    events = nested(_events)  # (events, crossed) per episode
+    events = nested(crossing)  # (safety events, crossed) per episode
     families = [family for run in scores for family in run]
     safety = stats.bootstrap_ci(events, _per_1000)
     row: dict[str, Any] = {

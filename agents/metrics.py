@@ -97,13 +97,13 @@ class EpisodeRecord:
 
     @property
     def crossed(self) -> bool:
-        """The episode is a crossing: it reached the exit or ended in a collision (a time-out short of it is none)."""
-        return self.arrived or self.collided or self.safety_events > 0
+        """The episode is a crossing (:func:`crossing`)."""
+        return crossing(vars(self))[1] > 0
 
     @property
     def safety_events(self) -> int:
-        """At-fault collisions and right-of-way violations: what the safety-first ranking counts."""
-        return int(self.at_fault_collision) + self.right_of_way_violations
+        """At-fault collisions and right-of-way violations (:func:`crossing`)."""
+        return int(crossing(vars(self))[0])
 
     def subscores(self) -> dict[str, float]:
         """The driving score's weighted sub-scores."""
@@ -249,6 +249,16 @@ class EpisodeRecorder:
                                                int(r.not_at_fault_collision), r.right_of_way_violations)  # fmt: skip
         r.behaviour = self.samples.episode_scores()
         return r
+
+
+def crossing(record: dict[str, Any]) -> tuple[float, float]:
+    """(safety events, crossed) of one episode record (an :class:`EpisodeRecord` or its ``eval.json`` dict): the
+    safety events are its at-fault collision and its right-of-way violations, what the safety-first ranking counts;
+    it is a crossing (1.0) when it reached the exit or ended in a collision, or had a safety event: a time-out short
+    of the exit (a car that never moves) crossed nothing (0.0)."""
+    events = float(bool(record["at_fault_collision"])) + float(record.get("right_of_way_violations", 0))
+    crossed = bool(record.get("arrived", record.get("success", False))) or bool(record.get("collided", False))
+    return events, float(crossed or events > 0)
 
 
 def collision_score(collisions: int, total_steps: int) -> float:

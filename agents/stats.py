@@ -101,14 +101,21 @@ def improvement_ci(
     x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED
 ) -> tuple[float, float, float]:
     """(P(X > Y), lower and upper 95% bound), X and Y resampled independently (hierarchical bootstrap)."""
+    return _two_sample_ci(x_groups, y_groups, probability_of_improvement, replicates, seed)
+
+
+def _two_sample_ci(
+    x_groups: Groups, y_groups: Groups, compare: Callable[[np.ndarray, np.ndarray], float], replicates: int, seed: int
+) -> tuple[float, float, float]:
+    """(compare(X, Y) of all scores pooled, lower and upper 95% bound), X and Y resampled independently."""
     x_groups, y_groups = _clean(list(x_groups)), _clean(list(y_groups))
     x_groups = [x_groups] if isinstance(x_groups, np.ndarray) else x_groups
     y_groups = [y_groups] if isinstance(y_groups, np.ndarray) else y_groups
     if not len(x_groups) or not len(y_groups):
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    point = probability_of_improvement(_flatten(x_groups), _flatten(y_groups))
-    draws = np.array([probability_of_improvement(_resample(x_groups, rng), _resample(y_groups, rng)) for _ in range(replicates)])
+    point = float(compare(_flatten(x_groups), _flatten(y_groups)))
+    draws = np.array([compare(_resample(x_groups, rng), _resample(y_groups, rng)) for _ in range(replicates)])
     low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
     return point, float(low), float(high)
 
@@ -126,16 +133,7 @@ def difference_ci(
 ) -> tuple[float, float, float]:  # fmt: skip
     """(statistic of X - statistic of Y, lower and upper 95% bound), X and Y resampled independently (hierarchical
     bootstrap)."""
-    x_groups, y_groups = _clean(list(x_groups)), _clean(list(y_groups))
-    x_groups = [x_groups] if isinstance(x_groups, np.ndarray) else x_groups
-    y_groups = [y_groups] if isinstance(y_groups, np.ndarray) else y_groups
-    if not len(x_groups) or not len(y_groups):
-        return float("nan"), float("nan"), float("nan")
-    rng = np.random.default_rng(seed)
-    point = float(statistic(_flatten(x_groups)) - statistic(_flatten(y_groups)))
-    draws = np.array([statistic(_resample(x_groups, rng)) - statistic(_resample(y_groups, rng)) for _ in range(replicates)])
-    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
-    return point, float(low), float(high)
+    return _two_sample_ci(x_groups, y_groups, lambda x, y: statistic(x) - statistic(y), replicates, seed)
 
 
 def family_prediction_interval(

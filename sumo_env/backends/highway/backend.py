@@ -239,10 +239,9 @@ class HighwayBackend:
             return True
         index = other.lane_index
         if index is not None and is_entry_lane(index):
-            line, _ring = entry_geometry(road.network, index, other.LENGTH)
+            line, ring_lanes = entry_geometry(road.network, index, other.LENGTH)
             if float(other.lane.local_coordinates(other.position)[0]) > line:
-                ring_lanes = [ring for ring, _before in entry_geometry(road.network, index, other.LENGTH)[1]]
-                if any(road.network.get_lane(ego.lane_index) is ring for ring in ring_lanes):
+                if any(road.network.get_lane(ego.lane_index) is ring for ring, _before in ring_lanes):
                     return False
         return None
 

@@ -454,9 +454,10 @@ class SumoBackend:
             if collided or arrived or teleported:
                 break
             if yield_links:
-                lane = vehicle.getSubscriptionResults(EGO)[VAR_LANE_ID]
+                ego = vehicle.getSubscriptionResults(EGO)
+                lane = ego[VAR_LANE_ID]
                 if lane != self._ego_lane and lane in yield_links:  # the ego enters a conflict area it must yield in
-                    gap = min(gap, self._priority_gap(lane))
+                    gap = min(gap, self._priority_gap(lane, ego[VAR_LANEPOSITION]))
                 self._ego_lane = lane
         if arrived or teleported:  # the ego has left the simulation: its last seen state stands
             last = self._last
@@ -499,13 +500,17 @@ class SumoBackend:
             self._approach[via] = table
         return table
 
-    def _priority_gap(self, via: str) -> float:
-        """Seconds the nearest priority vehicle behind the ego needs to reach the conflict point of ``via``."""
+    def _priority_vias(self, via: str) -> set[str]:
+        """The via lanes of the connections that ``via`` (a yielding connection's) must give way to."""
+        return {p_via for _lane, p_via in self.network.yield_links[via]}
+
+    def _priority_gap(self, via: str, ego_position: float) -> float:
+        """Seconds the nearest priority vehicle behind the ego (at ``ego_position`` on ``via``) needs to reach the
+        conflict point of ``via``."""
         sim = self._sim
-        ego = sim.vehicle.getSubscriptionResults(EGO)
-        to_conflict = self._lane_length(via) - ego[VAR_LANEPOSITION]
+        to_conflict = self._lane_length(via) - ego_position
         approach = self._approach_lanes(via)
-        priority_vias = {p_via for _lane, p_via in self.network.yield_links[via]}
+        priority_vias = self._priority_vias(via)
         gap = math.inf
         for vid, v in sim.vehicle.getContextSubscriptionResults(EGO).items():
             lane = v[VAR_LANE_ID]
@@ -534,11 +539,11 @@ class SumoBackend:
             return None
         links = self.network.yield_links
         if ego_lane in links and other_lane in self._approach_lanes(ego_lane):
-            vias = {p_via for _lane, p_via in links[ego_lane]}
+            vias = self._priority_vias(ego_lane)
             if other_lane in vias or self._passes(partner, vias):
                 return True
         if other_lane in links and ego_lane in self._approach_lanes(other_lane):
-            vias = {p_via for _lane, p_via in links[other_lane]}
+            vias = self._priority_vias(other_lane)
             if ego_lane in vias or self._passes(EGO, vias):
                 return False
         return None
