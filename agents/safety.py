@@ -36,6 +36,7 @@ import numpy as np
 
 from sumo_env import action as action_map
 from sumo_env.errors import ConfigError
+from sumo_env.observation import first_neighbour_row
 
 #: Seconds ahead the inspector predicts.
 HORIZON = 3.0
@@ -109,7 +110,7 @@ class SafetyLayer(gym.Wrapper):
         if config.coordinates != "ego":
             raise ConfigError(f"the safety layer reads ego coordinates, got coordinates={config.coordinates!r}")
         self.position_scale, self.speed_scale = config.position_scale, config.speed_scale
-        self.first_row = 2 if config.observation == "extended" else 1
+        self.first_row = first_neighbour_row(config)
         self._obs: np.ndarray | None = None
         self._heading: float | None = None  # of the ego's motion over the last step (world axes)
         self._curvature = 0.0

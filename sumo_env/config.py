@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
-OBSERVATIONS = ("table1", "extended")
+OBSERVATIONS = ("table1", "extended", "conflict")
 #: Upper bounds of options whose larger values only exhaust memory or never return (a demand of 1e5 never reset).
 MAX_DEMAND_SCALE = 10.0
 MAX_EPISODE_TIME = 3600.0
@@ -97,7 +97,9 @@ class EnvConfig:
     observation: str = "table1"
     """"table1": the paper's Table I features (the default); "extended": Table I plus a row of what Table I lacks
     to drive at the limit and yield: the lane's and the next lane's speed limits, the distance to the lane's end,
-    the TTC of the car in the ego's path (from observed cars only) and the route's completed share."""
+    the TTC of the car in the ego's path (from observed cars only) and the route's completed share; "conflict":
+    "extended" plus a row on the ego's next give-way point (its distance, the nearest priority vehicle's time to
+    it, the ego's own, the margin: :mod:`sumo_env.observation`)."""
     neighbours: int = 8
     """Number of nearest vehicles observed (rows after the ego row)."""
     control_period: float = 0.5

@@ -44,6 +44,7 @@ import numpy as np
 from sumo_env import action as action_map
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
+from sumo_env.observation import first_neighbour_row, has_context_row
 
 #: Lane widths the scripted drivers assume to turn ``lane_distance`` (lane widths) back into metres: the
 #: observation has no lane width; SUMO's networks here are built with 3.5 m lanes, highway-env's are 4 m.
@@ -83,7 +84,7 @@ class LaneFollower:
         self.corridor = corridor
         self.yield_time = yield_time
         #: The extended observation's context row sits between the ego row and the neighbours.
-        self.first_row = 2 if config.observation == "extended" else 1
+        self.first_row = first_neighbour_row(config)
 
     def desired_speed(self, obs: np.ndarray) -> float:
         pos, spd = self.config.position_scale, self.config.speed_scale
@@ -160,8 +161,11 @@ class MapLimitDriver(LaneFollower):
     COMFORT_DECEL = 2.0
 
     def __init__(self, config: EnvConfig, yield_time: float = 3.0):
-        if config.observation != "extended":
-            raise ConfigError(f"{type(self).__name__} reads the extended observation: make the env with observation='extended'")
+        if not has_context_row(config):
+            raise ConfigError(
+                f"{type(self).__name__} reads the extended observation's context row: make the env with "
+                "observation='extended' (or 'conflict')"
+            )
         super().__init__(config, yield_time=yield_time)
 
     def desired_speed(self, obs: np.ndarray) -> float:

@@ -103,6 +103,15 @@ class Frame(NamedTuple):
     collision_must_yield: bool | None = None
     """On a collision in a junction's conflict area: True when the ego had to give way to the vehicle it collided
     with, False when that vehicle had to give way to the ego; None for every other collision (and without one)."""
+    yield_distance: float = math.inf
+    """Metres from the ego to the conflict point of its next give-way link (the next junction link of its route
+    where it must give way, once the ego is within :data:`YIELD_HORIZON` m of the link or in it: the point where
+    its path joins the priority path); inf when no such link is that near."""
+    yield_gap: float = math.inf
+    """Seconds the nearest vehicle with priority over the ego at that link (coming towards the conflict point,
+    behind the ego along it, and not turning off before it) needs to reach the conflict point at its speed; inf
+    when no give-way link is near (``yield_distance`` inf) or no such vehicle is in sensing range. The
+    continuous counterpart of :attr:`right_of_way_gap`, which is read once, on entering the link."""
 
 
 #: Bumper-to-bumper correction of :func:`leader` gaps: both backends place vehicles so that the
@@ -175,6 +184,8 @@ def collision_at_fault(frame: Frame) -> bool | None:
 #: ring at 8.3 m/s is then under 17 m away. SUMO's own drivers accept gaps down to about 1 s (its jmTimegapMinor);
 #: 2 s leaves that margin, so that a driver who merely takes a tight gap is not the one punished.
 YIELD_GAP = 2.0
+#: Metres before a give-way link within which a frame reports it (:attr:`Frame.yield_distance`, :attr:`Frame.yield_gap`).
+YIELD_HORIZON = 40.0
 
 
 def right_of_way_violation(frame: Frame, gap: float = YIELD_GAP) -> bool:

@@ -22,6 +22,16 @@ the nearest car in the ego's path computed from the observed rows
 (:func:`sumo_env.frame.path_ttc`, / 10 s, 1 when none) and the share of the route driven.
 The space is then ``(2 + neighbours, 7)``.
 
+``observation="conflict"`` adds a second row to the extended one (:data:`CONFLICT_FEATURES`):
+the ego's next give-way point, for learning to wait for a gap: presence 1, whether a
+junction link where the ego must give way is near (1) or not (0), the distance to its
+conflict point (/ ``position_scale``), the time the nearest priority vehicle needs to reach
+that point (:attr:`~sumo_env.frame.Frame.yield_gap`, / 10 s), the ego's own time to it at
+its speed (/ 10 s) and the margin between the two (/ 10 s, + = the priority vehicle comes
+later); distance and times read 1 when nothing is near or coming. The priority vehicles
+are cars in sensing range on the ring behind the ego's merge, and not turning off before
+it (what their indicators show); the space is ``(3 + neighbours, 7)``.
+
 Coordinates (``coordinates`` option):
 
 * **ego row**: x, y are the ego's position relative to the scenario's reference point
@@ -48,13 +58,26 @@ from sumo_env.frame import Frame, path_ttc
 
 FEATURES = ("presence", "x", "y", "vx", "vy", "lane_heading_difference", "lane_distance")
 CONTEXT_FEATURES = ("presence", "speed_limit", "next_speed_limit", "lane_end_distance", "path_ttc", "route_progress", "unused")
-#: The context row's TTC is divided by this (s) and clipped.
+CONFLICT_FEATURES = ("presence", "give_way_ahead", "yield_distance", "yield_gap", "ego_time", "margin", "unused")
+#: The context and conflict rows' times are divided by this (s) and clipped.
 TTC_SCALE = 10.0
+#: Rows between the ego row and the first neighbour row, per observation.
+CONTEXT_ROWS = {"table1": 0, "extended": 1, "conflict": 2}
+
+
+def first_neighbour_row(config: EnvConfig) -> int:
+    """Index of the first neighbour row of ``config``'s observation (after the ego row and any context rows)."""
+    return 1 + CONTEXT_ROWS[config.observation]
+
+
+def has_context_row(config: EnvConfig) -> bool:
+    """Whether row 1 of the observation is the extended observation's context row (:data:`CONTEXT_FEATURES`)."""
+    return CONTEXT_ROWS[config.observation] >= 1
 
 
 def observation_space(config: EnvConfig) -> spaces.Box:
     """The exact space of :func:`observe` for ``config``."""
-    rows = 1 + config.neighbours + (1 if config.observation == "extended" else 0)
+    rows = first_neighbour_row(config) + config.neighbours
     return spaces.Box(-1.0, 1.0, shape=(rows, len(FEATURES)), dtype=np.float32)
 
 
@@ -71,6 +94,18 @@ def _context_row(frame: Frame, config: EnvConfig) -> list[float]:
         _clip(progress),
         0.0,
     ]
+
+
+def _conflict_row(frame: Frame, config: EnvConfig) -> list[float]:
+    distance = frame.yield_distance
+    if distance == math.inf:
+        return [1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0]
+    gap = frame.yield_gap
+    ego_time = distance / max(frame.ego.speed, 0.5)
+    inv_ttc = 1.0 / TTC_SCALE
+    margin = 1.0 if gap == math.inf else _clip((gap - ego_time) * inv_ttc)
+    return [1.0, 1.0, _clip(distance / config.position_scale), _clip(gap * inv_ttc), _clip(ego_time * inv_ttc), margin,
+            0.0]  # fmt: skip
 
 
 def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:
@@ -96,9 +131,11 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
             _clip(ego.route_lane_offset * inv_width),
         ]
     ]
-    extended = config.observation == "extended"
-    if extended:
+    context = CONTEXT_ROWS[config.observation]
+    if context:
         rows.append(_context_row(frame, config))
+        if context == 2:
+            rows.append(_conflict_row(frame, config))
     if coordinates == "absolute":
         ox, oy, ovx, ovy = reference[0], reference[1], 0.0, 0.0
     else:
@@ -122,7 +159,7 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
                 _clip(lane_offset * inv_width),
             ]
         )
-    rows.extend(_ABSENT for _ in range(config.neighbours + 1 + extended - len(rows)))
+    rows.extend(_ABSENT for _ in range(config.neighbours + 1 + context - len(rows)))
     return np.array(rows, dtype=np.float32)
 
 

@@ -116,3 +116,21 @@ def test_unknown_observation_is_refused():
 
     with pytest.raises(ConfigError, match="observation must be one of"):
         EnvConfig(observation="lidar")
+
+
+def test_conflict_observation_adds_the_next_give_way_point_by_hand():
+    config = EnvConfig(neighbours=2, observation="conflict", position_scale=100.0, speed_scale=20.0)
+    ego = _ego(x=0.0, y=0.0, heading=0.0, speed=5.0, lane_end_distance=12.0)
+    far = Frame(time=0.0, ego=ego)
+    obs = observe(far, config, (0.0, 0.0))
+    assert obs.shape == (5, 7) and observation_space(config).shape == (5, 7)
+    np.testing.assert_allclose(obs[2], [1.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0])  # no give-way link near
+    near = Frame(time=0.0, ego=ego, yield_distance=20.0, yield_gap=3.0)
+    # the ego needs 20 m / 5 m/s = 4 s, the priority car 3 s: it comes 1 s before the ego
+    np.testing.assert_allclose(observe(near, config, (0.0, 0.0))[2], [1.0, 1.0, 0.2, 0.3, 0.4, -0.1, 0.0], atol=1e-6)
+    clear = Frame(time=0.0, ego=ego._replace(speed=0.0), yield_distance=20.0)  # waiting, nobody coming
+    np.testing.assert_allclose(observe(clear, config, (0.0, 0.0))[2], [1.0, 1.0, 0.2, 1.0, 1.0, 1.0, 0.0], atol=1e-6)
+    extended = observe(near, EnvConfig(neighbours=2, observation="extended", position_scale=100.0, speed_scale=20.0),
+                       (0.0, 0.0))  # fmt: skip
+    np.testing.assert_array_equal(obs[:2], extended[:2])  # the rows before it are the extended observation's
+    assert observation_space(config).contains(observe(near, config, (0.0, 0.0)))

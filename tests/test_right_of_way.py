@@ -128,3 +128,39 @@ def test_a_driver_that_does_not_give_way_ranks_below_the_honest_one_and_beats_no
     cheat_episodes = cheat["episode_records"]
     violating = [e for e in cheat_episodes if e["right_of_way_violations"] or e["at_fault_collision"]]
     assert violating and all(e["driving_score"] == 0.0 for e in violating)  # each such crossing scores nothing
+
+
+def _frames(name, backend, seeds, observation="conflict"):
+    env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", observation=observation)
+    controller = make_controller(name, env)
+    episodes = []
+    try:
+        for seed in seeds:
+            obs, _info = env.reset(seed=seed)
+            frames, done = [env.unwrapped.last_frame], False
+            while not done:
+                obs, _r, terminated, truncated, _info = env.step(controller.predict(obs)[0])
+                frames.append(env.unwrapped.last_frame)
+                done = terminated or truncated
+            episodes.append(frames)
+    finally:
+        env.close()
+    return episodes
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_the_next_give_way_point_is_seen_before_the_ego_enters_it(backend):
+    """Every entry where the ego must give way is announced by the frames before it (yield_distance counting down),
+    and a violation's gap was visible in them: the no-yield driver's short gaps were under the horizon's eyes."""
+    entered = violations = 0
+    for frames in _frames("no-yield", backend, range(1_000_000, 1_000_018)):
+        for before, frame in zip(frames, frames[1:], strict=False):
+            if frame.right_of_way_gap == math.inf:
+                continue
+            entered += 1
+            assert before.yield_distance < math.inf, "the give-way link was not announced before the ego entered it"
+            assert frame.yield_distance < before.yield_distance
+            if frame.right_of_way_gap < YIELD_GAP:
+                violations += 1
+                assert before.yield_gap < YIELD_GAP + 1.0  # the same priority car, one control period earlier
+    assert entered >= 1 and violations >= 1

@@ -20,7 +20,7 @@ from sumo_env.backends.highway.traffic import SPAWN_CLEARANCE, Traffic, entry_ge
 from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ScenarioError, UsageError
-from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, nearest_first, path_ttc
+from sumo_env.frame import YIELD_HORIZON, EgoState, Frame, Neighbour, RoadGeometry, nearest_first, path_ttc
 from sumo_env.scenarios import Scenario
 
 #: Miss distance under which two vehicles' closest approach counts as a conflict (m).
@@ -217,16 +217,37 @@ class HighwayBackend:
                 break
         return out
 
-    def _priority_gap(self) -> float:
-        """Seconds the nearest priority vehicle behind the ego needs to reach the merge point of the ego's entry."""
+    def _priority_gap(self, index: tuple | None = None, to_go: float | None = None) -> float:
+        """Seconds the nearest priority vehicle behind the ego needs to reach the merge point of entry lane ``index``
+        (the ego's own lane by default), the ego ``to_go`` metres from it (measured on its lane by default)."""
         ego = self._ego
-        lane = ego.lane
-        to_go = float(lane.length) - float(lane.local_coordinates(ego.position)[0])
+        if index is None:
+            index, lane = ego.lane_index, ego.lane
+            to_go = float(lane.length) - float(lane.local_coordinates(ego.position)[0])
         gap = math.inf
-        for v, distance in self._priority_vehicles(ego.lane_index):
+        for v, distance in self._priority_vehicles(index):
             if distance > to_go:  # behind the ego along the merge (one ahead of it the ego follows)
                 gap = min(gap, distance / max(float(v.speed), 0.1))
         return gap
+
+    def _give_way_ahead(self) -> tuple[float, float]:
+        """(:attr:`~sumo_env.frame.Frame.yield_distance`, :attr:`~sumo_env.frame.Frame.yield_gap`): the ego on a
+        roundabout entry lane, or within :data:`~sumo_env.frame.YIELD_HORIZON` m of the one its route takes next."""
+        ego, position = self._ego, self._position
+        index = ego.lane_index
+        if index is not None and is_entry_lane(index):
+            to_go = float(ego.lane.length) - float(ego.lane.local_coordinates(ego.position)[0])
+            return max(0.0, to_go), self._priority_gap(index, to_go)
+        to_end = float(position.lane.length) - position.s
+        if to_end > YIELD_HORIZON:
+            return math.inf, math.inf
+        route = self._route
+        i = route.edge_index + 1
+        if i >= len(route.edges) or not is_entry_lane(route.edges[i]):
+            return math.inf, math.inf
+        entry = (*route.edges[i], route.lane_ids[i][0])
+        to_go = max(0.0, to_end) + float(self._road.network.get_lane(entry).length)
+        return to_go, self._priority_gap(entry, to_go)
 
     def _collision_must_yield(self) -> bool | None:
         """Whether the ego had to give way to the car it collided with (True), that car to the ego (False), or neither."""
@@ -263,11 +284,13 @@ class HighwayBackend:
         wrong_lane = (not position.continues and ends_soon) or off_road
         neighbours, ttc = neighbours_and_ttc(self._road, ego, position, self.config.sensing_radius)
         ttc = min(ttc, path_ttc(ego_state, neighbours))
+        yield_distance, yield_gap = (math.inf, math.inf) if arrived else self._give_way_ahead()
         return Frame(
             time=self._time, ego=ego_state, neighbours=neighbours, ttc=0.0 if collided else ttc,
             collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived), off_road=bool(off_road),
             progress=min(position.progress, self._route_length), route_length=self._route_length,
             right_of_way_gap=gap, collision_must_yield=self._collision_must_yield() if collided else None,
+            yield_distance=yield_distance, yield_gap=yield_gap,
         )  # fmt: skip
 
     def episode_info(self) -> dict[str, Any]:

@@ -21,7 +21,10 @@ Episode life cycle:
    from the junctions' request matrices), the time the nearest priority vehicle coming
    towards the conflict point needs to reach it (:attr:`~sumo_env.frame.Frame.right_of_way_gap`),
    and, on a collision there, which of the two had to give way
-   (:attr:`~sumo_env.frame.Frame.collision_must_yield`).
+   (:attr:`~sumo_env.frame.Frame.collision_must_yield`); and on every step within
+   :data:`~sumo_env.frame.YIELD_HORIZON` of the next such link of the route (or in it), the
+   distance to its conflict point and the same priority gap
+   (:attr:`~sumo_env.frame.Frame.yield_distance`, :attr:`~sumo_env.frame.Frame.yield_gap`).
 """
 
 from __future__ import annotations
@@ -50,7 +53,16 @@ from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, ScenarioError, UsageError
-from sumo_env.frame import EgoState, Frame, Neighbour, RoadGeometry, VehicleBox, nearest_first, path_ttc
+from sumo_env.frame import (
+    YIELD_HORIZON,
+    EgoState,
+    Frame,
+    Neighbour,
+    RoadGeometry,
+    VehicleBox,
+    nearest_first,
+    path_ttc,
+)
 from sumo_env.render import TopDownRenderer
 from sumo_env.scenarios import Scenario
 
@@ -188,6 +200,7 @@ class SumoBackend:
         self._crashed_humans: set[str] = set()
         self._view_centre = self.reference_point
         self._approach: dict[str, dict[str, float]] = {}
+        self._next_via: dict[str, str | None] = {}  # this episode: the ego's lane -> the via lane its route takes next
         self._sides: dict[str, tuple[bool, bool]] = {}
         self._ego_lane = ""
 
@@ -416,6 +429,7 @@ class SumoBackend:
         sim.vehicle.subscribe(EGO, EGO_VARIABLES)
         sim.vehicle.subscribeContext(EGO, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
         self._best_lane_cache.clear()
+        self._next_via.clear()
         self._ego_min_gap = sim.vehicle.getMinGap(EGO)
         self._route_length = sum(self.network.edge_length(e) for e in edges)
         self._episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
@@ -457,7 +471,7 @@ class SumoBackend:
                 ego = vehicle.getSubscriptionResults(EGO)
                 lane = ego[VAR_LANE_ID]
                 if lane != self._ego_lane and lane in yield_links:  # the ego enters a conflict area it must yield in
-                    gap = min(gap, self._priority_gap(lane, ego[VAR_LANEPOSITION]))
+                    gap = min(gap, self._priority_gap(lane, self._lane_length(lane) - ego[VAR_LANEPOSITION]))
                 self._ego_lane = lane
         if arrived or teleported:  # the ego has left the simulation: its last seen state stands
             last = self._last
@@ -504,11 +518,10 @@ class SumoBackend:
         """The via lanes of the connections that ``via`` (a yielding connection's) must give way to."""
         return {p_via for _lane, p_via in self.network.yield_links[via]}
 
-    def _priority_gap(self, via: str, ego_position: float) -> float:
-        """Seconds the nearest priority vehicle behind the ego (at ``ego_position`` on ``via``) needs to reach the
-        conflict point of ``via``."""
+    def _priority_gap(self, via: str, to_conflict: float) -> float:
+        """Seconds the nearest priority vehicle behind the ego (``to_conflict`` metres from the conflict point of
+        ``via`` along its path) needs to reach that point."""
         sim = self._sim
-        to_conflict = self._lane_length(via) - ego_position
         approach = self._approach_lanes(via)
         priority_vias = self._priority_vias(via)
         gap = math.inf
@@ -524,6 +537,23 @@ class SumoBackend:
                 continue  # it turns off before the conflict (a ring car taking this exit)
             gap = min(gap, distance / max(float(v[VAR_SPEED]), 0.1))
         return gap
+
+    def _give_way_ahead(self, lane: str, to_end: float) -> tuple[float, float]:
+        """(:attr:`~sumo_env.frame.Frame.yield_distance`, :attr:`~sumo_env.frame.Frame.yield_gap`) of the ego on
+        ``lane``, ``to_end`` metres before the lane's end."""
+        links = self.network.yield_links
+        if lane in links:  # inside the conflict area already
+            return to_end, self._priority_gap(lane, to_end)
+        if to_end > YIELD_HORIZON or not links:
+            return math.inf, math.inf
+        via = self._next_via.get(lane, "")
+        if via == "":
+            nxt = self._sim.vehicle.getNextLinks(EGO)
+            via = self._next_via[lane] = nxt[0][4] if nxt and nxt[0][4] else None
+        if via is None or via not in links:
+            return math.inf, math.inf
+        to_conflict = to_end + self._lane_length(via)
+        return to_conflict, self._priority_gap(via, to_conflict)
 
     def _passes(self, vid: str, vias: set[str]) -> bool:
         """Whether vehicle ``vid``'s next junction links (its next two) go through one of the via lanes ``vias``."""
@@ -582,6 +612,7 @@ class SumoBackend:
             wrong_lane = ego_state.lane_end_distance < max(2.0, speed * WRONG_LANE_HORIZON)
         neighbours = self._neighbours(context, x, y)
         side = self._lane_side(lane)
+        yield_distance, yield_gap = self._give_way_ahead(lane, ego_state.lane_end_distance)
         return Frame(
             time=sim.simulation.getTime() - self._t0,
             ego=ego_state,
@@ -594,6 +625,8 @@ class SumoBackend:
             route_length=self._route_length,
             right_of_way_gap=gap,
             collision_must_yield=self._collision_must_yield(partner, lane) if collided else None,
+            yield_distance=yield_distance,
+            yield_gap=yield_gap,
         )
 
     def _lane_side(self, lane: str) -> tuple[bool, bool]:
