@@ -12,7 +12,9 @@ PPO-Lagrangian does it (Ray, Achiam & Amodei, *Benchmarking Safe Exploration*, 2
 * every step the training reward becomes ``r - lambda * cost_scale * cost``
   (:class:`LagrangianCost`, the outermost env wrapper, so that it works the same in the
   training process and in the parallel-rollout workers);
-* after every rollout :class:`MultiplierUpdate` sets
+* after every rollout (off-policy algorithms, whose rollouts are a step or a few: once
+  :data:`OFF_POLICY_UPDATE_STEPS` env steps have passed since the last update)
+  :class:`MultiplierUpdate` sets
   ``lambda <- max(0, lambda + multiplier_lr * (mean episode cost of the rollout - cost_limit))``
   and hands it to every env; ``lagrangian.json`` in the run folder keeps its history, and
   ``--resume`` continues from the last value.
@@ -38,6 +40,9 @@ from sumo_env.config import check_types
 from sumo_env.errors import ConfigError
 
 HISTORY_FILE = "lagrangian.json"
+#: DDPG and the like collect a step per rollout: their multiplier steps once per this many env steps instead (PPO's
+#: rollout length here), so that one step averages over episodes as an on-policy rollout's does.
+OFF_POLICY_UPDATE_STEPS = 2048
 
 
 @dataclass(frozen=True)
@@ -112,7 +117,11 @@ def multiplier_callback(config: LagrangianConfig, run_dir: Path, multiplier: flo
         """After each rollout: the multiplier's gradient step from the rollout's episode costs, sent to every env."""
 
         def _init_callback(self) -> None:
+            from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
             self.multiplier = multiplier
+            self.every = OFF_POLICY_UPDATE_STEPS if isinstance(self.model, OffPolicyAlgorithm) else 0
+            self.last_update = self.model.num_timesteps
             self.running = np.zeros(self.training_env.num_envs)
             self.finished: list[float] = []
             path = run_dir / HISTORY_FILE
@@ -128,8 +137,9 @@ def multiplier_callback(config: LagrangianConfig, run_dir: Path, multiplier: flo
             return True
 
         def _on_rollout_end(self) -> None:
-            if not self.finished:
+            if not self.finished or self.num_timesteps - self.last_update < self.every:
                 return
+            self.last_update = self.num_timesteps
             cost = float(np.mean(self.finished))
             self.multiplier = float(np.clip(self.multiplier + config.multiplier_lr * (cost - config.cost_limit), 0.0,
                                             config.max_multiplier))  # fmt: skip

@@ -65,3 +65,16 @@ def test_training_updates_the_multiplier_records_it_and_resume_continues_from_it
     before = len(history["history"])
     assert train.main(["--resume", str(run), "--total-timesteps", "768", "--no-progress"]) == 0
     assert len(json.loads((run / HISTORY_FILE).read_text())["history"]) > before
+
+
+def test_an_off_policy_multiplier_steps_once_per_update_interval_not_once_per_episode(tmp_path, monkeypatch):
+    import agents.lagrangian as lagrangian
+
+    monkeypatch.setattr(lagrangian, "OFF_POLICY_UPDATE_STEPS", 300)
+    config = tmp_path / "lag.yml"
+    config.write_text("lagrangian: {cost_limit: 0.0, multiplier_init: 0.0, multiplier_lr: 5.0}\n")
+    run = train_run(tmp_path, "ddpg", "--config", str(config), steps=1000)
+    steps = [h["steps"] for h in json.loads((run / HISTORY_FILE).read_text())["history"]]
+    assert 1 <= len(steps) <= 1000 // 300
+    assert all(b - a >= 300 for a, b in zip(steps, steps[1:], strict=False))
+    assert sum(h["episodes"] for h in json.loads((run / HISTORY_FILE).read_text())["history"]) > len(steps)
