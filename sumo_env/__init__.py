@@ -14,6 +14,7 @@ __version__ = "0.1.0"
 ENV_ID = "sumo_env/Roundabout-v0"
 
 if ENV_ID not in gym.registry:
-    gym.register(id=ENV_ID, entry_point="sumo_env.env:DrivingEnv")
+    # The env enforces reset-before-step itself, with the project's UsageError (Gymnasium's wrapper would raise its own).
+    gym.register(id=ENV_ID, entry_point="sumo_env.env:DrivingEnv", order_enforce=False)
 
 __all__ = ["ENV_ID", "ActionError", "ConfigError", "EnvConfig", "RewardConfig", "ScenarioError", "SumoEnvError", "UsageError"]

@@ -77,6 +77,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ConfigError(f"render_mode {render_mode!r} is not supported; use None, 'rgb_array' or 'human'")
         self.render_mode = render_mode
+        if not isinstance(backend, str) and not all(callable(getattr(backend, m, None)) for m in ("reset", "step")):
+            raise ConfigError(f"backend must be 'sumo' or 'highway' (or a Backend object), got {backend!r}")
         if isinstance(backend, str):
             self.config = configure_rendering(from_mapping(EnvConfig, {"backend": backend, **options}), render_mode)
             self.backend: Backend = make_backend(self.config, self.config.scenario)
@@ -104,7 +106,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         unknown = sorted(set(options) - set(RESET_OPTIONS))
         if unknown:
             raise ConfigError(f"unknown reset option(s) {', '.join(unknown)}; known: {', '.join(RESET_OPTIONS)}")
-        frame = self.backend.reset(seed, self.np_random, route=options.get("route"))
+        frame = self.backend.reset(seed, self.np_random, route=_route_option(options.get("route")))
         self._frame = self._last_frame = frame
         self._previous_action = None
         info = self._step_info(frame, None, None)
@@ -203,3 +205,14 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             self._closed = True
             self._frame = None
         super().close()
+
+
+def _route_option(route: Any) -> tuple[str, str] | None:
+    """The ``route`` reset option checked: two different edge ids (entry, exit), or None."""
+    if route is None:
+        return None
+    if not isinstance(route, (tuple, list)) or len(route) != 2 or not all(isinstance(edge, str) and edge for edge in route):
+        raise ConfigError(f"reset option route must be (entry_edge, exit_edge), two edge ids, got {route!r}")
+    if route[0] == route[1]:
+        raise ConfigError(f"reset option route: the entry and the exit must differ, got {route[0]!r} twice")
+    return (route[0], route[1])

@@ -145,6 +145,47 @@ def test_bad_env_options_are_one_line_errors(options, match):
     assert "\n" not in str(err.value)
 
 
+def test_bad_backends_reset_options_and_early_steps_are_the_projects_one_line_errors(monkeypatch):
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env.errors import ConfigError, UsageError
+
+    with pytest.raises(ConfigError, match="backend must be 'sumo' or 'highway'"):
+        gym.make(sumo_env.ENV_ID, backend=None)
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny")
+    try:
+        with pytest.raises(UsageError, match="before reset"):  # the project's error, not Gymnasium's ResetNeeded
+            env.step(np.zeros(2, dtype=np.float32))
+        entry, exit_ = env.unwrapped.backend.ego_pairs[0]
+        for route, match in [((entry, entry), "must differ"), ("abc", "two edge ids"), ((entry,), "two edge ids"),
+                             ((entry, 3), "two edge ids"), ((entry, exit_, exit_), "two edge ids")]:  # fmt: skip
+            with pytest.raises(ConfigError, match=match) as err:
+                env.reset(seed=0, options={"route": route})
+            assert "\n" not in str(err.value)
+        _obs, info = env.reset(seed=0, options={"route": [entry, exit_]})  # a list is a route too
+        assert (info["entry"], info["exit"]) == (entry, exit_)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_a_window_without_a_display_is_one_line_before_any_simulator_starts(monkeypatch, backend):
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env.errors import ConfigError
+
+    monkeypatch.setattr(sys, "platform", "linux")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(ConfigError, match="no display is set"):
+        gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", render_mode="human")
+    if backend == "sumo":
+        with pytest.raises(ConfigError, match="sumo_gui=True opens a window"):
+            gym.make(sumo_env.ENV_ID, scenario="tiny", sumo_interface="traci", sumo_gui=True)
+
+
 def test_complex_and_non_finite_actions_are_refused(fake_env):
     from sumo_env.errors import ActionError
 
