@@ -346,6 +346,24 @@ class RunConfig:
 
     def write(self, run_dir: Path) -> None:
         write_text(run_dir / "config.yaml", yaml.safe_dump(self.to_dict(), sort_keys=False))
+        write_text(run_dir / RUN_MARKER, "a run folder of agents.train: --force replaces only the files train wrote\n")
+
+
+#: The file ``train`` writes into every run folder it makes: what tells a run from a folder that merely holds
+#: files with the same common names (a user's own ``config.yaml``, an ``eval/`` folder).
+RUN_MARKER = ".sumo-env-run"
+
+
+def is_run_folder(run_dir: Path) -> bool:
+    """Whether ``run_dir`` holds a run of ``train``: its marker, or (a run made before the marker) a ``config.yaml``
+    that is a complete run config."""
+    if (run_dir / RUN_MARKER).is_file():
+        return True
+    try:
+        load(run_dir)
+    except SumoEnvError:
+        return False
+    return True
 
 
 def build(

@@ -264,9 +264,8 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     if run_dir.exists() and not run_dir.is_dir():
         raise ConfigError(f"run folder {run_dir} is a file")
     if run_dir.is_dir() and any(p.name != LOCK_FILE for p in run_dir.iterdir()):
-        is_run = any((run_dir / name).exists() for name in (*RUN_FILES, "checkpoints"))
-        if not is_run:
-            raise ConfigError(f"run folder {run_dir} holds other files: choose a new --out")
+        if not runconfig.is_run_folder(run_dir):
+            raise ConfigError(f"run folder {run_dir} holds files that are not a run of train: choose a new --out")
         if not args.force:
             raise ConfigError(
                 f"run folder {run_dir} holds a run already: continue it with --resume {run_dir}, "
@@ -277,7 +276,7 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
 
 
 def _clear_run(run_dir: Path) -> None:
-    for name in RUN_FILES:
+    for name in (*RUN_FILES, runconfig.RUN_MARKER):
         (run_dir / name).unlink(missing_ok=True)
     for path in run_dir.glob("part*.monitor.csv"):
         path.unlink()

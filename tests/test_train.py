@@ -77,6 +77,23 @@ def test_an_existing_run_is_never_overwritten(tmp_path, capsys):
     assert len(json.loads((run / "training.json").read_text())["sessions"]) == 1  # not merged with the old run's
 
 
+def test_force_never_deletes_a_folder_that_is_not_a_run(tmp_path, capsys):
+    """A user's folder with a training config named config.yaml and an eval/ folder is not a run: --force refuses it."""
+    mine = tmp_path / "mine"
+    (mine / "eval").mkdir(parents=True)
+    (mine / "config.yaml").write_text("hyperparams: {n_steps: 128}\n")
+    (mine / "eval" / "notes.txt").write_text("mine\n")
+    code = train.main(["--scenario", "tiny", "--total-timesteps", "128", "--out", str(mine), "--force", "--no-progress"])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert "not a run of train" in err and "\n" not in err
+    assert (mine / "config.yaml").read_text() == "hyperparams: {n_steps: 128}\n" and (mine / "eval" / "notes.txt").is_file()
+    run = train_run(tmp_path, "ppo", steps=128)
+    assert (run / runconfig.RUN_MARKER).is_file()  # what --force recognises a run by
+    (run / runconfig.RUN_MARKER).unlink()
+    assert runconfig.is_run_folder(run)  # a run made before the marker: its complete run config
+
+
 def test_resume_skips_a_truncated_checkpoint(tmp_path, capsys):
     run = train_run(tmp_path, "ppo", steps=256)
     newest = run / "checkpoints" / "model_384_steps.zip"
