@@ -30,8 +30,10 @@ from collections import deque
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from agents import runconfig, seeds
-from agents.atomic import is_valid_zip, save_model, write_text
+from agents.atomic import is_valid_zip, save_model, write_text, write_with
 from agents.envs import env_factory
 from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
 from agents.vecenv import WorkerError
@@ -411,7 +413,17 @@ def _train(args: argparse.Namespace) -> Path:
         if args.total_timesteps is not None:  # else the run keeps the target it recorded
             config = config.updated(total_timesteps=args.total_timesteps)
         part = len(list(run_dir.glob("part*.monitor.csv"))) + 1
-        model_path = latest_model(run_dir)
+        if _warm_start_pending(config, run_dir):  # cut short during the imitation warm start: it starts again
+            print(f"train: {run_dir} never finished its warm start: it starts again from an untrained policy")
+            model_path = None
+        else:
+            model_path = latest_model(run_dir)
+            if config.pretrain is not None and config.pretrain.anchor_steps > 0 and not (run_dir / DEMOS_FILE).is_file():
+                raise ConfigError(
+                    f"--resume {run_dir}: the run's cloning anchor needs the demonstrations of its warm start, which "
+                    f"it did not keep ({DEMOS_FILE}, written by runs made since 2026-12-17): resuming would train "
+                    "without the anchor; start the run again instead"
+                )
     else:
         config, run_dir = _prepare_new_run(args)
         part, model_path = 0, None
@@ -442,42 +454,40 @@ def _train(args: argparse.Namespace) -> Path:
     return _learn(config, run_dir, venv, model, seed, args)
 
 
+#: The warm start's demonstrations (observations and actions), kept for the cloning anchor of a resumed run.
+DEMOS_FILE = "checkpoints/demonstrations.npz"
+
+
+def _warm_start_pending(config: RunConfig, run_dir: Path) -> bool:
+    """A run with an imitation warm start that never finished it (no ``checkpoints/pretrained.zip``)."""
+    return config.pretrain is not None and not (run_dir / "checkpoints" / "pretrained.zip").is_file()
+
+
 def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, args: argparse.Namespace) -> Path:
     from stable_baselines3.common.callbacks import CallbackList
 
     started = time.time()  # wall time includes the pretraining, as the monitor's episode times do
     pretrained = None
     resumed = args.resume is not None
+    warm_start = _warm_start_pending(config, run_dir)
     interrupted = False
+    demos = None
     try:
-        if not resumed and config.pretrain is not None:
-            from agents.pretrain import pretrain
-
-            pretrained = pretrain(model, config, progress=not args.no_progress, env=_in_process_env(venv))
-            save_model(model, run_dir / "checkpoints" / "pretrained.zip")  # the warm start, before any RL
+        if warm_start:
+            pretrained, demos = _warm_start(config, run_dir, model, venv, progress=not args.no_progress)
+            warm_start = False
+        elif resumed and config.pretrain is not None and config.pretrain.anchor_steps > 0:
+            with np.load(run_dir / DEMOS_FILE) as saved:
+                demos = {"obs": saved["obs"], "actions": saved["actions"]}
         remaining = config.total_timesteps - model.num_timesteps
-        callbacks = [_progress_callback(config.total_timesteps, enabled=not args.no_progress)]
-        if config.checkpoint_freq > 0:
-            callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
-        if config.eval_freq > 0:
-            callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
-        demos = pretrained.pop("_demonstrations", None) if pretrained is not None else None
-        if config.lagrangian is not None:
-            from agents.lagrangian import last_multiplier, multiplier_callback
-
-            start = last_multiplier(run_dir) if resumed else None
-            start = config.lagrangian.multiplier_init if start is None else start
-            callbacks.insert(0, multiplier_callback(config.lagrangian, run_dir, start))
-        if demos is not None and config.pretrain.anchor_steps > 0:
-            from agents.pretrain import anchor_callback
-
-            callbacks.insert(0, anchor_callback(demos, config.pretrain, config.seed))
+        callbacks = _callbacks(config, run_dir, resumed, demos, progress=not args.no_progress)
         if remaining > 0:
             model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=not resumed, tb_log_name=config.algo)
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        save_model(model, run_dir / "model.zip")
+        if not warm_start:  # a warm start cut short leaves no model: --resume starts it again, evaluate finds none
+            save_model(model, run_dir / "model.zip")
         try:
             venv.close()
         except (EOFError, BrokenPipeError, ConnectionResetError, OSError, WorkerError):  # workers already gone
@@ -493,12 +503,52 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
         history = json.loads((run_dir / "training.json").read_text()).get("sessions", [])
     write_text(run_dir / "training.json", json.dumps({**summary, "sessions": [*history, summary]}, indent=2) + "\n")
     state = "interrupted: model saved" if interrupted else "done"
+    if warm_start:
+        state = "interrupted during the warm start (no model saved; --resume starts it again)"
     print(f"{state}: {model.num_timesteps} steps, {curve['episodes']} episodes, run folder {run_dir}/")
     if curve["stable_from_episode"] is not None:
         print(f"reward stable from episode {curve['stable_from_episode']} (curve: {run_dir / 'curve.png'})")
     if interrupted:
         raise KeyboardInterrupt
     return run_dir
+
+
+def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | None, progress: bool) -> list[Any]:
+    """The run's callbacks, in order: the cloning anchor, the multiplier, validation, checkpoints, progress."""
+    callbacks = [_progress_callback(config.total_timesteps, enabled=progress)]
+    if config.checkpoint_freq > 0:
+        callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
+    if config.eval_freq > 0:
+        callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
+    if config.lagrangian is not None:
+        from agents.lagrangian import last_multiplier, multiplier_callback
+
+        start = last_multiplier(run_dir) if resumed else None
+        start = config.lagrangian.multiplier_init if start is None else start
+        callbacks.insert(0, multiplier_callback(config.lagrangian, run_dir, start))
+    if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
+        from agents.pretrain import anchor_callback
+
+        callbacks.insert(0, anchor_callback(demos, config.pretrain, config.seed))
+    return callbacks
+
+
+def _warm_start(config: RunConfig, run_dir: Path, model: Any, venv: Any, progress: bool) -> tuple[dict, dict | None]:
+    """The imitation warm start of ``model``: its summary, and its demonstrations where the anchor needs them (kept
+    in :data:`DEMOS_FILE` for a resumed run); ``checkpoints/pretrained.zip`` marks it done."""
+    from agents.pretrain import pretrain
+
+    pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
+    demos = pretrained.pop("_demonstrations", None)
+    if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
+        write_with(run_dir / DEMOS_FILE, lambda tmp: _save_demos(tmp, demos))
+    save_model(model, run_dir / "checkpoints" / "pretrained.zip")  # the warm start, before any RL
+    return pretrained, demos
+
+
+def _save_demos(path: Path, demos: dict[str, np.ndarray]) -> None:
+    with open(path, "wb") as f:
+        np.savez(f, obs=demos["obs"], actions=demos["actions"])
 
 
 def _in_process_env(venv: Any) -> Any:

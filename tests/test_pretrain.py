@@ -65,3 +65,35 @@ def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
     assert [r["seed"] for r in result["episode_records"]] == [1_010_000_000]  # validation family 0, no test seed
     assert evaluate.main([str(run / "selected"), "--episodes", "1", "--label", "ppo (selected)", "--no-progress"]) == 0
     assert json.loads((run / "selected" / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ppo (selected)"
+
+
+def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe(tmp_path, monkeypatch):
+    """Ctrl-C during the imitation phase: no untrained model.zip for evaluate or --resume to accept; --resume then
+    runs the warm start again, and a later resume keeps the cloning anchor (its demonstrations were kept)."""
+    import agents.pretrain as pretrain_module
+    from agents import train
+
+    config = tmp_path / "bc.yml"
+    config.write_text("pretrain: {steps: 200, epochs: 5, dagger_rounds: 0, anchor_steps: 2}\nhyperparams: {n_steps: 64}\n")
+    real = pretrain_module.pretrain
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pretrain_module, "pretrain", interrupted)
+    out = tmp_path / "run"
+    flags = ["--scenario", "tiny", "--out", str(out), "--no-progress", "--checkpoint-freq", "64"]
+    assert train.main([*flags, "--config", str(config), "--total-timesteps", "128"]) == 130
+    assert (out / "config.yaml").is_file() and not (out / "model.zip").exists()
+    assert not (out / "checkpoints" / "pretrained.zip").exists()
+    calls, anchors = [], []
+    monkeypatch.setattr(pretrain_module, "pretrain", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real_anchor = pretrain_module.anchor_callback
+    monkeypatch.setattr(pretrain_module, "anchor_callback", lambda *a: anchors.append(len(a[0]["obs"])) or real_anchor(*a))
+    assert train.main(["--resume", str(out), "--no-progress"]) == 0
+    assert calls == [1] and len(anchors) == 1  # the warm start ran, and RL had its anchor
+    assert json.loads((out / "training.json").read_text())["sessions"][-1]["pretrain"]["rounds"]
+    assert train.main(["--resume", str(out), "--total-timesteps", "192", "--no-progress"]) == 0
+    assert calls == [1] and len(anchors) == 2 and anchors[1] == anchors[0]  # no second warm start, the same anchor
+    (out / train.DEMOS_FILE).unlink()  # a run that did not keep them cannot resume with its anchor: refused
+    assert train.main(["--resume", str(out), "--total-timesteps", "256", "--no-progress"]) == 2
