@@ -170,6 +170,19 @@ def _check_policy_kwargs(value: Any) -> None:
     for layer in layers:
         if not isinstance(layer, list) or not all(isinstance(n, int) and not isinstance(n, bool) and n >= 1 for n in layer):
             raise ConfigError(f"hyperparams.policy_kwargs.net_arch must be a list of layer sizes (integers >= 1), got {arch!r}")
+        weights = sum(a * b for a, b in zip(layer, layer[1:], strict=False)) + (layer[0] * 128 if layer else 0)
+        if len(layer) > MAX_LAYERS or max(layer, default=0) > MAX_LAYER_SIZE or weights > MAX_WEIGHTS:
+            raise ConfigError(
+                f"hyperparams.policy_kwargs.net_arch {arch!r} is too large: at most {MAX_LAYERS} layers of at most "
+                f"{MAX_LAYER_SIZE} units and {MAX_WEIGHTS:,} weights a network (the observation is ~70 numbers)"
+            )
+
+
+#: Bounds on a network's size (``net_arch``): a [100000, 100000] tried to allocate 40 GB. 16 x 4096 would still be
+#: far beyond what the task needs; the weight bound (~64 MB of float32) is what protects the machine.
+MAX_LAYERS = 16
+MAX_LAYER_SIZE = 4096
+MAX_WEIGHTS = 16_000_000
 
 
 def default_hyperparams(algo: str, scenario: str) -> dict[str, Any]:

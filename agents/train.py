@@ -328,6 +328,9 @@ def _steps_of(path: Path) -> int:
     return int(match.group(1)) if match else -1
 
 
+#: More torch threads than this (4 per CPU) only slow training down; 100,000 crashed torch's thread pool.
+MAX_TORCH_THREADS = 4 * (os.cpu_count() or 1)
+
 #: A run folder's owner: the pid of the train process that writes it (removed when it ends).
 LOCK_FILE = ".train.lock"
 
@@ -370,15 +373,18 @@ def _alive(pid: int) -> bool:
         return False
     except PermissionError:  # another user's live process
         return True
-    return True
+    try:  # a zombie (a crashed train its parent has not reaped) answers kill(0) but writes nothing
+        return Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
 
 
 def train(args: argparse.Namespace) -> Path:
     """Run (or resume) training; returns the run folder."""
     import torch
 
-    if args.torch_threads < 1:
-        raise ConfigError(f"--torch-threads must be >= 1, got {args.torch_threads}")
+    if not 1 <= args.torch_threads <= MAX_TORCH_THREADS:
+        raise ConfigError(f"--torch-threads must be in [1, {MAX_TORCH_THREADS}] (4 per CPU), got {args.torch_threads}")
     torch.set_num_threads(args.torch_threads)
     run_dir = args.resume if args.resume is not None else _run_dir_of(args)
     if run_dir.exists() and not run_dir.is_dir():

@@ -1,5 +1,6 @@
 """check-scenario (sumo_env.check): what it finds on networks made differently, and its one-line errors."""
 
+import re
 import shutil
 import subprocess
 import sys
@@ -73,6 +74,41 @@ def test_errors_are_one_line(tmp_path):
     for spec, message in cases:
         proc = _check(spec)
         assert proc.returncode == 2 and message in proc.stderr and proc.stderr.count("\n") == 1, (spec, proc.stderr)
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda t: t.replace('"in0"', '"in 0"').replace("in0_0", "in 0_0"), "edge id 'in 0' holds a space"),
+        (lambda t: t.replace('"in0"', '"in&amp;0"').replace("in0_0", "in&amp;0_0"), "edge id 'in&0' holds"),
+        (lambda t: t.replace('<roundabout nodes="r0 r1 r2"', '<roundabout nodes="r0 r1 r2 zz"'), "names nodes or edges"),
+        (lambda t: t.replace('edges="ring0 ring1 ring2"', 'edges="ring0 ring1 ring2 zzz"'), r"does not have \(zzz\)"),
+        (lambda t: t.replace('speed="7.77" length="8.79"', 'speed="7.77" length="-5.00"', 1), "length -5.00"),
+        (lambda t: t.replace('speed="7.77" length="8.79"', 'speed="-5.00" length="8.79"', 1), "speed -5.00"),
+    ],
+    ids=["space-in-id", "xml-special-id", "roundabout-node", "roundabout-edge", "negative-length", "negative-speed"],
+)
+def test_bad_ids_roundabouts_and_lanes_are_named_in_one_line(tmp_path, edit, message):
+    """Each of these was a traceback (KeyError), a misleading SUMO message, or "ok" on a lane SUMO then misread."""
+    text = (NETWORKS / "tiny" / "tiny.net.xml").read_text()
+    edited = edit(text)
+    assert edited != text
+    path = tmp_path / "edited.net.xml"
+    path.write_text(edited)
+    proc = _check(path)
+    assert proc.returncode == 2 and re.search(message, proc.stderr) and proc.stderr.count("\n") == 1, proc.stderr
+
+
+def test_a_network_file_over_the_size_cap_is_refused_before_parsing(tmp_path, monkeypatch):
+    from sumo_env.backends.sumo import network
+    from sumo_env.errors import ScenarioError
+
+    path = tmp_path / "big.net.xml"
+    shutil.copy(NETWORKS / "tiny" / "tiny.net.xml", path)
+    monkeypatch.setattr(network, "MAX_NETWORK_BYTES", path.stat().st_size - 1)
+    monkeypatch.setattr(network.sumolib.net, "readNet", lambda *a, **k: pytest.fail("parsed a file over the cap"))
+    with pytest.raises(ScenarioError, match="more than the"):
+        RoundaboutNetwork(path)
 
 
 def test_entry_without_route_to_any_exit(tmp_path):

@@ -234,3 +234,33 @@ def test_resume_without_a_total_keeps_the_runs_own_target_and_a_failed_new_run_l
     bad.write_text("hyperparams: {n_steps: 1, batch_size: 1}\n")  # refused by PPO when the model is built
     assert train.main(["--scenario", "tiny", "--config", str(bad), "--out", str(stub), "--no-progress"]) == 2
     assert not stub.exists()
+
+
+@pytest.mark.parametrize(
+    "flags, config, match",
+    [
+        (["--torch-threads", "100000"], None, r"--torch-threads must be in \[1, "),
+        ([], "hyperparams: {policy_kwargs: {net_arch: [100000, 100000]}}\n", "net_arch .* is too large"),
+        ([], "hyperparams: {policy_kwargs: {net_arch: {pi: [64] , vf: [8192]}}}\n", "is too large"),
+    ],
+)
+def test_resources_that_would_crash_or_exhaust_the_machine_are_bounded(tmp_path, capsys, flags, config, match):
+    extra = list(flags)
+    if config is not None:
+        (tmp_path / "big.yml").write_text(config)
+        extra += ["--config", str(tmp_path / "big.yml")]
+    out = tmp_path / "run"
+    assert train.main(["--scenario", "tiny", "--total-timesteps", "64", "--out", str(out), "--no-progress", *extra]) == 2
+    err = capsys.readouterr().err.strip()
+    assert re.search(match, err) and "\n" not in err
+    assert not out.exists()
+
+
+def test_the_lock_of_a_zombie_train_is_stale(monkeypatch, tmp_path):
+    """A train that crashed (segfault) but was not reaped yet still answers kill(0): its lock is taken over."""
+    zombie = subprocess.Popen([sys.executable, "-c", "pass"])
+    time.sleep(1.0)  # exited, not reaped: a zombie
+    (tmp_path / train.LOCK_FILE).write_text(f"{zombie.pid}\n")
+    with train.run_lock(tmp_path):
+        assert (tmp_path / train.LOCK_FILE).read_text().strip() == str(os.getpid())
+    zombie.wait()

@@ -9,6 +9,7 @@ plain XML.
 from __future__ import annotations
 
 import math
+import re
 import xml.sax
 from dataclasses import dataclass
 from functools import cached_property
@@ -20,6 +21,11 @@ import sumolib
 from sumo_env.errors import ScenarioError
 
 PASSENGER = "passenger"
+#: A network file larger than this is refused before parsing (sumolib's parse time grows faster than linearly; a
+#: 200 MB file took over 300 s). The shipped roundabouts are under 0.1 MB; a city district is a few MB.
+MAX_NETWORK_BYTES = 50 * 10**6
+#: Characters an edge or junction id must not hold: whitespace separates ids in SUMO's lists (incLanes, routes).
+BAD_ID = re.compile(r"[\s\"'<>&,;]")
 
 
 @dataclass(frozen=True)
@@ -43,12 +49,20 @@ class RoundaboutNetwork:
         self.path = Path(path)
         if not self.path.is_file():
             raise ScenarioError(f"network file {self.path} does not exist")
+        size = self.path.stat().st_size
+        if size > MAX_NETWORK_BYTES:
+            raise ScenarioError(
+                f"network file {self.path} is {size / 1e6:.0f} MB: more than the {MAX_NETWORK_BYTES // 10**6} MB a "
+                "roundabout scenario may have (cut the network to the area around the junction, e.g. netconvert "
+                "--keep-edges.in-boundary)"
+            )
         try:
             self.net = sumolib.net.readNet(str(self.path), withInternal=False)
         except (xml.sax.SAXException, ValueError, KeyError, AttributeError, IndexError) as exc:
             raise ScenarioError(f"network file {self.path} does not parse: {_one_line(exc)}") from exc
         if not self.net.getEdges():
             raise ScenarioError(f"network file {self.path} has no edges (is it a SUMO .net.xml?)")
+        self._check_elements()
         self.rings = tuple(self._ring(r) for r in self.net.getRoundabouts())
         if not self.rings and require_roundabout:
             raise ScenarioError(f"network {self.path} has no roundabout (no <roundabout> element, and netconvert found none)")
@@ -56,9 +70,34 @@ class RoundaboutNetwork:
         self._fringe_in = tuple(e.getID() for e in drivable if not any(_drivable(i) for i in e.getFromNode().getIncoming()))
         self._fringe_out = tuple(e.getID() for e in drivable if not any(_drivable(o) for o in e.getToNode().getOutgoing()))
 
+    def _check_elements(self) -> None:
+        """Ids SUMO's lists cannot hold, and lanes without a positive length or speed, named in one line."""
+        for kind, items in (("edge", self.net.getEdges()), ("junction", self.net.getNodes())):
+            for item in items:
+                if BAD_ID.search(item.getID()):
+                    raise ScenarioError(
+                        f"network {self.path}: {kind} id {item.getID()!r} holds a space, a quote or one of <>&,; "
+                        "(SUMO separates ids in lists by spaces): rename it"
+                    )
+        for _event, element in ElementTree.iterparse(self.path):  # internal (junction) lanes included
+            if element.tag == "lane":
+                length, speed = _number(element.get("length")), _number(element.get("speed"))
+                if not length > 0 or not speed > 0:
+                    raise ScenarioError(
+                        f"network {self.path}: lane {element.get('id')!r} has length {element.get('length')} and "
+                        f"speed {element.get('speed')}: both must be positive numbers"
+                    )
+            element.clear()
+
     def _ring(self, roundabout: sumolib.net.roundabout.Roundabout) -> Ring:
         ring_edges = set(roundabout.getEdges())
         node_ids = tuple(roundabout.getNodes())
+        missing = [n for n in node_ids if not self.net.hasNode(n)] + [e for e in sorted(ring_edges) if not self.net.hasEdge(e)]
+        if missing or not node_ids or not ring_edges:
+            raise ScenarioError(
+                f"network {self.path}: a <roundabout> names nodes or edges the network does not have "
+                f"({', '.join(missing) or 'none listed'})"
+            )
         entries: list[str] = []
         exits: list[str] = []
         for node_id in node_ids:
@@ -150,6 +189,13 @@ class RoundaboutNetwork:
             for c in incoming.getOutgoing()
             if c.getToLane() is target and c.getViaLaneID()
         )
+
+
+def _number(text: str | None) -> float:
+    try:
+        return float(text) if text is not None else math.nan
+    except ValueError:
+        return math.nan
 
 
 def _drivable(edge: sumolib.net.edge.Edge) -> bool:
