@@ -1,8 +1,9 @@
 """``compare``: evaluation results -> one table that leads with the headline, keeps Table III, and says who beats whom.
 
-Rows are models and baselines (the ``label`` of each eval.json; with scenario, backend
-or demand added when the inputs mix them); several results under one label are its runs
-(training seeds) and, within a run, its test families. Rows are ranked **safety first**: by
+Rows are models and baselines (the ``label`` of each eval.json; with scenario, backend,
+split or demand added when the inputs mix them, and the recipe id when two training
+recipes share a label, so that they are never pooled); several results under one label
+and recipe are its runs (training seeds) and, within a run, its test families. Rows are ranked **safety first**: by
 the safety events per 1,000 crossings (at-fault collisions plus right-of-way violations; a
 crossing is an episode that reached the exit or ended in a collision, so a car that never
 moves crosses nothing and ranks last), then by the driving score. Columns:
@@ -19,7 +20,7 @@ moves crosses nothing and ranks last), then by the driving score. Columns:
   efficiency, comfort, energy and weighted total, averaged over runs, with a bootstrap
   interval over runs;
 * the **probability of improvement** of every model over every baseline of the same scenario,
-  backend and demand (never across them): P(an episode of
+  backend, demand and split (never across them): P(an episode of
   the model scores a higher driving score than an episode of the baseline), with its
   interval. "Beats" is said only where the whole interval is above 1/2 **and** the model's
   safety rate is shown not worse: the interval of (its rate - the baseline's) reaches no
@@ -97,10 +98,14 @@ def compare(paths: list[Path]) -> dict[str, Any]:
     return table_from_results([read_result(f) for f in files])
 
 
-def _row_name(result: dict[str, Any], mixed: dict[str, bool]) -> str:
+def _row_name(result: dict[str, Any], mixed: dict[str, bool], recipes: dict[str, set]) -> str:
     extra = []
+    if len(recipes[result["label"]]) > 1:  # two recipes under one label: one row each, never pooled as seeds
+        extra.append(f"recipe {result.get('recipe') or 'unrecorded'}")
     if mixed["where"]:
         extra.append(f"{result['scenario']}, {result['backend']}")
+    if mixed["split"]:
+        extra.append(f"{result.get('split', 'test')} split")
     if mixed["demand"]:
         extra.append(f"demand x{result.get('demand_scale', 1.0):g}")
     return result["label"] + (f" ({'; '.join(extra)})" if extra else "")
@@ -114,10 +119,15 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
     mixed = {
         "where": len({(r["backend"], r["scenario"]) for r in results}) > 1,
         "demand": len({r.get("demand_scale", 1.0) for r in results}) > 1,
+        "split": len({r.get("split", "test") for r in results}) > 1,
     }
+    recipes: dict[str, set] = defaultdict(set)
+    for r in results:
+        if r.get("controller") is None and r.get("policy") is None:
+            recipes[r["label"]].add(r.get("recipe"))
     groups: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for r in results:
-        groups[_row_name(r, mixed)].append(r)
+        groups[_row_name(r, mixed, recipes)].append(r)
     rows = {name: _row(members) for name, members in groups.items()}
     rows = dict(sorted(rows.items(), key=lambda item: (item[1]["safety_rate"][0], -item[1]["driving_score"][0])))
     baselines = [n for n, r in rows.items() if r["baseline"]]
@@ -128,7 +138,7 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
         if row["baseline"]:
             continue
         for base in baselines:
-            if rows[base]["where"] != row["where"]:  # another scenario, backend or demand: no comparison
+            if rows[base]["where"] != row["where"]:  # another scenario, backend, demand or split: no comparison
                 continue
             improvement = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
             row["improvement"][base] = improvement
@@ -174,7 +184,12 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
         "families": len(families),
         "episodes": sum(len(f) for f in families),
         "baseline": members[0].get("controller") is not None,
-        "where": (members[0]["scenario"], members[0]["backend"], float(members[0].get("demand_scale", 1.0))),
+        "where": (
+            members[0]["scenario"],
+            members[0]["backend"],
+            float(members[0].get("demand_scale", 1.0)),
+            members[0].get("split", "test"),
+        ),  # fmt: skip
         "privileged": bool(members[0].get("privileged", False)),
         "safety_rate": safety,
         "crossings": int(sum(f[:, 1].sum() for run in events for f in run)),

@@ -116,12 +116,48 @@ def load_model(model_path: Path, algo: str, env: Any) -> Any:
     import torch
 
     torch.set_num_threads(1)
+    saved = saved_algo(model_path)
+    if saved is not None and saved != algo:
+        raise ConfigError(f"{model_path} holds a {saved.upper()} model, not {algo.upper()}: say --algo {saved}")
     try:
         model = algorithm_class(algo).load(model_path, device="cpu")
     except Exception as exc:  # noqa: BLE001 - SB3 raises anything from zipfile, pickle or torch on a bad file
         raise ConfigError(f"{model_path}: not a readable {algo.upper()} model ({type(exc).__name__}: {_one_line(exc)})") from exc
     check_spaces(model, env, model_path)
     return model
+
+
+#: Hyperparameters only one algorithm saves in its zip's ``data``: what tells a PPO zip from a TRPO one (SB3 would
+#: load either as the other without a word).
+ALGO_SIGNATURES = {"ppo": ("clip_range", "n_epochs"), "trpo": ("cg_max_steps",), "ddpg": ("tau", "replay_buffer_class")}
+
+
+#: Run-config keys that do not change what is trained (which seed, where it is written, how fast it runs).
+NOT_RECIPE = ("seed", "versions", "checkpoint_freq", "eval_freq", "eval_episodes", "n_envs", "vec_env")
+
+
+def recipe_id(config: dict[str, Any]) -> str:
+    """A short id of a run's recipe: its config without the seed and the bookkeeping (:data:`NOT_RECIPE`), so that
+    the seeds of one recipe share it and two recipes under one label do not."""
+    import hashlib
+
+    kept = {k: v for k, v in config.items() if k not in NOT_RECIPE}
+    return hashlib.sha1(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()[:8]
+
+
+def saved_algo(model_path: Path) -> str | None:
+    """The algorithm an SB3 zip was saved by, read from its hyperparameters; None when the file does not say."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(model_path) as archive:
+            data = json.loads(archive.read("data"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return None  # not a readable model: loading it says so
+    if not isinstance(data, dict):
+        return None
+    found = [algo for algo, keys in ALGO_SIGNATURES.items() if all(k in data for k in keys)]
+    return found[0] if len(found) == 1 else None
 
 
 def _one_line(exc: BaseException) -> str:
@@ -251,6 +287,7 @@ class Evaluation:
                 "train_backend": self.config.get("backend"),
                 "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,
                 "train_seed": self.config.get("seed"),
+                "recipe": recipe_id(self.config) if self.config else None,
                 "backend": self.backend,
                 "scenario": self.scenario.name,
                 "seed": family,

@@ -133,3 +133,45 @@ def test_no_row_beats_a_baseline_of_another_scenario():
     table = compare.table_from_results([model, base])
     assert table["rows"]["ppo (tiny, sumo)"]["improvement"] == {}
     assert "beats" not in compare.markdown(table)
+
+
+def test_two_recipes_under_one_label_are_two_rows_and_seeds_of_one_recipe_one():
+    """Two models both labelled "ppo" (the default label) but trained differently are never pooled as seeds."""
+    seeds = []
+    for seed in (0, 1):
+        r = _result("ppo", [0.8] * 10, [True] * 10, seed=seed)
+        r["recipe"] = "aaaa1111"
+        seeds.append(r)
+    other = _result("ppo", [0.6] * 10, [True] * 10, seed=0)
+    other["recipe"], other["model"] = "bbbb2222", "runs/scratch-s0"
+    rows = compare.table_from_results([*seeds, other])["rows"]
+    assert set(rows) == {"ppo (recipe aaaa1111)", "ppo (recipe bbbb2222)"}
+    assert rows["ppo (recipe aaaa1111)"]["n"] == 2 and rows["ppo (recipe bbbb2222)"]["n"] == 1
+    assert list(compare.table_from_results(seeds)["rows"]) == ["ppo"]  # one recipe: the plain label
+
+
+def test_validation_and_test_results_are_rows_of_their_own_and_never_compared():
+    test = _result("ppo", [0.9] * 10, [True] * 10)
+    validation = _result("ppo", [0.9] * 10, [True] * 10)
+    validation["split"] = "validation"
+    base = _result("lane-follower", [0.5] * 10, [True] * 10, controller="lane-follower")
+    rows = compare.table_from_results([test, validation, base])["rows"]
+    assert set(rows) == {"ppo (test split)", "ppo (validation split)", "lane-follower (test split)"}
+    assert rows["ppo (validation split)"]["improvement"] == {}  # the baseline ran on the test split
+    assert "lane-follower (test split)" in rows["ppo (test split)"]["improvement"]
+
+
+def test_evaluate_records_the_recipe_and_refuses_a_model_of_another_algorithm(tmp_path, capsys):
+    from helpers import train_run
+
+    from agents import evaluate, runconfig
+
+    run = train_run(tmp_path, "ppo", steps=128)
+    config = runconfig.load(run).to_dict()
+    assert evaluate.recipe_id(config) == evaluate.recipe_id({**config, "seed": 7, "versions": {}})
+    assert evaluate.recipe_id(config) != evaluate.recipe_id({**config, "total_timesteps": 999})
+    loose = tmp_path / "loose.zip"
+    loose.write_bytes((run / "model.zip").read_bytes())  # a zip without its run config: --algo says what it is
+    assert evaluate.main([str(loose), "--algo", "trpo", "--episodes", "1", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "holds a PPO model, not TRPO: say --algo ppo" in err and "\n" not in err
