@@ -114,7 +114,8 @@ TRACE_KEYS = ("time", "x", "y", "speed", "speed_limit", "acceleration", "lane_of
 #: A leader closer than this (m, bumper to bumper) counts as followed.
 FOLLOW_GAP = 50.0
 CAR_WIDTH = 1.8
-TTC_THRESHOLD = 3.0
+#: A step with a TTC under this (s) counts as a low-TTC step of the episode (a near-miss indicator, not a score).
+LOW_TTC = 3.0
 #: Speed tracking is scored while following closely: time headway under this (s).
 CLOSE_HEADWAY = 3.0
 LANE_CHANGE_JUMP = 0.6  # lane widths
@@ -147,7 +148,7 @@ class BehaviourSamples:
         ttc = float(info["ttc"])
         if math.isfinite(ttc):
             self.ttc.append(ttc)
-        self.low_ttc += ttc < TTC_THRESHOLD
+        self.low_ttc += ttc < LOW_TTC
         gap, speed = info.get("leader_gap"), float(info["speed"])
         if gap is not None and gap < FOLLOW_GAP and speed > 1.0:
             self.headway.append(float(gap) / speed)

@@ -4,7 +4,7 @@ In the manner of the action inspector of the roundabout DQN study arXiv 2408.082
 unsafe action is replaced before it reaches the car): before an action is sent, the layer
 predicts, from the
 observation alone, the time to collision it would lead to over the next
-:data:`HORIZON` seconds, and when that falls under :data:`TTC_THRESHOLD` it replaces the
+:data:`HORIZON` seconds, and when that falls under :data:`INTERVENTION_TTC` it replaces the
 throttle by the strongest one among :data:`FALLBACKS` that is safe (full braking if none
 is). The steering is kept.
 
@@ -43,7 +43,7 @@ HORIZON = 3.0
 #: Prediction time step (s).
 DT = 0.25
 #: An action whose predicted TTC is below this (s) is replaced.
-TTC_THRESHOLD = 2.0
+INTERVENTION_TTC = 2.0
 #: A conflict: closer than this along the ego's heading (m, between reference points: one car length and a margin) ...
 LONGITUDINAL_CLEARANCE = 6.0
 #: ... and than this across it (m: two half widths and a margin).
@@ -54,7 +54,7 @@ FALLBACKS = (0.0, -0.25, -0.5, -1.0)
 
 def settings() -> dict[str, Any]:
     """The inspector's constants, recorded with every evaluation that uses it."""
-    return {"horizon_s": HORIZON, "ttc_threshold_s": TTC_THRESHOLD, "longitudinal_clearance_m": LONGITUDINAL_CLEARANCE,
+    return {"horizon_s": HORIZON, "ttc_threshold_s": INTERVENTION_TTC, "longitudinal_clearance_m": LONGITUDINAL_CLEARANCE,
             "lateral_clearance_m": LATERAL_CLEARANCE, "fallbacks": list(FALLBACKS)}  # fmt: skip
 
 
@@ -125,10 +125,10 @@ class SafetyLayer(gym.Wrapper):
     def inspect(self, action: np.ndarray) -> tuple[np.ndarray, bool]:
         """(the action to send, whether it was replaced)."""
         applied = action_map.validate(action)
-        if self._obs is None or self._ttc(float(applied[0])) >= TTC_THRESHOLD:
+        if self._obs is None or self._ttc(float(applied[0])) >= INTERVENTION_TTC:
             return applied.astype(np.float32), False
         for throttle in FALLBACKS:
-            if throttle < applied[0] and self._ttc(throttle) >= TTC_THRESHOLD:
+            if throttle < applied[0] and self._ttc(throttle) >= INTERVENTION_TTC:
                 return np.array([throttle, applied[1]], dtype=np.float32), True
         return np.array([min(float(applied[0]), FALLBACKS[-1]), applied[1]], dtype=np.float32), True
 

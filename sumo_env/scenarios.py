@@ -53,13 +53,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sumo_env.config import check_types, from_mapping
+from sumo_env.config import MAX_EPISODE_TIME, check_types, from_mapping
 from sumo_env.errors import ScenarioError, SumoEnvError
 
 METADATA_FILE = "scenario.toml"
 #: Upper bounds of the values a scenario may set (beyond them SUMO runs out of memory or never returns).
 MAX_VEHICLES_PER_HOUR = 10_000.0
-MAX_EPISODE_TIME = 3600.0
 MAX_WARMUP = 3600.0
 MAX_DEPART_SPEED = 70.0
 RESTORE_MODES = ("load_state", "replay")
