@@ -86,7 +86,8 @@ class FastPolicy:
     For the small MLPs of this task a torch forward per env step costs several times what the
     env step does (tensor creation, autograd bookkeeping, dispatch); the same arithmetic in
     numpy on float32 arrays is about ten times faster, and gives the same mean, value and
-    log-probability to float32 rounding (tested against SB3's own collection). Noise comes
+    log-probability to float32 rounding (tested against SB3's own collection, and against
+    ``evaluate_actions`` on the actions it sampled: values and log-probabilities). Noise comes
     from a numpy generator seeded from the algorithm's torch stream, so a seed still fixes
     every rollout. Policies of another shape fall back to torch (:func:`rollout`).
     """

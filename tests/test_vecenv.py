@@ -112,3 +112,33 @@ def test_parallel_rollouts_report_a_worker_that_died():
             model.learn(128)
     finally:
         venv.close()
+
+
+@pytest.mark.parametrize("activation", ["tanh", "relu"])
+def test_the_numpy_policy_gives_sb3s_values_and_log_probabilities_for_the_actions_it_samples(activation):
+    """FastPolicy's (action, value, log-probability) against SB3's evaluate_actions on the same observations and the
+    same actions: a wrong log-probability would bias every PPO update silently."""
+    import gymnasium as gym
+    import torch as th
+    from stable_baselines3 import PPO
+
+    from agents.vecenv import FastPolicy
+
+    env = gym.make("Pendulum-v1")
+    env.observation_space = gym.spaces.Box(-1.0, 1.0, (9, 7), np.float32)
+    env.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+    kwargs = {"net_arch": [32, 16], "log_std_init": -0.7, "activation_fn": {"tanh": th.nn.Tanh, "relu": th.nn.ReLU}[activation]}
+    model = PPO("MlpPolicy", env, device="cpu", seed=0, policy_kwargs=kwargs)
+    with th.no_grad():  # a log_std per action unlike the other, so a swapped or summed one would show
+        model.policy.log_std.copy_(th.tensor([-0.3, -1.2]))
+    assert FastPolicy.supports(model.policy)
+    fast = FastPolicy(model.policy, seed=1)
+    obs = np.random.default_rng(0).uniform(-1, 1, (64, 9, 7)).astype(np.float32)
+    actions, values, log_probs = zip(*(fast(o) for o in obs), strict=True)
+    with th.no_grad():
+        sb3_values, sb3_log_probs, _entropy = model.policy.evaluate_actions(th.as_tensor(obs), th.as_tensor(np.stack(actions)))
+        means = model.policy.get_distribution(th.as_tensor(obs)).distribution.mean.numpy()
+    np.testing.assert_allclose(values, sb3_values.numpy().ravel(), rtol=1e-5, atol=1e-5)
+    np.testing.assert_allclose(log_probs, sb3_log_probs.numpy(), rtol=1e-5, atol=1e-4)
+    noise = (np.stack(actions) - means) / np.exp([-0.3, -1.2])
+    assert abs(noise.mean()) < 0.3 and 0.7 < noise.std() < 1.3  # the actions are the mean plus the policy's noise
