@@ -50,7 +50,7 @@ from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
 from sumo_env.config import privileged_options
 from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
-from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.errors import ConfigError, SumoEnvError, UsageError
 from sumo_env.scenarios import Scenario, load_scenario
 
 #: demand_scale values ``--demand`` accepts.
@@ -257,7 +257,7 @@ class Evaluation:
             else:
                 policy = make_controller(self.controller, env)
             try:
-                episodes, samples, media = _run_episodes(
+                episodes, samples, media = run_episodes(
                     env, policy, lambda k: seeds.episode_seed(args.split, family, k), args.episodes,
                     deterministic=not args.stochastic, progress=not args.no_progress, out=out, video=args.video,
                     plots=args.plots, title=f"{self.label} on {self.scenario.name} ({self.backend})",
@@ -453,15 +453,22 @@ class _CheckedPolicy:
         return action, out[1]
 
 
-class _Interrupted(Exception):
+class _Interrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`run_episodes`, carrying the episodes finished before it (a KeyboardInterrupt still)."""
+
     def __init__(self, episodes: list, samples: list, media: list):
+        super().__init__()
         self.episodes, self.samples, self.media = episodes, samples, media
 
 
-def _run_episodes(
+def run_episodes(
     env: Any, policy: Any, episode_seed: Any, n: int, deterministic: bool, progress: bool,
-    out: Path, video: int = 0, plots: int = 0, title: str = "",
+    out: Path | None = None, video: int = 0, plots: int = 0, title: str = "",
 ) -> tuple[list, list, list[Path]]:  # fmt: skip
+    """The episode loop of every evaluation (``evaluate``, training's validation, the tools): ``n`` episodes of
+    ``policy`` (anything with SB3's ``predict``) on ``env``, episode ``k`` reset with ``episode_seed(k)`` and recorded
+    under that seed; (episode records, their step samples, media written under ``out``: the first ``video`` episodes
+    as GIFs, the first ``plots`` as trajectory plots)."""
     from tqdm.auto import tqdm
 
     from agents import plots as plotting
@@ -485,6 +492,8 @@ def _run_episodes(
                 done = terminated or truncated
             episodes.append(recorder.finish())
             samples.append(recorder.samples)
+            if (images is not None or recorder.trace is not None) and out is None:
+                raise UsageError("run_episodes: video or plots need an out folder")
             if images is not None or recorder.trace is not None:
                 (out / "media").mkdir(parents=True, exist_ok=True)
             if images is not None:

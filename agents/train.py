@@ -208,7 +208,8 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
     from stable_baselines3.common.callbacks import BaseCallback
 
     from agents.envs import make_env
-    from agents.metrics import EpisodeRecorder, headline
+    from agents.evaluate import run_episodes
+    from agents.metrics import headline
 
     class Validation(BaseCallback):
         def _init_callback(self) -> None:
@@ -216,8 +217,9 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
                 warnings.filterwarnings("ignore", message=".*runs SUMO through traci")
                 self.env = make_env(config.backend, config.scenario_object, config.env, safety_layer=config.safety_layer)
                 self.env.reset(seed=seeds.validation_seed(config.seed, 0))
-            self.best = -1.0
-            self.history: list[dict[str, Any]] = []
+            path = run_dir / "validation.json"  # a resumed run goes on with its history and keeps its best model
+            self.history: list[dict[str, Any]] = json.loads(path.read_text())["history"] if path.is_file() else []
+            self.best = max((r["driving_score"] for r in self.history), default=-1.0)
 
         def _on_step(self) -> bool:
             if self.n_calls % every_calls == 0:
@@ -225,19 +227,12 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
             return True
 
         def validate(self) -> None:
-            records = []
-            for k in range(config.eval_episodes):
-                obs, info = self.env.reset(seed=seeds.validation_seed(config.seed, k))
-                recorder = EpisodeRecorder(k, info)
-                done = False
-                while not done:
-                    obs, reward, terminated, truncated, info = self.env.step(self.model.predict(obs, deterministic=True)[0])
-                    recorder.add(reward, info, terminated, truncated)
-                    done = terminated or truncated
-                records.append(recorder.finish())
+            records, _samples, _media = run_episodes(self.env, self.model, lambda k: seeds.validation_seed(config.seed, k),
+                                                     config.eval_episodes, deterministic=True, progress=False)  # fmt: skip
             scores = headline(records)
             success = sum(r.success for r in records) / len(records)
-            row = {"steps": int(self.num_timesteps), "driving_score": scores["driving_score"], "success_rate": success}
+            row = {"steps": int(self.num_timesteps), "driving_score": scores["driving_score"], "success_rate": success,
+                   "seeds": [r.seed for r in records]}  # fmt: skip
             self.history.append(row)
             self.logger.record("validation/driving_score", scores["driving_score"])
             self.logger.record("validation/success_rate", success)

@@ -16,7 +16,9 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import SubprocVecEnv
 
 import sumo_env  # registers sumo_env/Roundabout-v0
-from agents.metrics import EpisodeRecorder, headline
+from agents import seeds
+from agents.evaluate import run_episodes
+from agents.metrics import headline
 
 SHAPING = {"reward": {"offset": -0.8, "collision": -20.0, "arrive": 20.0}}  # agents/hyperparams/env.yml
 
@@ -35,15 +37,10 @@ def main() -> None:
     model.learn(args.steps, callback=callback)
     train_env.close()
 
-    records = []  # test episodes: seeds from 1,000,000 up, which no training episode uses (agents/seeds.py)
-    for k in range(args.test_episodes):
-        obs, info = eval_env.reset(seed=1_000_000 + k)
-        recorder, done = EpisodeRecorder(k, info), False
-        while not done:
-            obs, reward, terminated, truncated, info = eval_env.step(model.predict(obs, deterministic=True)[0])
-            recorder.add(reward, info, terminated, truncated)
-            done = terminated or truncated
-        records.append(recorder.finish())
+    # test family 0: the seeds evaluate uses for it, which no training or validation episode uses (agents/seeds.py),
+    # driven by the loop evaluate itself runs
+    records, _samples, _media = run_episodes(eval_env, model, lambda k: seeds.test_seed(0, k), args.test_episodes,
+                                             deterministic=True, progress=True)  # fmt: skip
     eval_env.close()
     scores = headline(records)
     success = sum(r.success for r in records) / len(records)

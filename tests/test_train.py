@@ -264,3 +264,24 @@ def test_the_lock_of_a_zombie_train_is_stale(monkeypatch, tmp_path):
     with train.run_lock(tmp_path):
         assert (tmp_path / train.LOCK_FILE).read_text().strip() == str(os.getpid())
     zombie.wait()
+
+
+def test_validation_keeps_the_best_model_records_seeds_and_goes_on_after_resume(tmp_path):
+    """--eval-freq: validation.json's history (steps, score, the episodes' own seeds), best/ as a run folder evaluate
+    reads, and a resumed run that appends to the history instead of starting a new best from scratch."""
+    from agents import seeds
+
+    run = train_run(tmp_path, "ppo", "--eval-freq", "128", "--eval-episodes", "2", steps=256)
+    validation = json.loads((run / "validation.json").read_text())
+    assert [r["steps"] for r in validation["history"]] == [128, 256]
+    assert all(r["seeds"] == [seeds.validation_seed(0, 0), seeds.validation_seed(0, 1)] for r in validation["history"])
+    assert validation["best"] == max(validation["history"], key=lambda r: r["driving_score"])
+    assert (run / "best" / "model.zip").is_file() and (run / "best" / "config.yaml").is_file()
+    assert evaluate.main([str(run / "best"), "--episodes", "1", "--no-progress", "--out", str(tmp_path / "ev")]) == 0
+    best_before = (run / "best" / "model.zip").read_bytes()
+    assert train.main(["--resume", str(run), "--total-timesteps", "384", "--no-progress"]) == 0
+    after = json.loads((run / "validation.json").read_text())
+    steps = [r["steps"] for r in after["history"]]
+    assert steps[:2] == [128, 256] and len(steps) > 2 and steps == sorted(steps)  # appended (PPO ends on a rollout)
+    if after["history"][-1]["driving_score"] <= validation["best"]["driving_score"]:
+        assert (run / "best" / "model.zip").read_bytes() == best_before  # not replaced by a worse model

@@ -532,7 +532,7 @@ def bench_evaluate(scenario: str, episodes: int) -> dict[str, float]:
 
     from agents import seeds
     from agents.envs import make_env
-    from agents.evaluate import _run_episodes
+    from agents.evaluate import run_episodes
 
     if hasattr(os, "sched_setaffinity"):
         affinity = os.sched_getaffinity(0)
@@ -542,7 +542,7 @@ def bench_evaluate(scenario: str, episodes: int) -> dict[str, float]:
     try:
         model = PPO("MlpPolicy", env, policy_kwargs={"net_arch": [64, 64]}, device="cpu", seed=0)
         started = time.perf_counter()
-        records, _, _ = _run_episodes(env, model, lambda k: seeds.test_seed(0, k), episodes, deterministic=True,
+        records, _, _ = run_episodes(env, model, lambda k: seeds.test_seed(0, k), episodes, deterministic=True,
                                       progress=False, out=Path("."))  # fmt: skip
         wall = time.perf_counter() - started
     finally:

@@ -19,7 +19,7 @@ from pathlib import Path
 from agents import seeds
 from agents.ahp import PAPER_WEIGHTS
 from agents.envs import make_env
-from agents.evaluate import _run_episodes
+from agents.evaluate import run_episodes
 from agents.metrics import aggregate
 from sumo_env.controllers import LaneFollower
 
@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for speed in args.speeds:
             policy = LaneFollower(env.unwrapped.config, target_speed=speed)
-            episodes, _samples, _media = _run_episodes(env, policy, lambda k: seeds.validation_seed(0, k), args.episodes,
+            episodes, _samples, _media = run_episodes(env, policy, lambda k: seeds.validation_seed(0, k), args.episodes,
                                                        deterministic=True, progress=False, out=Path("."))  # fmt: skip
             r = aggregate(episodes, PAPER_WEIGHTS)
             lines.append(f"| {speed:g} | {r['success_rate']:.0%} | {r['collisions']} | {r['indicators']['efficiency']:.3f} | "
