@@ -50,7 +50,8 @@ from agents import stats
 from agents.ahp import INDICATORS
 from agents.atomic import write_text
 from agents.metrics import LABELS, crossing
-from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.cli import run_cli
+from sumo_env.errors import ConfigError
 
 TABLE_III = (*INDICATORS, "total")
 HEADERS = {**LABELS, "collision": "collision (eq. 13)", "total": "Table III total"}
@@ -372,11 +373,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=Path("runs/compare"),
                    help="folder for compare.md, compare.json, compare.png, safety.png")  # fmt: skip
     args = p.parse_args(argv)
-    try:
-        table = compare(args.results)
-    except SumoEnvError as exc:
-        print(f"compare: error: {exc}", file=sys.stderr)
-        return 2
+    return run_cli("compare", lambda: _main(args))
+
+
+def _main(args: argparse.Namespace) -> int:
+    table = compare(args.results)
     text = markdown(table)
     write_text(args.out / "compare.md", text)
     write_text(args.out / "compare.json", json.dumps(to_json(table), indent=2) + "\n")

@@ -48,9 +48,10 @@ from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
+from sumo_env.cli import run_cli
 from sumo_env.config import privileged_options
 from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
-from sumo_env.errors import ConfigError, SumoEnvError, UsageError
+from sumo_env.errors import ConfigError, UsageError
 from sumo_env.scenarios import Scenario, load_scenario
 
 #: demand_scale values ``--demand`` accepts.
@@ -345,7 +346,7 @@ def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
         if args.families is not None:
             families = [evaluation.family + k for k in range(args.families)]
             seeds.check_run_seed(families[-1], f"--families {args.families} from family {evaluation.family}: the last family")
-        root = args.out or (evaluation.default_out().parent if args.baselines else evaluation.default_out())
+        root = _root(args, evaluation)
         for family in families:
             for demand in demands:
                 out = root
@@ -357,6 +358,11 @@ def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
                     out = out / f"demand-{demand:g}"
                 results.append(evaluation.run(family, demand, out))
     return results
+
+
+def _root(args: argparse.Namespace, evaluation: Evaluation) -> Path:
+    """The folder an evaluation's results go under: --out, else the model's (or the baselines') own."""
+    return args.out or (evaluation.default_out().parent if args.baselines else evaluation.default_out())
 
 
 def _check_args(args: argparse.Namespace) -> None:
@@ -556,25 +562,21 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, _interrupt)
         signal.signal(signal.SIGTERM, _interrupt)
-    try:
-        if not args.baselines and args.seeds is None and args.demand is None and args.families is None:
-            evaluate(args)
-            return 0
-        results = evaluate_all(args)
-        from agents import compare
+    return run_cli("evaluate", lambda: _main(args), interrupted="the episodes finished so far are written")
 
-        if len(results) > 1:
-            print(compare.markdown(compare.table_from_results(results)))
-            if args.demand is not None:
-                target = (args.out or Path("runs") / "robustness") / "robustness.png"
-                print(f"written: {robustness_plot(results, target)}")
-    except SumoEnvError as exc:
-        print(f"evaluate: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("evaluate: interrupted: the episodes finished so far are written", file=sys.stderr)
-        return 130
-    return 0
+
+def _main(args: argparse.Namespace) -> None:
+    if not args.baselines and args.seeds is None and args.demand is None and args.families is None:
+        evaluate(args)
+        return
+    results = evaluate_all(args)
+    from agents import compare
+
+    if len(results) > 1:
+        print(compare.markdown(compare.table_from_results(results)))
+        if args.demand is not None:  # beside the results it plots (the model's own eval folder, or the baselines')
+            first = Evaluation(args, controller=BASELINES[0]) if args.baselines else Evaluation(args)
+            print(f"written: {robustness_plot(results, _root(args, first) / 'robustness.png')}")
 
 
 if __name__ == "__main__":

@@ -39,6 +39,7 @@ import yaml
 
 from agents import runconfig, stats
 from agents.runconfig import ALGOS, read_yaml
+from sumo_env.cli import run_cli
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import load_scenario
 
@@ -318,14 +319,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--resume", action="store_true", help="run only the trials the folder has no result for")
     args = p.parse_args(argv)
     out = args.out or Path("runs") / f"sweep-{args.grid.stem}"
-    try:
-        summary = sweep(args.grid, out, args.address, args.num_cpus, resume=args.resume)
-    except SumoEnvError as exc:
-        print(f"sweep: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"sweep: interrupted; the finished trials are in {out}; --resume runs the rest", file=sys.stderr)
-        return 130
+    return run_cli("sweep", lambda: _main(args, out), interrupted=f"the finished trials are in {out}; --resume runs the rest")
+
+
+def _main(args: argparse.Namespace, out: Path) -> int:
+    summary = sweep(args.grid, out, args.address, args.num_cpus, resume=args.resume)
     print(summary["markdown"])
     print(f"written: {out / 'results.md'}, {out / 'results.json'}" + (f", {out / 'best.yml'}" if summary["best"] else ""))
     return 130 if summary["interrupted"] else 0

@@ -38,7 +38,8 @@ from agents.envs import env_factory
 from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
 from agents.vecenv import WorkerError
 from sumo_env.backends import BACKENDS
-from sumo_env.errors import ConfigError, SumoEnvError
+from sumo_env.cli import one_line, run_cli
+from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
@@ -585,16 +586,15 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGINT, _interrupt)
         signal.signal(signal.SIGTERM, _interrupt)
     _INTERRUPTED.clear()
+    return run_cli("train", lambda: _main(args))
+
+
+def _main(args: argparse.Namespace) -> int:
     try:
         train(args)
-    except SumoEnvError as exc:
-        print(f"train: error: {exc}", file=sys.stderr)
-        return 2
     except WorkerError as exc:  # the model is saved by then (train's finally)
-        print(f"train: error: {' '.join(str(exc).split())[:300]}; the model is saved, --resume continues", file=sys.stderr)
+        print(f"train: error: {one_line(exc, 300)}; the model is saved, --resume continues", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        return 130
     return 0
 
 

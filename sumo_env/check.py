@@ -18,7 +18,8 @@ import argparse
 import sys
 
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
-from sumo_env.errors import ScenarioError, SumoEnvError
+from sumo_env.cli import run_cli
+from sumo_env.errors import ScenarioError
 from sumo_env.scenarios import Scenario, load_scenario
 
 
@@ -90,15 +91,10 @@ def run_once(scenario: Scenario, backend: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="check-scenario", description=__doc__.splitlines()[0])
     p.add_argument("scenario", help="scenario name, folder, scenario.toml or .net.xml")
     args = p.parse_args(argv)
-    try:
-        print(report(args.scenario))
-    except SumoEnvError as exc:
-        print(f"check-scenario: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    return run_cli("check-scenario", lambda: print(report(args.scenario)))
 
 
 if __name__ == "__main__":

@@ -169,3 +169,13 @@ def test_a_model_trained_with_sumo_protecting_the_ego_is_refused_unless_privileg
     result = json.loads((out / "eval.json").read_text())
     assert result["privileged"] is True and result["privileged_options"] == ["sumo_safety"]
     assert "privileged: sumo_safety" in result["label"]
+
+
+def test_a_models_robustness_plot_goes_beside_its_own_results_not_into_a_shared_folder(tmp_path, monkeypatch):
+    from helpers import train_run
+
+    run = train_run(tmp_path, "ppo", steps=128)
+    monkeypatch.chdir(tmp_path)  # where a shared runs/robustness would have been written
+    assert evaluate.main([str(run), "--episodes", "1", "--demand", "0,1", "--no-progress"]) == 0
+    assert (run / "eval" / "tiny-sumo" / "robustness.png").is_file()
+    assert not (tmp_path / "runs" / "robustness").exists()

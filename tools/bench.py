@@ -592,7 +592,7 @@ def table(results: dict[str, float]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description="Benchmark the SUMO backend and the env.")
+    parser = argparse.ArgumentParser(prog="python -m tools.bench", description="Benchmark the SUMO backend and the env.")
     parser.add_argument("--scenario", default="roundabout")
     parser.add_argument("--steps", type=int, default=2000, help="steps per timed run")
     parser.add_argument("--repeats", type=int, default=5)

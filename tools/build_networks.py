@@ -83,7 +83,7 @@ def build(folder: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m tools.build_networks", description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", help="scenario folders to build (default: all)")
     parser.add_argument("--check", action="store_true", help="only compare with the committed files")
     args = parser.parse_args(argv)

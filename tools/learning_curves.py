@@ -18,6 +18,7 @@ import numpy as np
 
 from agents.atomic import write_with
 from agents.curves import read_episodes, rolling_mean
+from sumo_env.cli import run_cli
 from sumo_env.errors import SumoEnvError
 
 
@@ -49,28 +50,27 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="learning_curves", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.learning_curves", description=__doc__.splitlines()[0])
     p.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR")
     p.add_argument("--window", type=int, default=200, help="episodes of the rolling mean")
     p.add_argument("--out", type=Path, required=True)
     args = p.parse_args(argv)
+    return run_cli("learning_curves", lambda: _main(args))
+
+
+def _main(args: argparse.Namespace) -> None:
     groups: dict[str, list[Path]] = defaultdict(list)
-    try:
-        for item in args.runs:
-            label, sep, run = item.rpartition("=")
-            if not sep or not label:
-                raise SumoEnvError(f"expected LABEL=RUN_DIR, got {item!r}")
-            if not (Path(run) / "monitor.csv").is_file():
-                raise SumoEnvError(f"{run}: no monitor.csv (not a run folder)")
-            groups[label].append(Path(run))
-        if args.window < 1:
-            raise SumoEnvError(f"--window must be >= 1, got {args.window}")
-        plot(groups, args.out, args.window)
-    except SumoEnvError as exc:
-        print(f"learning_curves: error: {exc}", file=sys.stderr)
-        return 2
+    for item in args.runs:
+        label, sep, run = item.rpartition("=")
+        if not sep or not label:
+            raise SumoEnvError(f"expected LABEL=RUN_DIR, got {item!r}")
+        if not (Path(run) / "monitor.csv").is_file():
+            raise SumoEnvError(f"{run}: no monitor.csv (not a run folder)")
+        groups[label].append(Path(run))
+    if args.window < 1:
+        raise SumoEnvError(f"--window must be >= 1, got {args.window}")
+    plot(groups, args.out, args.window)
     print(f"written: {args.out}")
-    return 0
 
 
 if __name__ == "__main__":

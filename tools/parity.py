@@ -35,7 +35,7 @@ ROWS = [
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.parity", description=__doc__.splitlines()[0])
     p.add_argument("--scenario", default="roundabout")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--controller", default="lane-follower")

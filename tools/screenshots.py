@@ -37,7 +37,7 @@ def frame(backend: str, scenario: str, steps: int, out: Path) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.screenshots", description=__doc__.splitlines()[0])
     p.add_argument("--out", type=Path, default=ROOT / "docs" / "images")
     p.add_argument("--scenario", default="roundabout")
     p.add_argument("--steps", type=int, default=30)

@@ -65,7 +65,7 @@ def select(run: Path, episodes: int, progress: bool = True) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.select_checkpoint", description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path)
     p.add_argument("--episodes", type=int, default=30)
     args = p.parse_args(argv)

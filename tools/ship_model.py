@@ -27,6 +27,7 @@ from pathlib import Path
 import yaml
 
 from agents import atomic, evaluate
+from sumo_env.cli import run_cli
 from sumo_env.errors import SumoEnvError
 from sumo_env.scenarios import load_scenario
 
@@ -102,21 +103,20 @@ def main(argv: list[str] | None = None) -> int:
         help="RUN is a shipped model folder: measure its report again, in place (after the scores changed)",
     )
     args = p.parse_args(argv)
-    try:
-        if args.episodes < 1:
-            raise SumoEnvError(f"--episodes must be >= 1, got {args.episodes}")
-        if args.refresh:
-            target = refresh(args.run, args.episodes, args.label)
-        else:
-            args.models.mkdir(parents=True, exist_ok=True)
-            if args.suffix is not None and not re.fullmatch(r"[a-z0-9][a-z0-9-]{0,30}", args.suffix):
-                raise SumoEnvError(f"--suffix takes lower-case letters, digits and dashes, got {args.suffix!r}")
-            target = ship(args.run, args.episodes, args.models, args.label, args.suffix)
-    except SumoEnvError as exc:
-        print(f"ship_model: error: {exc}", file=sys.stderr)
-        return 2
+    return run_cli("ship_model", lambda: _main(args))
+
+
+def _main(args: argparse.Namespace) -> None:
+    if args.episodes < 1:
+        raise SumoEnvError(f"--episodes must be >= 1, got {args.episodes}")
+    if args.refresh:
+        target = refresh(args.run, args.episodes, args.label)
+    else:
+        if args.suffix is not None and not re.fullmatch(r"[a-z0-9][a-z0-9-]{0,30}", args.suffix):
+            raise SumoEnvError(f"--suffix takes lower-case letters, digits and dashes, got {args.suffix!r}")
+        args.models.mkdir(parents=True, exist_ok=True)
+        target = ship(args.run, args.episodes, args.models, args.label, args.suffix)
     print(f"shipped: {target}/")
-    return 0
 
 
 if __name__ == "__main__":

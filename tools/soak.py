@@ -29,7 +29,7 @@ def open_fds() -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.soak", description=__doc__.splitlines()[0])
     p.add_argument("--backend", default="sumo")
     p.add_argument("--scenario", default="roundabout")
     p.add_argument("--resets", type=int, default=10_000)

@@ -67,7 +67,7 @@ def _train_all(runs: dict[tuple[str, int], Path], args: argparse.Namespace) -> b
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.train_bench", description=__doc__.splitlines()[0])
     p.add_argument("--algos", nargs="+", default=["ppo", "trpo"])
     p.add_argument("--scenario", default="roundabout")
     p.add_argument("--timesteps", type=int, default=150_000)

@@ -147,7 +147,7 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.transfer", description=__doc__.splitlines()[0])
     p.add_argument("runs", nargs="*", type=Path, help="run folders of roundabout-trained models (SUMO- and/or highway-trained)")
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0, help="test-seed family")

@@ -25,7 +25,7 @@ from sumo_env.controllers import LaneFollower
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tools.tune_lane_follower", description=__doc__.splitlines()[0])
     p.add_argument("--scenario", default="roundabout")
     p.add_argument("--backend", default="sumo")
     p.add_argument("--speeds", type=float, nargs="+", default=[6, 7, 8, 9, 10, 11, 12])
