@@ -89,7 +89,43 @@ def read_result(path: Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: an eval.json from before the driving score; evaluate the model again")
     if "right_of_way_violations" not in data:
         raise ConfigError(f"{path}: an eval.json from before the right-of-way rules (fault, infractions); evaluate again")
+    _check_result(path, data)
     return data
+
+
+#: What compare reads of each episode record, with its type.
+RECORD_FIELDS = {"driving_score": (int, float), "success": bool, "at_fault_collision": bool}
+
+
+def _check_result(path: Path, data: dict[str, Any]) -> None:
+    """The fields compare reads, with their types: an edited or truncated eval.json is one line, never a traceback
+    or a "nan%" row."""
+
+    def bad(what: str) -> ConfigError:
+        return ConfigError(f"{path}: not an eval.json written by evaluate ({what})")
+
+    for key in ("label", "backend", "scenario"):
+        if not isinstance(data[key], str):
+            raise bad(f"{key} is {data[key]!r}, not a name")
+    if not isinstance(data["weights"], dict) or not isinstance(data["indicators"], dict):
+        raise bad("weights and indicators must be mappings")
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in data["indicators"].values()):
+        raise bad("an indicator is not a number")
+    records = data["episode_records"]
+    if not isinstance(records, list) or not records:
+        raise bad("no episode records: an evaluation holds at least one episode")
+    for k, record in enumerate(records):
+        if not isinstance(record, dict):
+            raise bad(f"episode record {k} is not a mapping")
+        for key, kind in RECORD_FIELDS.items():
+            value = record.get(key)
+            if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
+                raise bad(f"episode record {k}: {key} is {value!r}")
+        if not 0.0 <= record["driving_score"] <= 1.0:
+            raise bad(f"episode record {k}: driving_score {record['driving_score']!r} outside [0, 1]")
+    for key in ("collisions_at_fault", "collisions_not_at_fault", "right_of_way_violations"):
+        if not isinstance(data.get(key), int) or isinstance(data.get(key), bool) or data[key] < 0:
+            raise bad(f"{key} is {data.get(key)!r}, not a count")
 
 
 def compare(paths: list[Path]) -> dict[str, Any]:

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -244,6 +245,7 @@ class Evaluation:
         weights, weights_source = load_weights(args.weights)
         seeds.check_run_seed(family, "--seed (the test family)")
         seeds.episode_seed(args.split, family, args.episodes - 1)  # the whole family fits
+        _check_out(out)
         options = dict(self.env_options)
         if demand is not None:
             options["demand_scale"] = demand
@@ -358,6 +360,19 @@ def evaluate_all(args: argparse.Namespace) -> list[dict[str, Any]]:
                     out = out / f"demand-{demand:g}"
                 results.append(evaluation.run(family, demand, out))
     return results
+
+
+def _check_out(out: Path) -> None:
+    """The output folder can be written, checked before any episode runs (not after all of them)."""
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            raise ConfigError(f"--out {out}: {parent} is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"--out {out}: cannot be created ({exc.strerror or exc})") from exc
+    if not os.access(out, os.W_OK):
+        raise ConfigError(f"--out {out}: not writable")
 
 
 def _root(args: argparse.Namespace, evaluation: Evaluation) -> Path:

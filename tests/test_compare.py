@@ -175,3 +175,27 @@ def test_evaluate_records_the_recipe_and_refuses_a_model_of_another_algorithm(tm
     assert evaluate.main([str(loose), "--algo", "trpo", "--episodes", "1", "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert "holds a PPO model, not TRPO: say --algo ppo" in err and "\n" not in err
+
+
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (lambda r: r.update(episode_records=[]), "no episode records"),
+        (lambda r: r.update(episode_records="all"), "no episode records"),
+        (lambda r: r["episode_records"][0].update(driving_score="high"), "driving_score is 'high'"),
+        (lambda r: r["episode_records"][0].update(driving_score=7.0), "outside"),
+        (lambda r: r["episode_records"][0].pop("success"), "success is None"),
+        (lambda r: r["episode_records"].append(3), "episode record 2 is not a mapping"),
+        (lambda r: r.update(label=None), "label is None"),
+        (lambda r: r.update(collisions_at_fault=-1), "collisions_at_fault is -1"),
+        (lambda r: r["indicators"].update(collision="x"), "an indicator is not a number"),
+    ],
+)
+def test_edited_or_truncated_evaluations_are_one_line_not_tracebacks_or_nan_rows(tmp_path, capsys, edit, match):
+    result = _result("ppo", [0.7, 0.8], [True, True])
+    edit(result)
+    path = tmp_path / "eval.json"
+    path.write_text(json.dumps(result))
+    assert compare.main([str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert match in err and "\n" not in err

@@ -179,3 +179,14 @@ def test_a_models_robustness_plot_goes_beside_its_own_results_not_into_a_shared_
     assert evaluate.main([str(run), "--episodes", "1", "--demand", "0,1", "--no-progress"]) == 0
     assert (run / "eval" / "tiny-sumo" / "robustness.png").is_file()
     assert not (tmp_path / "runs" / "robustness").exists()
+
+
+def test_an_out_that_cannot_be_a_folder_is_refused_before_any_episode(tmp_path, capsys):
+    blocker = tmp_path / "afile"
+    blocker.write_text("mine\n")
+    for out in (blocker, blocker / "sub"):
+        assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--episodes", "1",
+                              "--out", str(out), "--no-progress"]) == 2  # fmt: skip
+        err = capsys.readouterr().err.strip()
+        assert "is a file, not a folder" in err and "\n" not in err
+    assert blocker.read_text() == "mine\n"
