@@ -379,6 +379,29 @@ def is_run_folder(run_dir: Path) -> bool:
     return True
 
 
+#: The recipes shipped with the package (``--config teacher`` names ``agents/configs/teacher.yml``).
+CONFIGS_DIR = Path(__file__).parent / "configs"
+
+
+def shipped_configs() -> list[str]:
+    """Names of the shipped run configs."""
+    return sorted(p.stem for p in CONFIGS_DIR.glob("*.yml"))
+
+
+def config_path(config_file: str | Path) -> Path:
+    """A ``--config`` value as a file: a path that exists, else a shipped config by name (``teacher`` or
+    ``teacher.yml``), so that the recipes work from a wheel install as they do from a checkout."""
+    path = Path(config_file)
+    if path.is_file():
+        return path
+    name = path.name.removesuffix(".yml").removesuffix(".yaml")
+    shipped = CONFIGS_DIR / f"{name}.yml"
+    if path.parent == Path(".") and shipped.is_file():
+        return shipped
+    raise ConfigError(f"config file {config_file}: no such file, and no shipped config of that name; shipped: "
+                      f"{', '.join(shipped_configs())}")  # fmt: skip
+
+
 def build(
     algo: str,
     backend: str,
@@ -395,6 +418,8 @@ def build(
     safety_layer = False
     safety_penalty = 0.0
     objective = "env"
+    if config_file is not None and not isinstance(config_file, Mapping):
+        config_file = config_path(config_file)
     if config_file is not None:
         data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
         if isinstance(config_file, Mapping):

@@ -67,7 +67,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="hybrid (default): env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at "
         "once (faster); subproc: every env in a worker, lock-step",
     )
-    p.add_argument("--config", type=Path, help="YAML with hyperparams/env/pretrain overrides")
+    p.add_argument("--config", type=Path,
+                   help="YAML with hyperparams/env/pretrain overrides, or a shipped config's name (e.g. teacher)")  # fmt: skip
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
     p.add_argument("--force", action="store_true", help="replace the run already in the run folder")
     p.add_argument("--checkpoint-freq", type=int, help="env steps between checkpoints, 0 for none (default 20000)")

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 import yaml
@@ -285,3 +286,20 @@ def test_validation_keeps_the_best_model_records_seeds_and_goes_on_after_resume(
     assert steps[:2] == [128, 256] and len(steps) > 2 and steps == sorted(steps)  # appended (PPO ends on a rollout)
     if after["history"][-1]["driving_score"] <= validation["best"]["driving_score"]:
         assert (run / "best" / "model.zip").read_bytes() == best_before  # not replaced by a worse model
+
+
+def test_shipped_configs_are_selectable_by_name_from_any_folder(tmp_path, monkeypatch, capsys):
+    """--config teacher names agents/configs/teacher.yml, as it must from a wheel install (no checkout beside it)."""
+    monkeypatch.chdir(tmp_path)
+    assert runconfig.config_path("scratch") == runconfig.CONFIGS_DIR / "scratch.yml"
+    assert runconfig.config_path("scratch.yml") == runconfig.CONFIGS_DIR / "scratch.yml"
+    mine = tmp_path / "scratch.yml"  # a file of the user's own comes first
+    mine.write_text("hyperparams: {n_steps: 64}\n")
+    assert runconfig.config_path("scratch.yml") == Path("scratch.yml")
+    mine.unlink()
+    scenario = load_scenario("tiny")
+    config = runconfig.build("ppo", "sumo", scenario, "scratch-lagrangian")
+    assert config.lagrangian is not None and config.env["reward"]["collision"] == -100.0
+    assert train.main(["--scenario", "tiny", "--config", "no-such-recipe", "--out", str(tmp_path / "r"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "no shipped config of that name" in err and "teacher" in err and "\n" not in err
