@@ -52,7 +52,7 @@ from sumo_env.backends import BACKENDS
 from sumo_env.cli import run_cli
 from sumo_env.config import privileged_options
 from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
-from sumo_env.errors import ConfigError, UsageError
+from sumo_env.errors import ConfigError, EntryBlocked, UsageError
 from sumo_env.scenarios import Scenario, load_scenario
 
 #: demand_scale values ``--demand`` accepts.
@@ -252,6 +252,7 @@ class Evaluation:
         env = make_env(self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None,
                        safety_layer=self.safety_layer)  # fmt: skip
         interrupted = False
+        blocked: list[int] = []
         try:
             if self.policy_spec is not None:
                 policy = make_policy(self.policy_spec, self.policy_object, env)
@@ -263,12 +264,18 @@ class Evaluation:
                 episodes, samples, media = run_episodes(
                     env, policy, lambda k: seeds.episode_seed(args.split, family, k), args.episodes,
                     deterministic=not args.stochastic, progress=not args.no_progress, out=out, video=args.video,
-                    plots=args.plots, title=f"{self.label} on {self.scenario.name} ({self.backend})",
+                    plots=args.plots, title=f"{self.label} on {self.scenario.name} ({self.backend})", blocked=blocked,
                 )  # fmt: skip
             except _Interrupted as stop:
                 episodes, samples, media, interrupted = stop.episodes, stop.samples, stop.media, True
         finally:
             env.close()
+        if not episodes and blocked and not interrupted:
+            demand_text = f" at demand x{demand:g}" if demand is not None else ""
+            raise EntryBlocked(
+                f"every one of the {len(blocked)} episodes{demand_text} had its entry blocked by traffic: the road cannot "
+                "carry this demand (no episode ran; lower --demand)"
+            )
         if not episodes:
             raise KeyboardInterrupt
         result = aggregate(episodes, weights, samples)
@@ -300,6 +307,8 @@ class Evaluation:
                 "weights_source": weights_source,
                 "deterministic": not args.stochastic,
                 "interrupted": interrupted,
+                "blocked_entries": len(blocked),
+                "blocked_seeds": blocked,
                 "media": [str(p.relative_to(out)) for p in media],
                 "episode_records": records_as_dicts(episodes),
             }
@@ -307,6 +316,8 @@ class Evaluation:
         out.mkdir(parents=True, exist_ok=True)
         write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
         what = f"{result['episodes']} {args.split} episodes" + (" (interrupted)" if interrupted else "")
+        if blocked:
+            what += f" ({len(blocked)} more had their entry blocked by traffic: not episodes, not scored)"
         demand_text = f", demand x{demand:g}" if demand is not None else ""
         table = markdown_table(result, f"{self.label} on {self.scenario.name} ({self.backend}{demand_text}), {what}")
         write_text(out / "eval.md", table)
@@ -474,6 +485,17 @@ class _CheckedPolicy:
         return action, out[1]
 
 
+def _recheck_reset(env: Any) -> None:
+    """After a reset that raised: Gymnasium's passive checker counts its first reset as done though it returned
+    nothing, and its first step would then fail; let it check the next reset instead."""
+    from gymnasium.wrappers import PassiveEnvChecker
+
+    while env is not None:
+        if isinstance(env, PassiveEnvChecker) and not env.checked_step:
+            env.checked_reset = False
+        env = getattr(env, "env", None)
+
+
 class _Interrupted(KeyboardInterrupt):
     """Ctrl-C during :func:`run_episodes`, carrying the episodes finished before it (a KeyboardInterrupt still)."""
 
@@ -484,12 +506,14 @@ class _Interrupted(KeyboardInterrupt):
 
 def run_episodes(
     env: Any, policy: Any, episode_seed: Any, n: int, deterministic: bool, progress: bool,
-    out: Path | None = None, video: int = 0, plots: int = 0, title: str = "",
+    out: Path | None = None, video: int = 0, plots: int = 0, title: str = "", blocked: list[int] | None = None,
 ) -> tuple[list, list, list[Path]]:  # fmt: skip
     """The episode loop of every evaluation (``evaluate``, training's validation, the tools): ``n`` episodes of
     ``policy`` (anything with SB3's ``predict``) on ``env``, episode ``k`` reset with ``episode_seed(k)`` and recorded
     under that seed; (episode records, their step samples, media written under ``out``: the first ``video`` episodes
-    as GIFs, the first ``plots`` as trajectory plots)."""
+    as GIFs, the first ``plots`` as trajectory plots). With a ``blocked`` list, an episode whose entry stays blocked by
+    traffic (:class:`~sumo_env.errors.EntryBlocked`, before the policy acts) is no episode: its seed is appended
+    there and the loop goes on; without one it is raised."""
     from tqdm.auto import tqdm
 
     from agents import plots as plotting
@@ -500,7 +524,14 @@ def run_episodes(
     bar = tqdm(range(n), unit="episode", disable=not progress, mininterval=0.5 if sys.stderr.isatty() else 10.0)
     try:
         for k in bar:
-            obs, info = env.reset(seed=episode_seed(k))
+            try:
+                obs, info = env.reset(seed=episode_seed(k))
+            except EntryBlocked:
+                if blocked is None:
+                    raise
+                blocked.append(episode_seed(k))
+                _recheck_reset(env)
+                continue
             recorder = EpisodeRecorder(episode_seed(k), info, trace=k < plots)
             images = [env.render()] if k < video else None
             done = False

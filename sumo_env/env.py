@@ -13,12 +13,14 @@ from sumo_env import observation, reward
 from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping
-from sumo_env.errors import ConfigError, UsageError
+from sumo_env.errors import ConfigError, EntryBlocked, UsageError
 from sumo_env.frame import Frame, collision_at_fault, leader, right_of_way_violation
 from sumo_env.render import info_text, overlay_text
 from sumo_env.scenarios import Scenario
 
 RESET_OPTIONS = ("route",)
+#: An unseeded reset (training) whose entry stays blocked draws another start, this many times in all.
+UNSEEDED_ENTRY_ATTEMPTS = 5
 
 
 class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -48,7 +50,9 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
     :class:`~sumo_env.backends.base.Backend` object (tests use a fake one). Unknown
     keywords raise :class:`~sumo_env.errors.ConfigError`.
 
-    **Reset options**: ``{"route": (entry_edge, exit_edge)}`` fixes the ego's route.
+    **Reset options**: ``{"route": (entry_edge, exit_edge)}`` fixes the ego's route. An entry that stays
+    blocked by traffic (a demand the road cannot carry) is :class:`~sumo_env.errors.EntryBlocked` on a
+    seeded reset; an unseeded one draws another start, up to :data:`UNSEEDED_ENTRY_ATTEMPTS` times.
 
     **Info** per step: ``rewards``, ``ttc``, ``lane_offset``, ``lane_width``, ``heading_error``
     (rad, to the lane), ``leader_gap`` / ``leader_speed`` (vehicle ahead in the lane, None if
@@ -106,7 +110,14 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         unknown = sorted(set(options) - set(RESET_OPTIONS))
         if unknown:
             raise ConfigError(f"unknown reset option(s) {', '.join(unknown)}; known: {', '.join(RESET_OPTIONS)}")
-        frame = self.backend.reset(seed, self.np_random, route=_route_option(options.get("route")))
+        route = _route_option(options.get("route"))
+        for attempt in range(UNSEEDED_ENTRY_ATTEMPTS):
+            try:
+                frame = self.backend.reset(seed, self.np_random, route=route)
+                break
+            except EntryBlocked:
+                if seed is not None or attempt == UNSEEDED_ENTRY_ATTEMPTS - 1:
+                    raise  # a seeded episode is what it is: the caller records it (evaluate counts it as blocked)
         self._frame = self._last_frame = frame
         self._previous_action = None
         info = self._step_info(frame, None, None)

@@ -15,6 +15,11 @@ class ScenarioError(SumoEnvError):
     """A scenario that cannot be found, parsed or driven (no roundabout, unreachable exit...)."""
 
 
+class EntryBlocked(ScenarioError):
+    """The ego could not enter the network: its entry stayed blocked by traffic (a demand the road cannot carry).
+    Not the driver's doing: an unseeded reset draws another start, an evaluation records the episode as blocked."""
+
+
 class ActionError(SumoEnvError):
     """An action that is not a finite vector of the action space's shape."""
 

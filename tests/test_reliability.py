@@ -275,3 +275,48 @@ def test_a_network_sumo_crashes_on_fails_in_a_child_process_not_in_ours(tmp_path
         assert "tiny.net.xml" in str(caught.value) and "\n" not in str(caught.value)
     finally:
         env.close()
+
+
+def test_an_unseeded_reset_draws_another_start_when_the_entry_is_blocked_and_a_seeded_one_says_so(fake_env):
+    from fakes import FakeBackend
+
+    from sumo_env.env import UNSEEDED_ENTRY_ATTEMPTS
+    from sumo_env.errors import EntryBlocked
+
+    class Jammed(FakeBackend):
+        def __init__(self, jams):
+            super().__init__()
+            self.jams = jams
+
+        def reset(self, seed, rng, route=None):
+            if self.jams > 0:
+                self.jams -= 1
+                raise EntryBlocked("the ego could not enter 'in0' within 30 s (entry blocked by traffic)")
+            return super().reset(seed, rng, route)
+
+    env = fake_env(Jammed(jams=2))
+    env.reset()  # training: two blocked starts, then one that enters
+    assert env.unwrapped.backend.jams == 0
+    env = fake_env(Jammed(jams=1))
+    with pytest.raises(EntryBlocked):
+        env.reset(seed=5)  # a seeded episode is what it is
+    env = fake_env(Jammed(jams=UNSEEDED_ENTRY_ATTEMPTS))
+    with pytest.raises(EntryBlocked):  # a road that never lets the ego in still ends, in one line
+        env.reset()
+
+
+def test_blocked_entries_at_a_high_demand_are_counted_and_the_finished_episodes_kept(tmp_path, capsys):
+    """At 5x demand the roundabout's entries block most seeded starts: they are counted as blocked, the episodes that
+    did start are scored and written (the whole evaluation used to abort, losing every finished episode)."""
+    import json
+
+    from agents import evaluate
+
+    out = tmp_path / "jam"
+    assert evaluate.main(["--controller", "map-limit", "--episodes", "6", "--demand", "5", "--out", str(out),
+                          "--no-progress"]) == 0  # fmt: skip
+    result = json.loads((out / "demand-5" / "eval.json").read_text())
+    assert result["blocked_entries"] >= 1 and result["episodes"] >= 1
+    assert result["episodes"] + result["blocked_entries"] == 6
+    assert all(s not in result["blocked_seeds"] for s in (e["seed"] for e in result["episode_records"]))
+    assert "had their entry blocked by traffic" in (out / "demand-5" / "eval.md").read_text()

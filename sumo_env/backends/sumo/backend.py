@@ -52,7 +52,7 @@ from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.backends.sumo import demand
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.config import EnvConfig
-from sumo_env.errors import ConfigError, ScenarioError, UsageError
+from sumo_env.errors import ConfigError, EntryBlocked, ScenarioError, UsageError
 from sumo_env.frame import (
     YIELD_HORIZON,
     EgoState,
@@ -410,7 +410,9 @@ class SumoBackend:
             if EGO in sim.simulation.getDepartedIDList():
                 break
         else:
-            raise ScenarioError(
+            with contextlib.suppress(*simulator_errors()):
+                sim.vehicle.remove(EGO)  # still waiting to depart: the next reset starts clean
+            raise EntryBlocked(
                 f"scenario {self.scenario.name}: the ego could not enter {entry!r} within {MAX_INSERTION_WAIT} s "
                 "(entry blocked by traffic)"
             )
