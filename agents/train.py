@@ -307,17 +307,33 @@ def latest_model(run_dir: Path) -> Path:
     """The newest complete model of a run (final model or checkpoint, by step); a truncated one is skipped, saying so."""
     candidates = [(_steps_of(p), p) for p in run_dir.glob("checkpoints/model_*_steps.zip")]
     if (run_dir / "model.zip").exists():
-        summary = run_dir / "training.json"
-        try:
-            steps = json.loads(summary.read_text())["timesteps"] if summary.is_file() else -1
-        except (ValueError, KeyError, TypeError):
-            steps = -1
+        # the steps the model itself recorded: training.json lags behind when a session ended in an error
+        # (a worker died) after the model was saved
+        steps = _saved_steps(run_dir / "model.zip")
+        if steps < 0:
+            summary = run_dir / "training.json"
+            try:
+                steps = json.loads(summary.read_text())["timesteps"] if summary.is_file() else -1
+            except (ValueError, KeyError, TypeError):
+                steps = -1
         candidates.append((steps, run_dir / "model.zip"))
     for _steps, path in sorted(candidates, key=lambda c: (c[0], c[1].name == "model.zip"), reverse=True):
         if is_valid_zip(path):
             return path
         print(f"train: {path} is incomplete (a write cut short?): skipped", file=sys.stderr)
     raise ConfigError(f"--resume {run_dir}: no complete model.zip or checkpoint to continue from")
+
+
+def _saved_steps(path: Path) -> int:
+    """``num_timesteps`` an SB3 zip recorded, -1 when it cannot be read."""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            steps = json.loads(archive.read("data")).get("num_timesteps")
+    except (OSError, KeyError, ValueError, AttributeError, zipfile.BadZipFile):
+        return -1
+    return int(steps) if isinstance(steps, int) and not isinstance(steps, bool) else -1
 
 
 def _steps_of(path: Path) -> int:
