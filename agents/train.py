@@ -557,6 +557,10 @@ def _warm_start(config: RunConfig, run_dir: Path, model: Any, venv: Any, progres
     in :data:`DEMOS_FILE` for a resumed run); ``checkpoints/pretrained.zip`` marks it done."""
     from agents.pretrain import pretrain
 
+    cfg = config.pretrain
+    if cfg is not None:  # its length is its own, not a share of --total-timesteps: say so before it starts
+        print(f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
+              f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps")  # fmt: skip
     pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
     demos = pretrained.pop("_demonstrations", None)
     if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:

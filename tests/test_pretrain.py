@@ -67,7 +67,7 @@ def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
     assert json.loads((run / "selected" / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ppo (selected)"
 
 
-def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe(tmp_path, monkeypatch):
+def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe(tmp_path, monkeypatch, capsys):
     """Ctrl-C during the imitation phase: no untrained model.zip for evaluate or --resume to accept; --resume then
     runs the warm start again, and a later resume keeps the cloning anchor (its demonstrations were kept)."""
     import agents.pretrain as pretrain_module
@@ -92,6 +92,7 @@ def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe
     monkeypatch.setattr(pretrain_module, "anchor_callback", lambda *a: anchors.append(len(a[0]["obs"])) or real_anchor(*a))
     assert train.main(["--resume", str(out), "--no-progress"]) == 0
     assert calls == [1] and len(anchors) == 1  # the warm start ran, and RL had its anchor
+    assert "imitation warm start first (1 rounds of 200 demonstration steps" in capsys.readouterr().out
     assert json.loads((out / "training.json").read_text())["sessions"][-1]["pretrain"]["rounds"]
     assert train.main(["--resume", str(out), "--total-timesteps", "192", "--no-progress"]) == 0
     assert calls == [1] and len(anchors) == 2 and anchors[1] == anchors[0]  # no second warm start, the same anchor
