@@ -55,3 +55,22 @@ def is_valid_zip(path: Path) -> bool:
             return archive.testzip() is None and "policy.pth" in archive.namelist()
     except (zipfile.BadZipFile, OSError, EOFError):
         return False
+
+
+def model_data(path: Path) -> dict[str, Any] | None:
+    """The ``data`` record of an SB3 model zip (its hyperparameters, ``num_timesteps``...), None when unreadable."""
+    import json
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def saved_steps(path: Path) -> int:
+    """``num_timesteps`` an SB3 zip recorded, -1 when it cannot be read."""
+    steps = (model_data(path) or {}).get("num_timesteps")
+    return int(steps) if isinstance(steps, int) and not isinstance(steps, bool) else -1

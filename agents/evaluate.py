@@ -44,7 +44,7 @@ import numpy as np
 
 from agents import runconfig, safety, seeds
 from agents.ahp import load_weights
-from agents.atomic import write_text
+from agents.atomic import model_data, saved_steps, write_text
 from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
@@ -134,8 +134,9 @@ def load_model(model_path: Path, algo: str, env: Any) -> Any:
 ALGO_SIGNATURES = {"ppo": ("clip_range", "n_epochs"), "trpo": ("cg_max_steps",), "ddpg": ("tau", "replay_buffer_class")}
 
 
-#: Run-config keys that do not change what is trained (which seed, where it is written, how fast it runs).
-NOT_RECIPE = ("seed", "versions", "checkpoint_freq", "eval_freq", "eval_episodes", "n_envs", "vec_env")
+#: Run-config keys that do not change what is trained (which seed, where it is written, how fast it runs) or that
+#: describe a run's target rather than a model (a checkpoint of a run is evaluated at its own steps: model_timesteps).
+NOT_RECIPE = ("seed", "versions", "checkpoint_freq", "eval_freq", "eval_episodes", "n_envs", "vec_env", "total_timesteps")
 
 
 def recipe_id(config: dict[str, Any]) -> str:
@@ -147,17 +148,17 @@ def recipe_id(config: dict[str, Any]) -> str:
     return hashlib.sha1(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()[:8]
 
 
+def _model_steps(model_path: Path) -> int | None:
+    """The env steps a model zip was trained for (its own record), None when it does not say."""
+    steps = saved_steps(model_path)
+    return steps if steps >= 0 else None
+
+
 def saved_algo(model_path: Path) -> str | None:
     """The algorithm an SB3 zip was saved by, read from its hyperparameters; None when the file does not say."""
-    import zipfile
-
-    try:
-        with zipfile.ZipFile(model_path) as archive:
-            data = json.loads(archive.read("data"))
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+    data = model_data(model_path)
+    if data is None:
         return None  # not a readable model: loading it says so
-    if not isinstance(data, dict):
-        return None
     found = [algo for algo, keys in ALGO_SIGNATURES.items() if all(k in data for k in keys)]
     return found[0] if len(found) == 1 else None
 
@@ -298,6 +299,7 @@ class Evaluation:
                 "train_scenario": load_scenario(self.config["scenario"]).name if "scenario" in self.config else None,
                 "train_seed": self.config.get("seed"),
                 "recipe": recipe_id(self.config) if self.config else None,
+                "model_timesteps": _model_steps(self.model_path) if self.config else None,
                 "backend": self.backend,
                 "scenario": self.scenario.name,
                 "seed": family,

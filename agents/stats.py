@@ -81,8 +81,11 @@ def bootstrap_ci(
     rng = np.random.default_rng(seed)
     point = statistic(_flatten(groups))
     draws = np.array([statistic(_resample(groups, rng)) for _ in range(replicates)])
-    with np.errstate(invalid="ignore"):  # a rate with no denominator is inf in every draw
-        low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+    # a rate with no denominator is inf in a draw (a run with no crossing drawn alone): then the quantiles are read
+    # without interpolating (inf - inf is no number), so that such a bound says inf, not nan
+    method = "linear" if np.isfinite(draws).all() else "inverted_cdf"
+    with np.errstate(invalid="ignore"):
+        low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], method=method)
     return point, float(low), float(high)
 
 

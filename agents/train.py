@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from agents import runconfig, seeds
-from agents.atomic import is_valid_zip, save_model, write_text, write_with
+from agents.atomic import is_valid_zip, save_model, saved_steps, write_text, write_with
 from agents.envs import env_factory
 from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
 from agents.vecenv import WorkerError
@@ -309,7 +309,7 @@ def latest_model(run_dir: Path) -> Path:
     if (run_dir / "model.zip").exists():
         # the steps the model itself recorded: training.json lags behind when a session ended in an error
         # (a worker died) after the model was saved
-        steps = _saved_steps(run_dir / "model.zip")
+        steps = saved_steps(run_dir / "model.zip")
         if steps < 0:
             summary = run_dir / "training.json"
             try:
@@ -322,18 +322,6 @@ def latest_model(run_dir: Path) -> Path:
             return path
         print(f"train: {path} is incomplete (a write cut short?): skipped", file=sys.stderr)
     raise ConfigError(f"--resume {run_dir}: no complete model.zip or checkpoint to continue from")
-
-
-def _saved_steps(path: Path) -> int:
-    """``num_timesteps`` an SB3 zip recorded, -1 when it cannot be read."""
-    import zipfile
-
-    try:
-        with zipfile.ZipFile(path) as archive:
-            steps = json.loads(archive.read("data")).get("num_timesteps")
-    except (OSError, KeyError, ValueError, AttributeError, zipfile.BadZipFile):
-        return -1
-    return int(steps) if isinstance(steps, int) and not isinstance(steps, bool) else -1
 
 
 def _steps_of(path: Path) -> int:

@@ -168,8 +168,9 @@ def test_evaluate_records_the_recipe_and_refuses_a_model_of_another_algorithm(tm
 
     run = train_run(tmp_path, "ppo", steps=128)
     config = runconfig.load(run).to_dict()
-    assert evaluate.recipe_id(config) == evaluate.recipe_id({**config, "seed": 7, "versions": {}})
-    assert evaluate.recipe_id(config) != evaluate.recipe_id({**config, "total_timesteps": 999})
+    same = {**config, "seed": 7, "versions": {}, "total_timesteps": 999}  # a seed and a target, not another recipe
+    assert evaluate.recipe_id(config) == evaluate.recipe_id(same)
+    assert evaluate.recipe_id(config) != evaluate.recipe_id({**config, "hyperparams": {**config["hyperparams"], "gamma": 0.9}})
     loose = tmp_path / "loose.zip"
     loose.write_bytes((run / "model.zip").read_bytes())  # a zip without its run config: --algo says what it is
     assert evaluate.main([str(loose), "--algo", "trpo", "--episodes", "1", "--no-progress"]) == 2

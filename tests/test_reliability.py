@@ -72,9 +72,10 @@ def test_train_ends_with_one_line_and_the_model_saved_when_a_worker_is_killed(tm
     assert "Traceback" not in err and err.count("\n") == 0 and "died (exit code" in err and "model is saved" in err
     assert (out / "model.zip").is_file()
     from agents import train
+    from agents.atomic import saved_steps
 
     # --resume continues from the model saved at the death, not from the older checkpoint (steps were lost)
-    saved = train._saved_steps(out / "model.zip")
+    saved = saved_steps(out / "model.zip")
     assert train.latest_model(out) == out / "model.zip" and saved >= max(train._steps_of(p) for p in out.glob("checkpoints/*"))
 
 

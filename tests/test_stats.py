@@ -49,3 +49,12 @@ def test_iqm_matches_rliable_when_it_is_installed():
     metrics = pytest.importorskip("rliable.metrics", reason="rliable is not installed (an optional cross-check)")
     scores = np.random.default_rng(0).uniform(size=(12, 1))
     assert stats.iqm(scores) == pytest.approx(metrics.aggregate_iqm(scores))
+
+
+def test_a_rate_whose_resamples_can_have_no_denominator_gets_an_unbounded_interval_not_nan():
+    """A run with no crossing (a car that never moves) drawn alone gives an infinite rate in that replicate: the
+    interval's upper bound is then inf, not nan (which printed a row without an interval)."""
+    standstill = [np.zeros((100, 2))]
+    careful = [np.array([[1.0, 1.0]] * 7 + [[0.0, 1.0]] * 93)]
+    point, low, high = stats.bootstrap_ci([standstill, careful], lambda p: 1000 * stats.ratio(p))
+    assert point == pytest.approx(70.0) and np.isfinite(low) and high == float("inf")
