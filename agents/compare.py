@@ -261,7 +261,9 @@ def safety_text(rate: tuple[float, float, float]) -> str:
     point, low, high = rate
     if not math.isfinite(point):
         return "no crossing"
-    return f"{point:.1f}" + (f" [{low:.1f}, {high:.1f}]" if high > low and math.isfinite(high) else "")
+    if math.isinf(high):  # some resamples have no crossing (a run that never moved): no upper bound
+        return f"{point:.1f} [{low:.1f}, unbounded]"
+    return f"{point:.1f}" + (f" [{low:.1f}, {high:.1f}]" if high > low else "")
 
 
 def markdown(table: dict[str, Any]) -> str:

@@ -81,12 +81,23 @@ def bootstrap_ci(
     rng = np.random.default_rng(seed)
     point = statistic(_flatten(groups))
     draws = np.array([statistic(_resample(groups, rng)) for _ in range(replicates)])
-    # a rate with no denominator is inf in a draw (a run with no crossing drawn alone): then the quantiles are read
-    # without interpolating (inf - inf is no number), so that such a bound says inf, not nan
-    method = "linear" if np.isfinite(draws).all() else "inverted_cdf"
-    with np.errstate(invalid="ignore"):
-        low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], method=method)
-    return point, float(low), float(high)
+    low, high = _interval(draws)
+    return point, low, high
+
+
+def _interval(draws: np.ndarray) -> tuple[float, float]:
+    """The 95% percentile interval of bootstrap draws. A rate with no denominator is inf in a draw (a run with no
+    crossing drawn alone), a difference of two such rates nan: the quantiles are then read without interpolating
+    (inf - inf is no number), the nan draws left out (a difference that is undefined in a draw says nothing about its
+    sign; with none left the bounds are nan), so that such a bound says inf instead of nan."""
+    if np.isfinite(draws).all():
+        low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+        return float(low), float(high)
+    draws = draws[~np.isnan(draws)]
+    if not len(draws):
+        return float("nan"), float("nan")
+    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], method="inverted_cdf")
+    return float(low), float(high)
 
 
 def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> float:
@@ -118,9 +129,10 @@ def _two_sample_ci(
         return float("nan"), float("nan"), float("nan")
     rng = np.random.default_rng(seed)
     point = float(compare(_flatten(x_groups), _flatten(y_groups)))
-    draws = np.array([compare(_resample(x_groups, rng), _resample(y_groups, rng)) for _ in range(replicates)])
-    low, high = np.quantile(draws, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
-    return point, float(low), float(high)
+    with np.errstate(invalid="ignore"):  # inf - inf in a draw: nan, left out by _interval
+        draws = np.array([compare(_resample(x_groups, rng), _resample(y_groups, rng)) for _ in range(replicates)])
+    low, high = _interval(draws)
+    return point, low, high
 
 
 def ratio(pairs: np.ndarray) -> float:

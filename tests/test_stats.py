@@ -58,3 +58,11 @@ def test_a_rate_whose_resamples_can_have_no_denominator_gets_an_unbounded_interv
     careful = [np.array([[1.0, 1.0]] * 7 + [[0.0, 1.0]] * 93)]
     point, low, high = stats.bootstrap_ci([standstill, careful], lambda p: 1000 * stats.ratio(p))
     assert point == pytest.approx(70.0) and np.isfinite(low) and high == float("inf")
+
+
+def test_a_difference_of_rates_leaves_out_the_draws_where_it_is_undefined():
+    standstill = [np.zeros((100, 2))]
+    careful = [np.array([[1.0, 1.0]] * 7 + [[0.0, 1.0]] * 93)]
+    honest = [np.array([[1.0, 1.0]] * 1 + [[0.0, 1.0]] * 99)]
+    point, low, high = stats.difference_ci([standstill, careful], [honest, careful], statistic=lambda p: 1000 * stats.ratio(p))
+    assert not np.isnan(low) and not np.isnan(high) and low <= point <= high
