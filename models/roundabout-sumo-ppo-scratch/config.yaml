@@ -29,7 +29,7 @@ env:
     collision: -100.0
     arrive: 20.0
     progress: 20.0
-  observation: extended
+  observation: conflict
 safety_layer: false
 safety_penalty: 0.0
 objective: env
