@@ -20,7 +20,7 @@ Grid file::
       hyperparams.learning_rate: [3.0e-4, 1.0e-3]
       env.reward.collision: [-10.0, -20.0]
 
-Ray is an optional extra: ``pip install 'sumo-env[sweep]'``.
+Ray is an optional extra: ``pip install -e '.[sweep]' in a checkout (the project's sweep extra)``.
 """
 
 from __future__ import annotations
@@ -196,7 +196,7 @@ def sweep(
         import ray
         from ray import tune
     except ImportError as exc:
-        raise ConfigError("sweep needs Ray: pip install 'sumo-env[sweep]'") from exc
+        raise ConfigError("sweep needs Ray: pip install -e '.[sweep]' in a checkout (the project's sweep extra)") from exc
     grid = load_grid(grid_file)
     configs = configurations(grid)
     check_trials(grid, configs)

@@ -48,7 +48,7 @@ def test_gymnasium_async_vector_env_with_spawned_workers():
 
 
 def test_gymnasium_record_video_with_the_rgb_array_frames(tmp_path):
-    pytest.importorskip("moviepy", reason="RecordVideo needs moviepy: pip install 'sumo-env[video]'")
+    pytest.importorskip("moviepy", reason="RecordVideo needs moviepy: pip install -e '.[video]' in a checkout")
     env = gym.wrappers.RecordVideo(gym.make(sumo_env.ENV_ID, scenario="tiny", render_mode="rgb_array", render_size=128),
                                    str(tmp_path), episode_trigger=lambda k: True)  # fmt: skip
     try:
@@ -63,7 +63,7 @@ def test_gymnasium_record_video_with_the_rgb_array_frames(tmp_path):
 @pytest.mark.slow
 def test_rl_zoo_trains_with_evaluation_on_and_two_envs_then_replays(tmp_path):
     if importlib.util.find_spec("rl_zoo3") is None:
-        pytest.skip("rl-baselines3-zoo is not installed: pip install 'sumo-env[zoo]' (docs/integrations.md)")
+        pytest.skip("rl-baselines3-zoo is not installed: pip install -e '.[zoo]' in a checkout (docs/integrations.md)")
     common = ["--algo", "ppo", "--env", "sumo_env/Roundabout-v0", "--gym-packages", "sumo_env", "-f", str(tmp_path / "logs")]
     train = [sys.executable, "-m", "rl_zoo3.train", *common, "--conf-file", str(ROOT / "agents/hyperparams/zoo/ppo.yml"),
              "--n-timesteps", "2048", "--eval-freq", "1024", "--eval-episodes", "1"]  # fmt: skip

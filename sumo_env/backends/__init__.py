@@ -27,7 +27,7 @@ def make_backend(config: EnvConfig, scenario: Scenario) -> Backend:
         try:
             from sumo_env.backends.highway import HighwayBackend
         except ImportError as exc:  # highway-env is an optional extra
-            raise ConfigError(f"backend 'highway' needs highway-env: pip install 'sumo-env[highway]' ({exc})") from exc
+            raise ConfigError(f"backend 'highway' needs highway-env: pip install -e '.[highway]' in a checkout ({exc})") from exc
         return HighwayBackend(config, scenario)
     raise ConfigError(f"unknown backend {config.backend!r}; known: {', '.join(BACKENDS)}")
 
