@@ -18,11 +18,11 @@ from agents import compare, evaluate, train
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="demo", description=__doc__.splitlines()[0])
-    p.add_argument("--algo", default="ppo", choices=("ppo", "trpo", "ddpg"))
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--timesteps", type=int, default=8192)
-    p.add_argument("--episodes", type=int, default=10)
-    p.add_argument("--out", type=Path, default=Path("runs/demo"))
+    p.add_argument("--algo", default="ppo", choices=("ppo", "trpo", "ddpg"), help="algorithm (default ppo)")
+    p.add_argument("--scenario", default="roundabout", help="scenario (default roundabout)")
+    p.add_argument("--timesteps", type=int, default=8192, help="env steps of the short training (default 8192)")
+    p.add_argument("--episodes", type=int, default=10, help="test episodes after training (default 10)")
+    p.add_argument("--out", type=Path, default=Path("runs/demo"), help="run folder (default runs/demo)")
     args = p.parse_args(argv)
     run = args.out / f"{args.scenario}-sumo-{args.algo}-s0"
     print(f"== training {args.algo.upper()} on SUMO '{args.scenario}' for {args.timesteps} steps (libsumo, embedded)")

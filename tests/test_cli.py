@@ -43,3 +43,30 @@ def test_every_command_ends_through_run_cli(module):
 
     source = inspect.getsource(importlib.import_module(module).main)
     assert "run_cli(" in source
+
+
+@pytest.mark.parametrize(
+    "module", ["agents.train", "agents.evaluate", "agents.compare", "agents.sweep", "agents.demo", "sumo_env.check",
+               "tools.ship_model", "tools.learning_curves", "tools.select_checkpoint", "tools.transfer", "tools.bench",
+               "tools.bench_report", "tools.fidelity", "tools.parity", "tools.soak", "tools.train_bench",
+               "tools.tune_lane_follower", "tools.screenshots", "tools.netedit_save"],
+)  # fmt: skip
+def test_every_flag_of_every_command_says_what_it_does(module, capsys):
+    import importlib
+
+    main = importlib.import_module(module).main
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = capsys.readouterr().out
+    assert text.startswith("usage: ") and ".py" not in text.splitlines()[0]  # the command's own name, not a file's
+    import re
+
+    lines = text.splitlines()
+    bare = [
+        line.split()[0]
+        for line, after in zip(lines, [*lines[1:], ""], strict=True)
+        # an option alone on its line (argparse puts long ones there) with no indented help below it
+        if re.fullmatch(r"  (-[-\w]+|\w[\w-]*)(?: [A-Z_:=.\[\] ]+)?(?:, -[-\w]+(?: [A-Z_:=.\[\] ]+)?)?", line)
+        and not re.match(r" {6,}\S", after)
+    ]
+    assert not bare, f"flags without help text: {bare}"

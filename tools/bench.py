@@ -593,10 +593,10 @@ def table(results: dict[str, float]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tools.bench", description="Benchmark the SUMO backend and the env.")
-    parser.add_argument("--scenario", default="roundabout")
+    parser.add_argument("--scenario", default="roundabout", help="scenario to measure on (default roundabout)")
     parser.add_argument("--steps", type=int, default=2000, help="steps per timed run")
-    parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--resets", type=int, default=50)
+    parser.add_argument("--repeats", type=int, default=5, help="repeats of each measurement; the median is kept (default 5)")
+    parser.add_argument("--resets", type=int, default=50, help="resets per reset measurement (default 50)")
     parser.add_argument("--highway-steps", type=int, default=200, help="env steps per timed highway run")
     parser.add_argument("--no-highway", action="store_true", help="skip the highway-env figures")
     parser.add_argument("--render-steps", type=int, default=600, help="env steps per timed rendering run")

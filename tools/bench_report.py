@@ -60,8 +60,8 @@ def report(data: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.bench_report", description=__doc__.splitlines()[0])
-    p.add_argument("json", type=Path)
-    p.add_argument("--out", type=Path, default=Path("docs/benchmarks.md"))
+    p.add_argument("json", type=Path, help="bench.json written by python -m tools.bench --json")
+    p.add_argument("--out", type=Path, default=Path("docs/benchmarks.md"), help="markdown to write (default docs/benchmarks.md)")
     args = p.parse_args(argv)
     data = json.loads(args.json.read_text())
     if "meta" not in data or "results" not in data:

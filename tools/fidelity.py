@@ -82,8 +82,8 @@ def humans(backend: str, seconds: float) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.fidelity", description=__doc__.splitlines()[0])
-    p.add_argument("--episodes", type=int, default=100)
-    p.add_argument("--seconds", type=float, default=3600.0)
+    p.add_argument("--episodes", type=int, default=100, help="test episodes per backend (default 100)")
+    p.add_argument("--seconds", type=float, default=3600.0, help="seconds of traffic without an ego (default 3600)")
     args = p.parse_args(argv)
     t = ttc_before_collisions(args.episodes)
     before = [round(x, 2) for x in t["ttc_before"]]

@@ -51,9 +51,14 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.learning_curves", description=__doc__.splitlines()[0])
-    p.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR")
+    p.add_argument(
+        "runs",
+        nargs="+",
+        metavar="LABEL=RUN_DIR",
+        help="run folders with their labels (one label on several runs: one colour)",
+    )
     p.add_argument("--window", type=int, default=200, help="episodes of the rolling mean")
-    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--out", type=Path, required=True, help="PNG file to write")
     args = p.parse_args(argv)
     return run_cli("learning_curves", lambda: _main(args))
 

@@ -137,7 +137,7 @@ def save_with_netedit(out: Path, display: str) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.netedit_save", description=__doc__.splitlines()[0])
-    p.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="network file netedit saves (default: the shipped one)")
     p.add_argument("--display", default=":97", help="X display for the Xvfb this script starts")
     args = p.parse_args(argv)
     for tool in ("Xvfb", "xdotool"):

@@ -36,10 +36,10 @@ ROWS = [
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.parity", description=__doc__.splitlines()[0])
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--episodes", type=int, default=100)
-    p.add_argument("--controller", default="lane-follower")
-    p.add_argument("--out", type=Path, default=Path("runs/parity"))
+    p.add_argument("--scenario", default="roundabout", help="scenario run on both backends (default roundabout)")
+    p.add_argument("--episodes", type=int, default=100, help="test episodes per backend (default 100)")
+    p.add_argument("--controller", default="lane-follower", help="scripted driver both backends run (default lane-follower)")
+    p.add_argument("--out", type=Path, default=Path("runs/parity"), help="results folder (default runs/parity)")
     args = p.parse_args(argv)
     results = {}
     for backend in ("sumo", "highway"):

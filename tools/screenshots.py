@@ -38,9 +38,9 @@ def frame(backend: str, scenario: str, steps: int, out: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.screenshots", description=__doc__.splitlines()[0])
-    p.add_argument("--out", type=Path, default=ROOT / "docs" / "images")
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--steps", type=int, default=30)
+    p.add_argument("--out", type=Path, default=ROOT / "docs" / "images", help="folder for the images (default docs/images)")
+    p.add_argument("--scenario", default="roundabout", help="scenario to draw (default roundabout)")
+    p.add_argument("--steps", type=int, default=30, help="env steps before the picture (default 30)")
     args = p.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     frame("sumo", args.scenario, args.steps, args.out / "frame-sumo.png")

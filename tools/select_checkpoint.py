@@ -66,8 +66,8 @@ def select(run: Path, episodes: int, progress: bool = True) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.select_checkpoint", description=__doc__.splitlines()[0])
-    p.add_argument("run", type=Path)
-    p.add_argument("--episodes", type=int, default=30)
+    p.add_argument("run", type=Path, help="run folder whose checkpoints are compared")
+    p.add_argument("--episodes", type=int, default=30, help="validation episodes per checkpoint (default 30)")
     args = p.parse_args(argv)
     if not (args.run / "config.yaml").is_file():
         print(f"select_checkpoint: {args.run} is not a run folder (no config.yaml)", file=sys.stderr)

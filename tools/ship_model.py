@@ -93,7 +93,7 @@ def refresh(folder: Path, episodes: int, label: str | None = None) -> Path:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.ship_model", description=__doc__.splitlines()[0])
     p.add_argument("run", type=Path, help="a run folder, or a model .zip inside one or in its checkpoints/")
-    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--episodes", type=int, default=100, help="test episodes of the report (default 100)")
     p.add_argument("--label", default=None, help="the row name in the report")
     p.add_argument("--models", type=Path, default=MODELS, help="where the model folders live (default: models/)")
     p.add_argument("--suffix", help="appended to the folder name: models/<scenario>-<backend>-<algo>-<suffix>/ (e.g. scratch)")

@@ -30,9 +30,9 @@ def open_fds() -> int:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.soak", description=__doc__.splitlines()[0])
-    p.add_argument("--backend", default="sumo")
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--resets", type=int, default=10_000)
+    p.add_argument("--backend", default="sumo", help="simulator (default sumo)")
+    p.add_argument("--scenario", default="roundabout", help="scenario (default roundabout)")
+    p.add_argument("--resets", type=int, default=10_000, help="resets to run, watching memory and fds (default 10000)")
     p.add_argument("--steps", type=int, default=2, help="env steps after each reset")
     args = p.parse_args(argv)
     env = make_env(args.backend, args.scenario)

@@ -68,12 +68,12 @@ def _train_all(runs: dict[tuple[str, int], Path], args: argparse.Namespace) -> b
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.train_bench", description=__doc__.splitlines()[0])
-    p.add_argument("--algos", nargs="+", default=["ppo", "trpo"])
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--timesteps", type=int, default=150_000)
-    p.add_argument("--episodes", type=int, default=50)
+    p.add_argument("--algos", nargs="+", default=["ppo", "trpo"], help="algorithms to train (default ppo trpo)")
+    p.add_argument("--scenario", default="roundabout", help="scenario (default roundabout)")
+    p.add_argument("--timesteps", type=int, default=150_000, help="env steps per run (default 150000)")
+    p.add_argument("--episodes", type=int, default=50, help="test episodes per model (default 50)")
     p.add_argument("--seeds", type=int, nargs="+", default=[0], help="training seeds (each tested on its own test seeds)")
-    p.add_argument("--out", type=Path, default=Path("runs/train_bench"))
+    p.add_argument("--out", type=Path, default=Path("runs/train_bench"), help="results folder (default runs/train_bench)")
     p.add_argument("--config", type=Path, help="a train --config file for every run (hyperparams/env overrides)")
     p.add_argument("--validation-episodes", type=int, default=0,
                    help="also pick each run's best checkpoint on this many validation episodes "

@@ -149,10 +149,10 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.transfer", description=__doc__.splitlines()[0])
     p.add_argument("runs", nargs="*", type=Path, help="run folders of roundabout-trained models (SUMO- and/or highway-trained)")
-    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--episodes", type=int, default=20, help="test episodes per scenario (default 20)")
     p.add_argument("--seed", type=int, default=0, help="test-seed family")
     p.add_argument("--no-baseline", action="store_true", help="skip the scripted lane follower")
-    p.add_argument("--out", type=Path, default=Path("results/transfer"))
+    p.add_argument("--out", type=Path, default=Path("results/transfer"), help="results folder (default results/transfer)")
     p.add_argument("--report-only", action="store_true", help="rewrite the tables and plots from <out>/transfer.json")
     args = p.parse_args(argv)
     if args.report_only:

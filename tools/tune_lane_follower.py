@@ -26,10 +26,10 @@ from sumo_env.controllers import LaneFollower
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.tune_lane_follower", description=__doc__.splitlines()[0])
-    p.add_argument("--scenario", default="roundabout")
-    p.add_argument("--backend", default="sumo")
-    p.add_argument("--speeds", type=float, nargs="+", default=[6, 7, 8, 9, 10, 11, 12])
-    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--scenario", default="roundabout", help="scenario (default roundabout)")
+    p.add_argument("--backend", default="sumo", help="simulator (default sumo)")
+    p.add_argument("--speeds", type=float, nargs="+", default=[6, 7, 8, 9, 10, 11, 12], help="target speeds, m/s (default 6-12)")
+    p.add_argument("--episodes", type=int, default=100, help="validation episodes per speed (default 100)")
     args = p.parse_args(argv)
     env = make_env(args.backend, args.scenario)
     lines = [
