@@ -49,7 +49,7 @@ from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
 from agents.runconfig import ALGOS, algorithm_class
 from sumo_env.backends import BACKENDS
-from sumo_env.cli import run_cli
+from sumo_env.cli import one_line, run_cli
 from sumo_env.config import privileged_options
 from sumo_env.controllers import BASELINES, CONTROLLERS, env_options_for, is_privileged, make_controller
 from sumo_env.errors import ConfigError, EntryBlocked, UsageError
@@ -124,7 +124,8 @@ def load_model(model_path: Path, algo: str, env: Any) -> Any:
     try:
         model = algorithm_class(algo).load(model_path, device="cpu")
     except Exception as exc:  # noqa: BLE001 - SB3 raises anything from zipfile, pickle or torch on a bad file
-        raise ConfigError(f"{model_path}: not a readable {algo.upper()} model ({type(exc).__name__}: {_one_line(exc)})") from exc
+        reason = f"{type(exc).__name__}: {one_line(exc, 200)}"
+        raise ConfigError(f"{model_path}: not a readable {algo.upper()} model ({reason})") from exc
     check_spaces(model, env, model_path)
     return model
 
@@ -161,10 +162,6 @@ def saved_algo(model_path: Path) -> str | None:
         return None  # not a readable model: loading it says so
     found = [algo for algo, keys in ALGO_SIGNATURES.items() if all(k in data for k in keys)]
     return found[0] if len(found) == 1 else None
-
-
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split())[:200] or type(exc).__name__
 
 
 def check_spaces(model: Any, env: Any, model_path: Path) -> None:
@@ -315,7 +312,6 @@ class Evaluation:
                 "episode_records": records_as_dicts(episodes),
             }
         )
-        out.mkdir(parents=True, exist_ok=True)
         write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
         what = f"{result['episodes']} {args.split} episodes" + (" (interrupted)" if interrupted else "")
         if blocked:
@@ -436,9 +432,10 @@ def import_policy(spec: str) -> Any:
     except ConfigError:
         raise
     except ImportError as exc:
-        raise ConfigError(f"--policy {spec}: cannot import {module_name!r} ({_one_line(exc)})") from exc
+        raise ConfigError(f"--policy {spec}: cannot import {module_name!r} ({one_line(exc, 200)})") from exc
     except Exception as exc:  # noqa: BLE001 - the user's module failed while importing: say so in one line
-        raise ConfigError(f"--policy {spec}: importing {module_name!r} failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+        reason = f"{type(exc).__name__}: {one_line(exc, 200)}"
+        raise ConfigError(f"--policy {spec}: importing {module_name!r} failed ({reason})") from exc
     if not hasattr(module, attribute):
         raise ConfigError(f"--policy {spec}: module {module_name!r} has no attribute {attribute!r}")
     return getattr(module, attribute)
@@ -460,7 +457,7 @@ def make_policy(spec: str, target: Any, env: Any) -> Any:
         try:
             policy = target(env) if takes_env else target()
         except Exception as exc:  # noqa: BLE001 - the user's factory failed: one line naming it
-            reason = f"{type(exc).__name__}: {_one_line(exc)}"
+            reason = f"{type(exc).__name__}: {one_line(exc, 200)}"
             raise ConfigError(f"--policy {spec}: calling it with the env failed ({reason})") from exc
     if not callable(getattr(policy, "predict", None)):
         raise ConfigError(f"--policy {spec}: {type(policy).__name__} has no predict(obs, state, episode_start, deterministic)")
@@ -478,7 +475,7 @@ class _CheckedPolicy:
         try:
             out = self.policy.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
         except Exception as exc:  # noqa: BLE001 - the user's driver failed: one line naming it
-            raise ConfigError(f"--policy {self.spec}: predict() failed ({type(exc).__name__}: {_one_line(exc)})") from exc
+            raise ConfigError(f"--policy {self.spec}: predict() failed ({type(exc).__name__}: {one_line(exc, 200)})") from exc
         if not (isinstance(out, tuple) and len(out) == 2):
             raise ConfigError(f"--policy {self.spec}: predict() must return (action, state), got {type(out).__name__}")
         action = np.asarray(out[0], dtype=np.float32)
@@ -520,6 +517,8 @@ def run_episodes(
 
     from agents import plots as plotting
 
+    if (video or plots) and out is None:
+        raise UsageError("run_episodes: video or plots need an out folder")
     episodes: list = []
     samples: list = []
     media: list[Path] = []
@@ -546,8 +545,6 @@ def run_episodes(
                 done = terminated or truncated
             episodes.append(recorder.finish())
             samples.append(recorder.samples)
-            if (images is not None or recorder.trace is not None) and out is None:
-                raise UsageError("run_episodes: video or plots need an out folder")
             if images is not None or recorder.trace is not None:
                 (out / "media").mkdir(parents=True, exist_ok=True)
             if images is not None:

@@ -546,12 +546,13 @@ def _warm_start(config: RunConfig, run_dir: Path, model: Any, venv: Any, progres
     from agents.pretrain import pretrain
 
     cfg = config.pretrain
-    if cfg is not None:  # its length is its own, not a share of --total-timesteps: say so before it starts
-        print(f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
-              f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps")  # fmt: skip
+    assert cfg is not None  # called only for a run with a warm start (_warm_start_pending)
+    # its length is its own, not a share of --total-timesteps: say so before it starts
+    print(f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
+          f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps")  # fmt: skip
     pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
     demos = pretrained.pop("_demonstrations", None)
-    if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
+    if demos is not None and cfg.anchor_steps > 0:
         write_with(run_dir / DEMOS_FILE, lambda tmp: _save_demos(tmp, demos))
     save_model(model, run_dir / "checkpoints" / "pretrained.zip")  # the warm start, before any RL
     return pretrained, demos

@@ -548,10 +548,10 @@ class SumoBackend:
             return to_end, self._priority_gap(lane, to_end)
         if to_end > YIELD_HORIZON or not links:
             return math.inf, math.inf
-        via = self._next_via.get(lane, "")
-        if via == "":
+        if lane not in self._next_via:
             nxt = self._sim.vehicle.getNextLinks(EGO)
-            via = self._next_via[lane] = nxt[0][4] if nxt and nxt[0][4] else None
+            self._next_via[lane] = nxt[0][4] if nxt and nxt[0][4] else None
+        via = self._next_via[lane]
         if via is None or via not in links:
             return math.inf, math.inf
         to_conflict = to_end + self._lane_length(via)
