@@ -186,11 +186,11 @@ def test_unseeded_resets_move_the_traffic_pool_on():
     try:
         env.reset(seed=0)
         backend = env.unwrapped.backend
-        first_pool_end = backend._t0
+        first_pool_end = backend._ego.t0
         starts = []
         for _ in range(16):
             env.reset()
-            starts.append(backend._t0)
+            starts.append(backend._ego.t0)
     finally:
         env.close()
     warmup = env.unwrapped.scenario.episode.warmup

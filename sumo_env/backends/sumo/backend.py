@@ -99,6 +99,31 @@ MAX_INSERTION_WAIT = 30.0
 #: Look-ahead (m) for the leader and junction foes used in the TTC.
 TTC_LOOKAHEAD = 60.0
 
+
+@dataclasses.dataclass(eq=False)
+class Slot:
+    """One controlled vehicle's episode: its SUMO id and what the backend keeps of it between steps.
+
+    The single-ego env drives one slot (vehicle ``"ego"``); a many-slot simulation
+    (:meth:`SumoBackend.spawn`, :meth:`SumoBackend.step_slots`) drives several, each with a fresh id per episode."""
+
+    vid: str
+    t0: float = 0.0
+    """Simulation time at the episode's start."""
+    min_gap: float = 0.0
+    route_length: float = 0.0
+    lane: str = ""
+    """The lane at the last simulation step (entering a give-way link is detected on the change)."""
+    best_lane: dict[str, tuple[float, bool, float]] = dataclasses.field(default_factory=dict)
+    next_via: dict[str, str | None] = dataclasses.field(default_factory=dict)
+    """This episode: the vehicle's lane -> the via lane its route takes next."""
+    episode: dict[str, Any] = dataclasses.field(default_factory=dict)
+    last: Frame | None = None
+    """The frame of the episode's last step; None when no episode is running."""
+    waiting_since: float | None = None
+    """Simulation time the slot's next vehicle was added at, while it waits for a gap to enter (None otherwise)."""
+
+
 #: The backend that holds this process's one libsumo simulation.
 _LIBSUMO_OWNER: weakref.ref[SumoBackend] | None = None
 #: Every open backend, closed at interpreter exit: a traci SUMO left connected complains when its peer vanishes.
@@ -186,23 +211,16 @@ class SumoBackend:
         self.interface = config.sumo_interface
         """The interface the simulation runs through ("libsumo" or "traci", once started)."""
         self._seed: int | None = None
-        self._t0 = 0.0
-        self._ego_min_gap = 0.0
-        self._route_length = 0.0
         self._lane_cache: dict[str, tuple[float, float]] = {}
         self._lane_lengths: dict[str, float] = {}
-        self._best_lane_cache: dict[str, tuple[float, bool]] = {}
-        self._episode: dict[str, Any] = {}
-        self._last: Frame | None = None
-        """The frame of the episode's last step; None when no episode is running."""
+        self._ego = Slot(EGO)
+        """The single-ego env's controlled vehicle (:meth:`reset`, :meth:`step`); many-slot runs have their own."""
         self._type_sizes: dict[str, tuple[float, float]] = {}
         self._renderer: TopDownRenderer | None = None
         self._crashed_humans: set[str] = set()
         self._view_centre = self.reference_point
         self._approach: dict[str, dict[str, float]] = {}
-        self._next_via: dict[str, str | None] = {}  # this episode: the ego's lane -> the via lane its route takes next
         self._sides: dict[str, tuple[bool, bool]] = {}
-        self._ego_lane = ""
 
     # ------------------------------------------------------------------ set-up
     def _ego_pairs(self) -> list[tuple[str, str]]:
@@ -385,11 +403,29 @@ class SumoBackend:
     def _reset(self, seed: int | None, rng: np.random.Generator, route: tuple[str, str] | None) -> Frame:
         self.pool.begin_episode(seed, rng)
         sim = self._sim
-        self._t0 = sim.simulation.getTime()
-        if route is None:
-            entry, exit_ = self.ego_pairs[int(rng.integers(len(self.ego_pairs)))]
+        slot = self._ego
+        entry, exit_ = self._pick_route(rng) if route is None else route
+        self._add(slot, entry, exit_)
+        for _ in range(round(MAX_INSERTION_WAIT / self.config.step_length)):
+            sim.simulationStep()
+            if slot.vid in sim.simulation.getDepartedIDList():
+                break
         else:
-            entry, exit_ = route
+            with contextlib.suppress(*simulator_errors()):
+                sim.vehicle.remove(slot.vid)  # still waiting to depart: the next reset starts clean
+            raise EntryBlocked(
+                f"scenario {self.scenario.name}: the ego could not enter {entry!r} within {MAX_INSERTION_WAIT} s "
+                "(entry blocked by traffic)"
+            )
+        self._begin(slot)
+        return slot.last
+
+    def _pick_route(self, rng: np.random.Generator) -> tuple[str, str]:
+        return self.ego_pairs[int(rng.integers(len(self.ego_pairs)))]
+
+    def _add(self, slot: Slot, entry: str, exit_: str) -> None:
+        """Add the slot's vehicle at ``entry``, bound for ``exit_``; it enters at a simulation step with room for it."""
+        sim = self._sim
         edges = self._routes.get((entry, exit_))
         if edges is None:
             edges = self._routes[(entry, exit_)] = self.network.route(entry, exit_)
@@ -397,7 +433,7 @@ class SumoBackend:
         if route_id not in sim.route.getIDList():  # known already from an earlier episode of this run
             sim.route.add(route_id, list(edges))
         sim.vehicle.add(
-            EGO,
+            slot.vid,
             route_id,
             typeID=demand.EGO_TYPE,
             depart="now",
@@ -405,93 +441,134 @@ class SumoBackend:
             departPos="base",
             departSpeed=str(self.scenario.ego.depart_speed),
         )
-        for _ in range(round(MAX_INSERTION_WAIT / self.config.step_length)):
-            sim.simulationStep()
-            if EGO in sim.simulation.getDepartedIDList():
-                break
-        else:
-            with contextlib.suppress(*simulator_errors()):
-                sim.vehicle.remove(EGO)  # still waiting to depart: the next reset starts clean
-            raise EntryBlocked(
-                f"scenario {self.scenario.name}: the ego could not enter {entry!r} within {MAX_INSERTION_WAIT} s "
-                "(entry blocked by traffic)"
-            )
+        slot.episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
+        slot.route_length = sum(self.network.edge_length(e) for e in edges)
+        slot.waiting_since = sim.simulation.getTime()
+
+    def _begin(self, slot: Slot) -> None:
+        """The slot's vehicle has entered: hand it to the controller and take its first frame."""
+        sim = self._sim
+        vid = slot.vid
+        slot.t0 = slot.waiting_since if slot.waiting_since is not None else sim.simulation.getTime()  # the wait counts
+        slot.waiting_since = None
         if self.config.autopilot:  # SUMO drives the ego like one of its human drivers
-            sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE)
-            sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_AUTOPILOT)
+            sim.vehicle.setSpeedMode(vid, SPEED_MODE_SAFE)
+            sim.vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_AUTOPILOT)
             for setter, value in (("setAccel", 2.6), ("setDecel", 4.5), ("setEmergencyDecel", 9.0)):
-                getattr(sim.vehicle, setter)(EGO, value)  # SUMO's passenger-car defaults, as its humans have
+                getattr(sim.vehicle, setter)(vid, value)  # SUMO's passenger-car defaults, as its humans have
         else:
             safety = self.config.sumo_safety
-            sim.vehicle.setSpeedMode(EGO, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
-            sim.vehicle.setLaneChangeMode(EGO, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+            sim.vehicle.setSpeedMode(vid, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
+            sim.vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
         if self.config.sumo_gui:
-            sim.gui.trackVehicle("View #0", EGO)
+            sim.gui.trackVehicle("View #0", vid)
             sim.gui.setZoom("View #0", 800)
-        sim.vehicle.subscribe(EGO, EGO_VARIABLES)
-        sim.vehicle.subscribeContext(EGO, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
-        self._best_lane_cache.clear()
-        self._next_via.clear()
-        self._ego_min_gap = sim.vehicle.getMinGap(EGO)
-        self._route_length = sum(self.network.edge_length(e) for e in edges)
-        self._episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
-        self._ego_lane = sim.vehicle.getSubscriptionResults(EGO)[VAR_LANE_ID]
-        self._last = self._frame(collided=False)
-        return self._last
+        sim.vehicle.subscribe(vid, EGO_VARIABLES)
+        sim.vehicle.subscribeContext(vid, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
+        slot.best_lane.clear()
+        slot.next_via.clear()
+        slot.min_gap = sim.vehicle.getMinGap(vid)
+        slot.lane = sim.vehicle.getSubscriptionResults(vid)[VAR_LANE_ID]
+        slot.last = self._frame(slot, collided=False)
 
     def step(self, command: Command) -> Frame:
-        if self._last is None:
+        if self._ego.last is None:
             raise UsageError("step() after the episode ended: call reset()")
+        return self._advance({self._ego: command}, single=True)[self._ego]
+
+    def _advance(self, commands: dict[Slot, Command], single: bool = False) -> dict[Slot, Frame]:
+        """One control period: every slot in ``commands`` (each with a running episode) driven by its command.
+
+        Returns each slot's frame after it; a slot whose episode ended (collision, arrival, teleport, wrong lane, off
+        the road) has ``last`` None. ``single`` (the single-ego env) stops the clock at the substep the ego's episode
+        ends in; a many-slot simulation keeps the clock running for the others, and removes a crashed or stranded
+        vehicle from the road (its episode is over)."""
         sim = self._sim
-        vehicle, simulation = sim.vehicle, sim.simulation
+        vehicle = sim.vehicle
         dt = self.config.step_length
-        speed0 = speed = self._last.ego.speed
-        collided = arrived = teleported = False
-        partner: str | None = None
-        gap = math.inf
         autopilot = self.config.autopilot
         yield_links = self.network.yield_links
+        running = {slot.vid: slot for slot in commands}
+        speed0 = {slot: slot.last.ego.speed for slot in commands}
+        speed = dict(speed0)
+        gap = dict.fromkeys(commands, math.inf)
+        frames: dict[Slot, Frame] = {}
         if not autopilot:
-            vehicle.changeSublane(EGO, command.lateral_speed * self.config.control_period)
+            for slot, command in commands.items():
+                vehicle.changeSublane(slot.vid, command.lateral_speed * self.config.control_period)
         for _ in range(self.config.substeps):
             if not autopilot:
-                speed = integrate_speed(speed, command.acceleration, dt, self.config.max_speed)
-                vehicle.setSpeed(EGO, speed)
+                for slot in running.values():
+                    speed[slot] = integrate_speed(speed[slot], commands[slot].acceleration, dt, self.config.max_speed)
+                    vehicle.setSpeed(slot.vid, speed[slot])
             sim.simulationStep()
-            for collision in simulation.getCollisions():
-                if collision.collider == EGO or collision.victim == EGO:
-                    collided = True
-                    if partner is None:
-                        partner = collision.victim if collision.collider == EGO else collision.collider
-            if EGO in simulation.getArrivedIDList():
-                arrived = True
-            if EGO in simulation.getStartingTeleportIDList():
-                teleported = True
-            if collided or arrived or teleported:
+            self._events(running, frames, speed0, gap, single)
+            if single and not running:
                 break
             if yield_links:
-                ego = vehicle.getSubscriptionResults(EGO)
-                lane = ego[VAR_LANE_ID]
-                if lane != self._ego_lane and lane in yield_links:  # the ego enters a conflict area it must yield in
-                    gap = min(gap, self._priority_gap(lane, self._lane_length(lane) - ego[VAR_LANEPOSITION]))
-                self._ego_lane = lane
-        if arrived or teleported:  # the ego has left the simulation: its last seen state stands
-            last = self._last
-            self._last = None
-            return Frame(
-                time=simulation.getTime() - self._t0,
+                self._track_give_way(running, gap)
+        for slot in running.values():
+            frames[slot] = self._frame(slot, False, speed0=speed0[slot], gap=gap[slot])
+        for slot, frame in frames.items():
+            ended = frame.collided or frame.arrived or frame.teleported or frame.wrong_lane or frame.off_road
+            if ended and not (frame.arrived or frame.teleported):
+                slot.last = None
+                if not single and not frame.collided:
+                    with contextlib.suppress(*simulator_errors()):
+                        vehicle.remove(slot.vid)  # a wrong lane or off the road: the vehicle's episode is over
+            elif not ended:
+                slot.last = frame
+        return frames
+
+    def _events(self, running: dict[str, Slot], frames: dict[Slot, Frame], speed0: dict[Slot, float],
+                gap: dict[Slot, float], single: bool) -> None:  # fmt: skip
+        """After a simulation step: the slots whose vehicle collided, arrived or was teleported leave ``running``,
+        with their last frame in ``frames``."""
+        sim = self._sim
+        simulation = sim.simulation
+        partners: dict[Slot, str] = {}
+        for collision in simulation.getCollisions():
+            for vid, other in ((collision.collider, collision.victim), (collision.victim, collision.collider)):
+                if vid in running and running[vid] not in partners:
+                    partners[running[vid]] = other
+        arrived = set(simulation.getArrivedIDList()).intersection(running)
+        teleported = set(simulation.getStartingTeleportIDList()).intersection(running)
+        for vid in sorted(arrived | teleported):  # the vehicle has left the simulation: its last seen state stands
+            slot = running.pop(vid)
+            collided = partners.pop(slot, None) is not None
+            last = slot.last
+            frames[slot] = Frame(
+                time=simulation.getTime() - slot.t0,
                 ego=last.ego,
                 neighbours=last.neighbours,
                 ttc=math.inf,
                 collided=collided,
-                arrived=arrived,
-                teleported=teleported,
-                progress=self._route_length if arrived else last.progress,
-                route_length=self._route_length,
+                arrived=vid in arrived,
+                teleported=vid in teleported,
+                progress=slot.route_length if vid in arrived else last.progress,
+                route_length=slot.route_length,
             )
-        frame = self._frame(collided, speed0=speed0, partner=partner, gap=gap)
-        self._last = None if (collided or frame.wrong_lane or frame.off_road) else frame
-        return frame
+            slot.last = None
+        for slot, partner in partners.items():
+            del running[slot.vid]
+            frames[slot] = self._frame(slot, True, speed0=speed0[slot], partner=partner, gap=gap[slot])
+        if not single:  # the crashed vehicles leave the road (their episodes are over); the clock runs on
+            for slot in partners:
+                with contextlib.suppress(*simulator_errors()):
+                    sim.vehicle.remove(slot.vid)
+
+    def _track_give_way(self, running: dict[str, Slot], gap: dict[Slot, float]) -> None:
+        """After a simulation step: a running slot that has just entered a conflict area it must give way in records
+        the priority gap it entered with (the smallest over the control period)."""
+        vehicle = self._sim.vehicle
+        yield_links = self.network.yield_links
+        for slot in running.values():
+            ego = vehicle.getSubscriptionResults(slot.vid)
+            lane = ego[VAR_LANE_ID]
+            if lane != slot.lane and lane in yield_links:
+                to_conflict = self._lane_length(lane) - ego[VAR_LANEPOSITION]
+                gap[slot] = min(gap[slot], self._priority_gap(slot, lane, to_conflict))
+            slot.lane = lane
 
     # ------------------------------------------------------------ right of way
     def _approach_lanes(self, via: str) -> dict[str, float]:
@@ -520,16 +597,16 @@ class SumoBackend:
         """The via lanes of the connections that ``via`` (a yielding connection's) must give way to."""
         return {p_via for _lane, p_via in self.network.yield_links[via]}
 
-    def _priority_gap(self, via: str, to_conflict: float) -> float:
+    def _priority_gap(self, slot: Slot, via: str, to_conflict: float) -> float:
         """Seconds the nearest priority vehicle behind the ego (``to_conflict`` metres from the conflict point of
         ``via`` along its path) needs to reach that point."""
         sim = self._sim
         approach = self._approach_lanes(via)
         priority_vias = self._priority_vias(via)
         gap = math.inf
-        for vid, v in sim.vehicle.getContextSubscriptionResults(EGO).items():
+        for vid, v in sim.vehicle.getContextSubscriptionResults(slot.vid).items():
             lane = v[VAR_LANE_ID]
-            base = approach.get(lane) if vid != EGO else None
+            base = approach.get(lane) if vid != slot.vid else None
             if base is None:
                 continue
             distance = base + self._lane_length(lane) - v[VAR_LANEPOSITION]
@@ -540,28 +617,28 @@ class SumoBackend:
             gap = min(gap, distance / max(float(v[VAR_SPEED]), 0.1))
         return gap
 
-    def _give_way_ahead(self, lane: str, to_end: float) -> tuple[float, float]:
+    def _give_way_ahead(self, slot: Slot, lane: str, to_end: float) -> tuple[float, float]:
         """(:attr:`~sumo_env.frame.Frame.yield_distance`, :attr:`~sumo_env.frame.Frame.yield_gap`) of the ego on
         ``lane``, ``to_end`` metres before the lane's end."""
         links = self.network.yield_links
         if lane in links:  # inside the conflict area already
-            return to_end, self._priority_gap(lane, to_end)
+            return to_end, self._priority_gap(slot, lane, to_end)
         if to_end > YIELD_HORIZON or not links:
             return math.inf, math.inf
-        if lane not in self._next_via:
-            nxt = self._sim.vehicle.getNextLinks(EGO)
-            self._next_via[lane] = nxt[0][4] if nxt and nxt[0][4] else None
-        via = self._next_via[lane]
+        if lane not in slot.next_via:
+            nxt = self._sim.vehicle.getNextLinks(slot.vid)
+            slot.next_via[lane] = nxt[0][4] if nxt and nxt[0][4] else None
+        via = slot.next_via[lane]
         if via is None or via not in links:
             return math.inf, math.inf
         to_conflict = to_end + self._lane_length(via)
-        return to_conflict, self._priority_gap(via, to_conflict)
+        return to_conflict, self._priority_gap(slot, via, to_conflict)
 
     def _passes(self, vid: str, vias: set[str]) -> bool:
         """Whether vehicle ``vid``'s next junction links (its next two) go through one of the via lanes ``vias``."""
         return any(link[4] in vias for link in self._sim.vehicle.getNextLinks(vid)[:2])
 
-    def _collision_must_yield(self, partner: str | None, ego_lane: str) -> bool | None:
+    def _collision_must_yield(self, slot: Slot, partner: str | None, ego_lane: str) -> bool | None:
         """Whether the ego had to give way to ``partner`` (True), ``partner`` to the ego (False), or neither (None)."""
         if partner is None:
             return None
@@ -576,23 +653,23 @@ class SumoBackend:
                 return True
         if other_lane in links and ego_lane in self._approach_lanes(other_lane):
             vias = self._priority_vias(other_lane)
-            if ego_lane in vias or self._passes(EGO, vias):
+            if ego_lane in vias or self._passes(slot.vid, vias):
                 return False
         return None
 
-    def _frame(self, collided: bool, speed0: float | None = None, partner: str | None = None,
+    def _frame(self, slot: Slot, collided: bool, speed0: float | None = None, partner: str | None = None,
                gap: float = math.inf) -> Frame:  # fmt: skip
         """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
         sim = self._sim
-        ego = sim.vehicle.getSubscriptionResults(EGO)
-        context = sim.vehicle.getContextSubscriptionResults(EGO)
+        ego = sim.vehicle.getSubscriptionResults(slot.vid)
+        context = sim.vehicle.getContextSubscriptionResults(slot.vid)
         x, y = ego[VAR_POSITION]
         speed = ego[VAR_SPEED]
         lane = ego[VAR_LANE_ID]
         lane_width, speed_limit = self._lane(lane)
         lateral_speed = ego[VAR_SPEED_LAT]
         lane_offset = ego[VAR_LANEPOSITION_LAT]
-        shift, continues, next_limit = self._best_lane(lane)
+        shift, continues, next_limit = self._best_lane(slot, lane)
         heading = math.radians(90.0 - ego[VAR_ANGLE])
         acceleration = 0.0 if speed0 is None else (speed - speed0) / self.config.control_period
         ego_state = EgoState(
@@ -612,21 +689,21 @@ class SumoBackend:
         wrong_lane = False
         if not continues:
             wrong_lane = ego_state.lane_end_distance < max(2.0, speed * WRONG_LANE_HORIZON)
-        neighbours = self._neighbours(context, x, y)
+        neighbours = self._neighbours(context, x, y, slot.vid)
         side = self._lane_side(lane)
-        yield_distance, yield_gap = self._give_way_ahead(lane, ego_state.lane_end_distance)
+        yield_distance, yield_gap = self._give_way_ahead(slot, lane, ego_state.lane_end_distance)
         return Frame(
-            time=sim.simulation.getTime() - self._t0,
+            time=sim.simulation.getTime() - slot.t0,
             ego=ego_state,
             neighbours=neighbours,
-            ttc=0.0 if collided else min(self._ttc(context, speed), path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
+            ttc=0.0 if collided else min(self._ttc(slot, context, speed), path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
             collided=collided,
             wrong_lane=wrong_lane,
             off_road=off_road(lane_offset, lane_width, *side),
             progress=ego[VAR_DISTANCE],
-            route_length=self._route_length,
+            route_length=slot.route_length,
             right_of_way_gap=gap,
-            collision_must_yield=self._collision_must_yield(partner, lane) if collided else None,
+            collision_must_yield=self._collision_must_yield(slot, partner, lane) if collided else None,
             yield_distance=yield_distance,
             yield_gap=yield_gap,
         )
@@ -657,11 +734,11 @@ class SumoBackend:
             self._lane_cache[lane] = cached
         return cached
 
-    def _best_lane(self, lane: str) -> tuple[float, bool, float]:
+    def _best_lane(self, slot: Slot, lane: str) -> tuple[float, bool, float]:
         """(lanes to shift left to reach a lane continuing the route, current lane continues, the next lane's limit)."""
-        cached = self._best_lane_cache.get(lane)
+        cached = slot.best_lane.get(lane)
         if cached is None:
-            best = self._sim.vehicle.getBestLanes(EGO)
+            best = self._sim.vehicle.getBestLanes(slot.vid)
             ids = [b[0] for b in best]
             if lane not in ids:  # internal junction lane: follows its connection
                 links = self._sim.lane.getLinks(lane)
@@ -676,13 +753,13 @@ class SumoBackend:
                 else:
                     target = min(continuing, key=lambda i: abs(i - here))
                     cached = (float(here - target), False, next_limit)
-            self._best_lane_cache[lane] = cached
+            slot.best_lane[lane] = cached
         return cached
 
-    def _neighbours(self, context: dict[str, dict[int, Any]], x: float, y: float) -> tuple[Neighbour, ...]:
+    def _neighbours(self, context: dict[str, dict[int, Any]], x: float, y: float, own: str) -> tuple[Neighbour, ...]:
         rows = []
         for vid, v in context.items():
-            if vid == EGO:
+            if vid == own:
                 continue
             px, py = v[VAR_POSITION]
             speed = v[VAR_SPEED]
@@ -707,18 +784,18 @@ class SumoBackend:
         seen = context.get(vid)
         return float(seen[VAR_SPEED]) if seen is not None else float(self._sim.vehicle.getSpeed(vid))
 
-    def _ttc(self, context: dict[str, dict[int, Any]], speed: float) -> float:
+    def _ttc(self, slot: Slot, context: dict[str, dict[int, Any]], speed: float) -> float:
         """Min of the leader's TTC and the junction foes' (time until both occupy the conflict area)."""
         vehicle = self._sim.vehicle
         ttc = math.inf
-        leader = vehicle.getLeader(EGO, TTC_LOOKAHEAD)
+        leader = vehicle.getLeader(slot.vid, TTC_LOOKAHEAD)
         if leader and leader[0]:
-            gap = leader[1] + self._ego_min_gap
+            gap = leader[1] + slot.min_gap
             closing = speed - self._speed_of(context, leader[0])
             if closing > 1e-6:
                 ttc = max(0.0, gap) / closing
         if speed > 0.1:
-            for foe in vehicle.getJunctionFoes(EGO, TTC_LOOKAHEAD):
+            for foe in vehicle.getJunctionFoes(slot.vid, TTC_LOOKAHEAD):
                 foe_id, ego_dist, foe_dist, ego_exit, foe_exit = foe[:5]
                 if ego_dist < 0 and ego_exit < 0:
                     continue
@@ -735,7 +812,7 @@ class SumoBackend:
         return ttc
 
     def episode_info(self) -> dict[str, Any]:
-        return dict(self._episode)
+        return dict(self._ego.episode)
 
     # ---------------------------------------------------------------- rendering
     def road_geometry(self) -> RoadGeometry:
@@ -775,7 +852,7 @@ class SumoBackend:
         return boxes
 
     def _target_shape(self) -> np.ndarray | None:
-        exit_edge = self._episode.get("exit")
+        exit_edge = self._ego.episode.get("exit")
         if not exit_edge:
             return None
         return np.array(self.network.net.getEdge(exit_edge).getLanes()[0].getShape())
