@@ -9,14 +9,15 @@ import numpy as np
 from gymnasium import spaces
 
 from sumo_env import action as action_map
-from sumo_env import observation, reward
+from sumo_env import observation
 from sumo_env.backends import configure_rendering, make_backend
 from sumo_env.backends.base import Backend
 from sumo_env.config import EnvConfig, from_mapping
 from sumo_env.errors import ConfigError, EntryBlocked, UsageError
-from sumo_env.frame import Frame, collision_at_fault, leader, right_of_way_violation
+from sumo_env.frame import Frame
 from sumo_env.render import info_text, overlay_text
 from sumo_env.scenarios import Scenario
+from sumo_env.task import EpisodeTask
 
 RESET_OPTIONS = ("route",)
 #: An unseeded reset (training) whose entry stays blocked draws another start, this many times in all.
@@ -98,9 +99,8 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             self.config.max_episode_time if self.config.max_episode_time is not None else self.scenario.episode.max_time
         )
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_period}
-        self._previous_action: np.ndarray | None = None
+        self.task = EpisodeTask(self.config, self.max_time)
         self._closed = False
-        self._frame: Frame | None = None
         self._last_frame: Frame | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -118,37 +118,22 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
             except EntryBlocked:
                 if seed is not None or attempt == UNSEEDED_ENTRY_ATTEMPTS - 1:
                     raise  # a seeded episode is what it is: the caller records it (evaluate counts it as blocked)
-        self._frame = self._last_frame = frame
-        self._previous_action = None
-        info = self._step_info(frame, None, None)
+        self._last_frame = frame
+        info = self.task.begin(frame)
         info.update(self.backend.episode_info())
         self._show()
         return self._observe(frame), info
 
     def step(self, action: np.ndarray):
         self._check_open()
-        if self._frame is None:
+        if not self.task.running:
             raise UsageError("step() before reset() or after the episode ended: call reset()")
         applied = action_map.validate(action)
         frame = self.backend.step(action_map.to_command(applied))
-        if self.config.autopilot:  # the simulator drove: score the throttle its driving amounts to (comfort)
-            applied = np.array([action_map.throttle_for(frame.ego.acceleration), 0.0])
-        previous = applied if self._previous_action is None else self._previous_action
-        change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
-        self._previous_action = applied
-        vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
-        terminated = frame.collided or frame.arrived or frame.wrong_lane or frame.off_road
-        truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
-        before = self._frame
-        previous = before.progress / before.route_length if before.route_length > 0 else 0.0
-        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed, previous, terminated or truncated)
-        self._frame = self._last_frame = frame
-        info = self._step_info(frame, terms, vsp)
-        info["action"] = applied
-        if terminated or truncated:
-            self._frame = None
+        reward, terminated, truncated, info = self.task.score(frame, applied)
+        self._last_frame = frame
         self._show()
-        return self._observe(frame), float(terms["total"]), terminated, truncated, info
+        return self._observe(frame), reward, terminated, truncated, info
 
     @property
     def last_frame(self) -> Frame | None:
@@ -162,38 +147,6 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _observe(self, frame: Frame) -> np.ndarray:
         return observation.observe(frame, self.config, self.backend.reference_point)
-
-    @staticmethod
-    def _step_info(frame: Frame, terms: dict[str, float] | None, vsp: float | None) -> dict[str, Any]:
-        ego = frame.ego
-        ahead = leader(frame)
-        return {
-            "rewards": terms or {},
-            "ttc": frame.ttc,
-            "lane_offset": ego.lane_offset,
-            "lane_width": ego.lane_width,
-            "heading_error": ego.lane_heading_difference,
-            "leader_gap": ahead[0] if ahead is not None else None,
-            "leader_speed": ahead[1] if ahead is not None else None,
-            "speed": ego.speed,
-            "speed_limit": ego.speed_limit,
-            "acceleration": ego.acceleration,
-            "vsp": vsp if vsp is not None else 0.0,
-            "collided": frame.collided,
-            "collision_at_fault": collision_at_fault(frame),
-            "right_of_way_violation": right_of_way_violation(frame),
-            "right_of_way_gap": frame.right_of_way_gap,
-            "arrived": frame.arrived,
-            "wrong_lane": frame.wrong_lane,
-            "off_road": frame.off_road,
-            "teleported": frame.teleported,
-            "time": frame.time,
-            "progress": frame.progress,
-            "route_length": frame.route_length,
-            "x": ego.x,
-            "y": ego.y,
-            "is_success": bool(frame.arrived and not frame.collided),
-        }
 
     def render(self) -> np.ndarray | None:
         """rgb_array: the backend's top-down image around the ego, with time, speed and TTC; human: None."""
@@ -214,7 +167,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         if not self._closed:
             self.backend.close()
             self._closed = True
-            self._frame = None
+            self.task = EpisodeTask(self.config, self.max_time)  # no episode runs
         super().close()
 
 

@@ -17,6 +17,7 @@ from sumo_env.env import DrivingEnv
 from sumo_env.errors import ConfigError
 from sumo_env.frame import EgoState, Frame
 from sumo_env.observation import observe
+from sumo_env.task import step_info
 
 PAPER_W = np.array([0.4764, 0.2853, 0.1428, 0.0634, 0.0320])
 
@@ -62,7 +63,7 @@ def test_default_observation_scales_are_150_m_and_20_m_per_s():
 def test_an_arrival_in_a_colliding_frame_is_no_success():
     ego = EgoState(x=0.0, y=0.0, speed=5.0, heading=0.0, acceleration=0.0, lane_offset=0.0, lane_width=3.5,
                    lane_heading_difference=0.0, route_lane_offset=0.0, speed_limit=10.0)  # fmt: skip
-    info = DrivingEnv._step_info(Frame(time=1.0, ego=ego, collided=True, arrived=True), None, None)
+    info = step_info(Frame(time=1.0, ego=ego, collided=True, arrived=True), None, None)
     assert info["is_success"] is False
 
 
@@ -122,6 +123,7 @@ def test_training_twice_seconds_apart_gives_the_same_model(tmp_path):
 
 def test_sumo_neighbours_are_sorted_nearest_first_whatever_order_sumo_hands_them():
     from sumo_env.backends.sumo.backend import (
+        EGO,
         VAR_ANGLE,
         VAR_LANEPOSITION_LAT,
         VAR_POSITION,
@@ -134,6 +136,6 @@ def test_sumo_neighbours_are_sorted_nearest_first_whatever_order_sumo_hands_them
         return {VAR_POSITION: (x, y), VAR_SPEED: 5.0, VAR_ANGLE: 90.0, VAR_SPEED_LAT: 0.0, VAR_LANEPOSITION_LAT: 0.0}
 
     context = {"far": car(50.0, 0.0), "ego": car(0.0, 0.0), "near": car(5.0, 0.0), "middle": car(0.0, -20.0)}
-    rows = SumoBackend._neighbours(None, context, 0.0, 0.0)
+    rows = SumoBackend._neighbours(None, context, 0.0, 0.0, EGO)
     assert [round(r[6]) for r in rows] == [5, 20, 50]
     assert math.isclose(rows[0][7], 0.0, abs_tol=1e-9)  # SUMO's angle 90 (east) is heading 0

@@ -214,6 +214,7 @@ class SumoBackend:
         self._lane_cache: dict[str, tuple[float, float]] = {}
         self._lane_lengths: dict[str, float] = {}
         self._ego = Slot(EGO)
+        self._on_substep: Any = None  # a many-slot step's hook after every simulation step (departures)
         """The single-ego env's controlled vehicle (:meth:`reset`, :meth:`step`); many-slot runs have their own."""
         self._type_sizes: dict[str, tuple[float, float]] = {}
         self._renderer: TopDownRenderer | None = None
@@ -476,6 +477,64 @@ class SumoBackend:
             raise UsageError("step() after the episode ended: call reset()")
         return self._advance({self._ego: command}, single=True)[self._ego]
 
+    # ------------------------------------------------------------ many slots
+    def start_slots(self, seed: int) -> None:
+        """A many-slot simulation: (re)start SUMO with ``seed`` and simulate the scenario's warm-up of human traffic
+        (no state pool: the traffic never restarts while the slots' episodes come and go)."""
+        self.restart(seed)
+        self.pool.seed = None  # a later single-ego reset re-fills the pool
+        self.simulate(self.pool.warmup)
+
+    def spawn(self, slot: Slot, route: tuple[str, str]) -> None:
+        """Add ``slot``'s next vehicle (id ``slot.vid``, new for each episode) at ``route``'s entry: it waits for
+        a gap, and its episode begins at the end of the control period it enters in (:meth:`step_slots`)."""
+        if slot.last is not None or slot.waiting_since is not None:
+            raise UsageError(f"slot {slot.vid!r} is still driving or waiting to enter")
+        self._add(slot, *route)
+
+    def end_slot(self, slot: Slot) -> None:
+        """``slot``'s episode is over, by the backend's account or the task's (a time-out): its vehicle leaves the
+        road if it is still on it."""
+        if slot.vid in self._sim.vehicle.getIDList():
+            self._remove(slot)
+        slot.last = None
+
+    def _remove(self, slot: Slot) -> None:
+        """Take a slot's vehicle off the road, its subscriptions first (libsumo's next step fails on a subscription
+        of a vehicle removed through it)."""
+        vehicle = self._sim.vehicle
+        with contextlib.suppress(*simulator_errors()):
+            vehicle.unsubscribeContext(slot.vid, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius)
+            vehicle.unsubscribe(slot.vid)
+            vehicle.remove(slot.vid)
+
+    def withdraw(self, slot: Slot) -> None:
+        """Take a waiting slot's vehicle off the entry it could not enter (the caller spawns it elsewhere)."""
+        with contextlib.suppress(*simulator_errors()):
+            self._sim.vehicle.remove(slot.vid)  # not on the road yet: no subscriptions
+        slot.waiting_since = None
+
+    def waited(self, slot: Slot) -> float:
+        """Seconds ``slot``'s vehicle has waited to enter (0 when it is not waiting)."""
+        return 0.0 if slot.waiting_since is None else self._sim.simulation.getTime() - slot.waiting_since
+
+    def step_slots(self, commands: dict[Slot, Command], waiting: list[Slot]) -> tuple[dict[Slot, Frame], list[Slot]]:
+        """One control period of a many-slot simulation: (the frame of each commanded slot, the ``waiting`` slots
+        whose vehicle entered: their first frame is ``slot.last``). Until then a waiting vehicle is SUMO's to drive,
+        as any car entering the road; its controller takes it over at the end of the period it entered in."""
+        entered = {slot.vid: slot for slot in waiting}
+        departed: set[str] = set()
+        if entered:
+            self._on_substep = lambda: departed.update(self._sim.simulation.getDepartedIDList())
+        try:
+            frames = self._advance(commands)
+        finally:
+            self._on_substep = None
+        began = [slot for vid, slot in entered.items() if vid in departed]
+        for slot in began:
+            self._begin(slot)
+        return frames, began
+
     def _advance(self, commands: dict[Slot, Command], single: bool = False) -> dict[Slot, Frame]:
         """One control period: every slot in ``commands`` (each with a running episode) driven by its command.
 
@@ -502,6 +561,8 @@ class SumoBackend:
                     speed[slot] = integrate_speed(speed[slot], commands[slot].acceleration, dt, self.config.max_speed)
                     vehicle.setSpeed(slot.vid, speed[slot])
             sim.simulationStep()
+            if self._on_substep is not None:
+                self._on_substep()
             self._events(running, frames, speed0, gap, single)
             if single and not running:
                 break
@@ -514,8 +575,7 @@ class SumoBackend:
             if ended and not (frame.arrived or frame.teleported):
                 slot.last = None
                 if not single and not frame.collided:
-                    with contextlib.suppress(*simulator_errors()):
-                        vehicle.remove(slot.vid)  # a wrong lane or off the road: the vehicle's episode is over
+                    self._remove(slot)  # a wrong lane or off the road: the vehicle's episode is over
             elif not ended:
                 slot.last = frame
         return frames
@@ -554,8 +614,7 @@ class SumoBackend:
             frames[slot] = self._frame(slot, True, speed0=speed0[slot], partner=partner, gap=gap[slot])
         if not single:  # the crashed vehicles leave the road (their episodes are over); the clock runs on
             for slot in partners:
-                with contextlib.suppress(*simulator_errors()):
-                    sim.vehicle.remove(slot.vid)
+                self._remove(slot)
 
     def _track_give_way(self, running: dict[str, Slot], gap: dict[Slot, float]) -> None:
         """After a simulation step: a running slot that has just entered a conflict area it must give way in records
@@ -636,7 +695,11 @@ class SumoBackend:
 
     def _passes(self, vid: str, vias: set[str]) -> bool:
         """Whether vehicle ``vid``'s next junction links (its next two) go through one of the via lanes ``vias``."""
-        return any(link[4] in vias for link in self._sim.vehicle.getNextLinks(vid)[:2])
+        try:
+            links = self._sim.vehicle.getNextLinks(vid)[:2]
+        except simulator_errors():  # seen at the last simulation step, taken off the road since (a crashed AV)
+            return False
+        return any(link[4] in vias for link in links)
 
     def _collision_must_yield(self, slot: Slot, partner: str | None, ego_lane: str) -> bool | None:
         """Whether the ego had to give way to ``partner`` (True), ``partner`` to the ego (False), or neither (None)."""

@@ -1,0 +1,217 @@
+"""Many automated vehicles (AVs) in one SUMO simulation, each in its own episode: the slots of :class:`MultiEgoSim`.
+
+A single-ego env restarts the traffic at every reset (a saved state), so each SUMO step gives one training
+sample. Here ``egos`` slots share one simulation of the scenario's human traffic (the *shared-traffic* layout:
+the AVs drive among the human drivers and add to their demand; lower ``demand_scale`` to keep the total),
+and the traffic never restarts while the slots' episodes come and go:
+
+* **Episodes.** Each slot runs the single-ego env's episode (:class:`~sumo_env.task.EpisodeTask`: the same
+  observation, reward, termination and truncation). When its vehicle arrives, crashes, leaves the road or times
+  out, the episode ends (a true terminal observation), the vehicle leaves the road, and a new vehicle is added at
+  a random entry, bound for a random exit (the scenario's ego routes), with a new SUMO id.
+* **Idle slots.** The new vehicle enters when a gap allows (SUMO's insertion), at the earliest in the next
+  simulation step, and until it does the slot is *idle*: it takes no action, has no observation, reward or done,
+  and :meth:`MultiEgoSim.step` reports nothing for it. A vehicle that enters is SUMO's to drive for the rest of
+  the control period it entered in; the slot's episode begins at the end of that period (its reset
+  observation). A vehicle that waits :data:`SPAWN_WAIT` seconds is taken off its entry and spawned at another.
+* **Fidelity.** An AV sees the other AVs as it sees any vehicle; an AV-AV collision ends both episodes, fault
+  decided for each vehicle by the single-ego rule (:func:`sumo_env.frame.collision_at_fault`).
+* **Seeding.** ``reset(seed)`` restarts SUMO with ``seed`` and draws every route from a generator seeded with it:
+  the same seed, ``egos`` and actions give the same transitions.
+
+Published evaluations stay single-ego (``sumo_env/Roundabout-v0``, seeded per episode); this class is for
+training (``train --egos K``) and for mixed-autonomy studies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from sumo_env import action as action_map
+from sumo_env import observation
+from sumo_env.backends.pool import UNSEEDED_SEED_LIMIT
+from sumo_env.config import EnvConfig, from_mapping
+from sumo_env.errors import ConfigError, UsageError
+from sumo_env.task import EpisodeTask
+
+#: The most slots per entry edge of the scenario (``egos`` is refused above ``entries x`` this).
+EGOS_PER_ENTRY = 4
+#: Seconds a slot's new vehicle may wait at its entry before it is spawned at another.
+SPAWN_WAIT = 10.0
+#: Seconds ``reset`` may take to get every slot's first vehicle onto the road.
+RESET_WAIT = 120.0
+
+
+@dataclass
+class SlotStep:
+    """What one slot's step gave: the single-ego env's ``step`` result."""
+
+    obs: np.ndarray
+    reward: float
+    terminated: bool
+    truncated: bool
+    info: dict[str, Any]
+
+
+@dataclass
+class SlotStart:
+    """A slot's new episode: the single-ego env's ``reset`` result."""
+
+    obs: np.ndarray
+    info: dict[str, Any]
+
+
+def check_egos(egos: Any, limit: int | None = None) -> int:
+    """``egos`` checked: a whole number from 1 to ``limit``; a one-line :class:`ConfigError` otherwise."""
+    if isinstance(egos, bool) or not isinstance(egos, (int, np.integer)):
+        raise ConfigError(f"egos must be a whole number of automated vehicles (>= 1), got {egos!r}")
+    if egos < 1:
+        raise ConfigError(f"egos must be >= 1, got {egos}")
+    if limit is not None and egos > limit:
+        raise ConfigError(f"egos={egos} is more than this scenario's entries hold at once (at most {limit})")
+    return int(egos)
+
+
+class MultiEgoSim:
+    """``egos`` automated vehicles, each in its own episode, in one SUMO simulation (module docstring).
+
+    ``options`` are the env's (:class:`~sumo_env.config.EnvConfig`); the backend is SUMO. Slots are numbered
+    0..egos-1; :meth:`reset` begins an episode in every slot, :meth:`step` takes the actions of the running slots.
+    """
+
+    def __init__(self, egos: int, **options: Any):
+        from sumo_env.backends.sumo import SumoBackend
+        from sumo_env.backends.sumo.backend import Slot
+
+        egos = check_egos(egos)
+        config = from_mapping(EnvConfig, {"backend": "sumo", **options})
+        if config.backend != "sumo":
+            raise ConfigError(f"egos > 1 needs the sumo backend (backend {config.backend!r} has one controlled vehicle)")
+        if config.sumo_gui:
+            raise ConfigError("egos > 1 cannot run in sumo-gui (it follows one vehicle): sumo_gui=False")
+        self.config = config
+        self.backend = SumoBackend(config, config.scenario)
+        entries = {entry for entry, _exit in self.backend.ego_pairs}
+        try:
+            self.egos = check_egos(egos, EGOS_PER_ENTRY * len(entries))
+        except ConfigError:
+            self.backend.close()
+            raise
+        self.scenario = self.backend.scenario
+        self.reference_point = self.backend.reference_point
+        self.observation_space = observation.observation_space(config)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        max_time = config.max_episode_time if config.max_episode_time is not None else self.scenario.episode.max_time
+        self.tasks = [EpisodeTask(config, max_time) for _ in range(self.egos)]
+        self.slots = [Slot(f"av{i}.0") for i in range(self.egos)]
+        self._episodes = [0] * self.egos
+        self._rng = np.random.default_rng()
+        self._started = False
+        self._closed = False
+
+    # ------------------------------------------------------------------ episodes
+    @property
+    def running(self) -> list[int]:
+        """The slots whose episode is under way (they act at the next :meth:`step`); the others are idle."""
+        return [i for i, task in enumerate(self.tasks) if task.running]
+
+    def reset(self, seed: int | None = None) -> dict[int, SlotStart]:
+        """Restart the traffic (SUMO seeded with ``seed``; unseeded: a training seed drawn at random) and begin an
+        episode in every slot; returns each slot's start."""
+        self._check_open()
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ConfigError(f"seed must be a whole number >= 0, got {seed!r}")
+        if seed is None:
+            seed = int(np.random.default_rng().integers(UNSEEDED_SEED_LIMIT))
+        self._rng = np.random.default_rng(seed)
+        self.backend.start_slots(int(seed))
+        self._started = True
+        for i, slot in enumerate(self.slots):
+            slot.last, slot.waiting_since = None, None
+            self.tasks[i] = EpisodeTask(self.config, self.tasks[i].max_time)
+            self._spawn(i)
+        starts: dict[int, SlotStart] = {}
+        for _ in range(round(RESET_WAIT / self.config.control_period)):
+            starts.update(self._advance({})[1])
+            if len(starts) == self.egos:
+                return dict(sorted(starts.items()))
+        raise UsageError(f"scenario {self.scenario.name}: {self.egos} vehicles did not all enter within {RESET_WAIT:g} s")
+
+    def step(self, actions: dict[int, np.ndarray] | np.ndarray) -> tuple[dict[int, SlotStep], dict[int, SlotStart]]:
+        """One control period: ``actions`` of the running slots (a mapping slot -> action, or an array with a row per
+        slot, idle rows ignored). Returns (the step of every slot that acted, the start of every slot whose new
+        vehicle entered); an idle slot that stays idle appears in neither."""
+        self._check_open()
+        if not self._started:
+            raise UsageError("step() before reset(): call reset()")
+        running = self.running
+        if isinstance(actions, dict):
+            missing = sorted(set(running) - set(actions))
+            if missing:
+                raise UsageError(f"no action for running slot(s) {missing}")
+            chosen = {i: actions[i] for i in running}
+        else:
+            rows = np.asarray(actions)
+            if rows.ndim != 2 or rows.shape[0] != self.egos:
+                raise UsageError(f"actions must have one row per slot, shape ({self.egos}, 2), got {rows.shape}")
+            chosen = {i: rows[i] for i in running}
+        applied = {i: action_map.validate(a) for i, a in chosen.items()}
+        return self._advance(applied)
+
+    def _advance(self, applied: dict[int, np.ndarray]) -> tuple[dict[int, SlotStep], dict[int, SlotStart]]:
+        commands = {self.slots[i]: action_map.to_command(a) for i, a in applied.items()}
+        waiting = [slot for slot in self.slots if slot.waiting_since is not None]
+        frames, began = self.backend.step_slots(commands, waiting)
+        steps: dict[int, SlotStep] = {}
+        for i, action in applied.items():
+            frame = frames[self.slots[i]]
+            reward, terminated, truncated, info = self.tasks[i].score(frame, action)
+            info["slot"] = i
+            steps[i] = SlotStep(self._observe(frame), reward, terminated, truncated, info)
+            if terminated or truncated:
+                self.backend.end_slot(self.slots[i])
+                self._next_vehicle(i)
+        starts: dict[int, SlotStart] = {}
+        for slot in began:
+            i = self.slots.index(slot)
+            info = self.tasks[i].begin(slot.last)
+            info.update(slot.episode)
+            info["slot"] = i
+            starts[i] = SlotStart(self._observe(slot.last), info)
+        for i, slot in enumerate(self.slots):
+            if slot.waiting_since is not None and self.backend.waited(slot) >= SPAWN_WAIT:
+                self.backend.withdraw(slot)
+                self._next_vehicle(i)
+        return steps, starts
+
+    def _next_vehicle(self, i: int) -> None:
+        self._episodes[i] += 1
+        self.slots[i].vid = f"av{i}.{self._episodes[i]}"
+        self._spawn(i)
+
+    def _spawn(self, i: int) -> None:
+        pairs = self.backend.ego_pairs
+        self.backend.spawn(self.slots[i], pairs[int(self._rng.integers(len(pairs)))])
+
+    def _observe(self, frame: Any) -> np.ndarray:
+        return observation.observe(frame, self.config, self.reference_point)
+
+    # ------------------------------------------------------------------ life cycle
+    def _check_open(self) -> None:
+        if self._closed:
+            raise UsageError("the simulation is closed: make a new one")
+
+    def close(self) -> None:
+        if not self._closed:
+            self.backend.close()
+            self._closed = True
+
+    def __enter__(self) -> MultiEgoSim:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
