@@ -26,6 +26,12 @@ def make_env(
     replaced, less the Lagrangian cost of its safety events (``lagrangian``: a
     :class:`~agents.lagrangian.LagrangianConfig`, outermost; training only)."""
     env = gym.make(sumo_env.ENV_ID, backend=backend, scenario=scenario, render_mode=render_mode, **(env_options or {}))
+    return wrap(env, safety_layer, objective, safety_penalty, lagrangian)
+
+
+def wrap(env: gym.Env, safety_layer: bool = False, objective: str = "env", safety_penalty: float = 0.0,
+         lagrangian: Any = None) -> gym.Env:  # fmt: skip
+    """``env`` behind the training wrappers :func:`make_env` names (also each slot of a many-vehicle simulation)."""
     if safety_layer:
         from agents.safety import SafetyLayer
 

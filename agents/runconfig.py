@@ -45,6 +45,8 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
+#: The on-policy algorithms: their rollouts can leave idle slots out (``--egos``).
+ON_POLICY = ("ppo", "trpo")
 CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective", "lagrangian")
 #: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
 EXTRA_KEYS = ("action_noise_sigma",)
@@ -267,6 +269,9 @@ class RunConfig:
     total_timesteps: int = 100_000
     n_envs: int = 1
     vec_env: str = "hybrid"
+    egos: int = 1
+    """Automated vehicles per simulation, each a training env of its own (:mod:`agents.slots`; 1: the single-ego
+    env). PPO's ``n_steps`` is per slot, as it is per env."""
     checkpoint_freq: int = 20_000
     """Env steps between checkpoints (0: none)."""
     eval_freq: int = 0
@@ -304,6 +309,8 @@ class RunConfig:
             raise ConfigError(f"--total-timesteps must be in [0, {MAX_TIMESTEPS:.0e}], got {self.total_timesteps}")
         if not 1 <= self.n_envs <= MAX_ENVS:
             raise ConfigError(f"--n-envs must be in [1, {MAX_ENVS}], got {self.n_envs}")
+        if self.egos != 1:
+            self._check_egos()
         if self.vec_env not in VEC_ENVS:
             raise ConfigError(f"--vec-env must be one of {', '.join(VEC_ENVS)}, got {self.vec_env!r}")
         from agents.objective import OBJECTIVES
@@ -332,6 +339,21 @@ class RunConfig:
                 f"env option(s) {', '.join(privileged)} let SUMO drive or protect the ego: a privileged run; train it with "
                 "--privileged (its results are then marked privileged)"
             )
+
+    def _check_egos(self) -> None:
+        from sumo_env.multi import check_egos
+
+        check_egos(self.egos)
+        refused = [
+            (self.backend != "sumo", f"backend {self.backend!r} (one controlled vehicle per simulation)"),
+            (self.algo not in ON_POLICY, f"--algo {self.algo} (an off-policy learner would store the idle slots' "
+                                         "placeholder steps: use ppo or trpo)"),
+            (self.n_envs != 1, "--n-envs > 1 (one simulation per run for now)"),
+            (self.pretrain is not None, "a warm start (pretrain: its demonstrations come from the single-ego env)"),
+        ]  # fmt: skip
+        for bad, what in refused:
+            if bad:
+                raise ConfigError(f"--egos {self.egos} cannot be combined with {what}")
 
     @functools.cached_property
     def scenario_object(self) -> Scenario:

@@ -43,7 +43,7 @@ from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
-DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
+DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid", "egos": 1,
             "total_timesteps": 100_000,
             "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
@@ -61,6 +61,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="env steps in all (default 100000; with --resume: a new total, else the run's own)")  # fmt: skip
     p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default 0)")
     p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
+    p.add_argument("--egos", type=int, help="automated vehicles per SUMO simulation, each a training env of its own "
+                   "(PPO/TRPO; default 1: the single-ego env)")  # fmt: skip
     p.add_argument(
         "--vec-env",
         choices=VEC_ENVS,
@@ -115,6 +117,14 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
 
     from agents.vecenv import HybridVecEnv, TimedSubprocVecEnv
 
+    if config.egos > 1:
+        from agents.slots import SlotVecEnv
+
+        venv = SlotVecEnv(config.egos, config.scenario_object, config.env, safety_layer=config.safety_layer,
+                          objective=config.objective, safety_penalty=config.safety_penalty,
+                          lagrangian=config.lagrangian)  # fmt: skip
+        venv.seed(seed)
+        return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
     n = config.n_envs
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
                              objective=config.objective, safety_penalty=config.safety_penalty,
@@ -256,7 +266,7 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     config = runconfig.build(
         _value(args, "algo"), _value(args, "backend"), scenario, args.config,
         seed=_value(args, "seed"), total_timesteps=_value(args, "total_timesteps"), n_envs=_value(args, "n_envs"),
-        vec_env=_value(args, "vec_env"), checkpoint_freq=_value(args, "checkpoint_freq"),
+        vec_env=_value(args, "vec_env"), egos=_value(args, "egos"), checkpoint_freq=_value(args, "checkpoint_freq"),
         eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"), privileged=args.privileged,
     )  # fmt: skip
     run_dir = args.out if args.out is not None else run_dir_for(config)
@@ -286,7 +296,8 @@ def _clear_run(run_dir: Path) -> None:
 def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
     """``--resume`` continues the run as it was configured: a flag that says otherwise is refused."""
     stored = {"algo": config.algo, "backend": config.backend, "seed": config.seed, "n_envs": config.n_envs,
-              "vec_env": config.vec_env, "checkpoint_freq": config.checkpoint_freq, "eval_freq": config.eval_freq,
+              "vec_env": config.vec_env, "egos": config.egos, "checkpoint_freq": config.checkpoint_freq,
+              "eval_freq": config.eval_freq,
               "eval_episodes": config.eval_episodes}  # fmt: skip
     for name, value in stored.items():
         given = getattr(args, name)
@@ -523,10 +534,11 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
 def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | None, progress: bool) -> list[Any]:
     """The run's callbacks, in order: the cloning anchor, the multiplier, validation, checkpoints, progress."""
     callbacks = [_progress_callback(config.total_timesteps, enabled=progress)]
+    envs = config.n_envs * config.egos  # callbacks count vector steps, each one step of every env
     if config.checkpoint_freq > 0:
-        callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // config.n_envs), run_dir / "checkpoints"))
+        callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // envs), run_dir / "checkpoints"))
     if config.eval_freq > 0:
-        callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // config.n_envs)))
+        callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // envs)))
     if config.lagrangian is not None:
         from agents.lagrangian import last_multiplier, multiplier_callback
 

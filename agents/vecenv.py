@@ -139,6 +139,16 @@ class FastPolicy:
                 x = x @ layer[0] + layer[1]
         return x
 
+    def batch(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(actions, values, log-probabilities) sampled for a batch of observations, one forward for all."""
+        x = np.asarray(obs, dtype=np.float32).reshape(len(obs), -1)
+        mean = self._forward(self._forward(x, self.pi), [self.action])
+        values = self._forward(self._forward(x, self.vf), [self.value])[:, 0]
+        noise = self.rng.standard_normal(mean.shape).astype(np.float32)
+        actions = mean + self.std * noise
+        log_probs = -0.5 * np.sum(noise * noise, axis=1) - self.log_norm
+        return actions.astype(np.float32), values, log_probs
+
     def __call__(self, obs: np.ndarray) -> tuple[np.ndarray, float, float]:
         x = np.asarray(obs, dtype=np.float32).reshape(-1)
         mean = self._forward(self._forward(x, self.pi), [self.action])
@@ -476,19 +486,7 @@ class HybridVecEnv(VecEnv):
             raise
         if any(len(rec["obs"]) != n_steps for rec in records):
             raise RuntimeError("HybridVecEnv.collect: a rollout ended early")
-        self._replay = [
-            (np.stack([rec["obs"][t] for rec in records]),
-             np.array([rec["rewards"][t] for rec in records], dtype=np.float32),
-             np.array([rec["dones"][t] for rec in records], dtype=bool),
-             [rec["infos"][t] for rec in records],
-             [rec["reset_infos"][t] for rec in records])
-            for t in range(n_steps)
-        ]  # fmt: skip
-        self._replay.reverse()  # popped from the end
-        chosen = {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
-                  for key in ("actions", "values", "log_probs")}  # fmt: skip
-        chosen["observations"] = np.stack([np.stack([rec["start_obs"], *rec["obs"][:-1]]) for rec in records], axis=1)
-        return chosen
+        return replay_records(self, records)
 
     def _replay_step(self) -> Any:
         obs, rewards, dones, infos, reset_infos = self._replay.pop()
@@ -553,6 +551,25 @@ class HybridVecEnv(VecEnv):
         return [*self.local.get_images(), *(r.call("render")[1] for r in self.remotes)]
 
 
+def replay_records(venv: Any, records: list[dict[str, Any]]) -> dict[str, np.ndarray]:
+    """Set ``venv._replay`` to the steps of ``records`` (one :func:`rollout` record per env, all as long), in the
+    order step_wait hands them out; returns what the policy saw and chose (``collect``'s result)."""
+    n_steps = len(records[0]["obs"])
+    venv._replay = [
+        (np.stack([rec["obs"][t] for rec in records]),
+         np.array([rec["rewards"][t] for rec in records], dtype=np.float32),
+         np.array([rec["dones"][t] for rec in records], dtype=bool),
+         [rec["infos"][t] for rec in records],
+         [rec["reset_infos"][t] for rec in records])
+        for t in range(n_steps)
+    ]  # fmt: skip
+    venv._replay.reverse()  # popped from the end
+    chosen = {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
+              for key in ("actions", "values", "log_probs")}  # fmt: skip
+    chosen["observations"] = np.stack([np.stack([rec["start_obs"], *rec["obs"][:-1]]) for rec in records], axis=1)
+    return chosen
+
+
 class ParallelRollouts:
     """Mixin for SB3 on-policy algorithms (PPO, TRPO): on a :class:`HybridVecEnv` (under a
     VecMonitor at most), each rollout runs in every env at once instead of in lock-step.
@@ -574,7 +591,9 @@ class ParallelRollouts:
         inner = env
         while isinstance(inner, VecMonitor):
             inner = inner.venv
-        if (not isinstance(inner, HybridVecEnv) or self.use_sde
+        from agents.slots import SlotVecEnv
+
+        if (not isinstance(inner, HybridVecEnv | SlotVecEnv) or self.use_sde
                 or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)

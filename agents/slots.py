@@ -1,0 +1,253 @@
+"""Training on many automated vehicles of one SUMO simulation: :class:`SlotVecEnv`, an SB3 VecEnv with a slot per AV.
+
+Each slot of a :class:`sumo_env.multi.MultiEgoSim` is one env of the VecEnv, behind its own copy of the training
+wrappers (safety layer, driving-score objective, intervention cost, Lagrangian cost: :func:`agents.envs.wrap`), so
+every slot is trained exactly as a single-ego env would be. The wrappers see the slot through :class:`SlotView`, a
+``gym.Env`` whose ``step`` and ``reset`` hand over what the shared simulation gave; the action each slot sends to
+the simulation is its wrappers' (:func:`sent_action`: the safety layer's inspection), computed for every slot
+before the one simulation step.
+
+**Idle slots are no samples.** For PPO and TRPO (:class:`agents.vecenv.ParallelRollouts`), :meth:`SlotVecEnv.collect`
+runs the rollout itself, one batched policy forward for all running slots per control step, and records for every
+slot only the steps it acted in: a slot whose episode ended is idle until its new vehicle enters, and the
+transition that ended the episode is completed by the new episode's first observation (the auto-reset observation
+SB3 expects), so the idle steps between them appear nowhere. Each slot's record is a column of the rollout buffer;
+a slot whose column is full before the others' keeps driving, and those steps open its next rollout's column
+(taken with the previous policy: PPO's ratio is to the policy that acted, as its clipping expects).
+
+The lock-step ``step_async``/``step_wait`` (SB3's own collection, other algorithms) returns a placeholder row for
+an idle slot (zero observation, reward 0, not done, ``info["idle"] = True``): a learner that stored those would
+learn from them, so ``train`` refuses ``--egos`` > 1 for DDPG.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+
+from agents.envs import wrap
+from sumo_env.errors import UsageError
+from sumo_env.multi import MultiEgoSim
+
+#: Wrappers that pass the action on unchanged (their ``step`` only rescores); the safety layer's is its inspection.
+_PASS_THROUGH = ("DrivingScoreReward", "InterventionCost", "LagrangianCost")
+
+
+class SlotView(gym.Env[np.ndarray, np.ndarray]):
+    """Slot ``index`` of a :class:`~sumo_env.multi.MultiEgoSim` as the innermost env of its wrappers: ``reset`` and
+    ``step`` return the result :class:`SlotVecEnv` put here from the shared simulation's step."""
+
+    def __init__(self, sim: MultiEgoSim, index: int):
+        self.sim, self.index = sim, index
+        self.config = sim.config
+        self.observation_space = sim.observation_space
+        self.action_space = sim.action_space
+        self.pending: tuple | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        if self.pending is None or len(self.pending) != 2:
+            raise UsageError("a slot starts its episodes when its vehicle enters the shared simulation (SlotVecEnv)")
+        result, self.pending = self.pending, None
+        return result
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        if self.pending is None or len(self.pending) != 5:
+            raise UsageError("a slot steps with the shared simulation (SlotVecEnv.step)")
+        result, self.pending = self.pending, None
+        return result
+
+    @property
+    def last_frame(self) -> Any:
+        return self.sim.slots[self.index].last
+
+
+def sent_action(env: gym.Env, action: np.ndarray) -> np.ndarray:
+    """The action ``env`` (a chain of training wrappers) would send its innermost env for ``action``."""
+    from agents.safety import SafetyLayer
+
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, SafetyLayer):
+            action = env.inspect(action)[0]
+        elif type(env).__name__ not in _PASS_THROUGH:
+            raise UsageError(f"wrapper {type(env).__name__} may change the action: a slot cannot tell what it sends")
+        env = env.env
+    return action
+
+
+class SlotVecEnv(VecEnv):
+    """One :class:`~sumo_env.multi.MultiEgoSim` as an SB3 VecEnv, a slot per env (module docstring).
+
+    ``env_options`` are the env's; ``wrappers`` the keywords of :func:`agents.envs.wrap`. SubprocVecEnv's contract:
+    auto-reset per slot, ``terminal_observation`` and ``TimeLimit.truncated`` in the info of a done step,
+    ``reset_infos``, a seed applied at the next :meth:`reset` (the whole simulation's: slot 0's seed)."""
+
+    def __init__(self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, **wrappers: Any):
+        self.sim = MultiEgoSim(egos, scenario=scenario, **(env_options or {}))
+        self.views = [SlotView(self.sim, i) for i in range(self.sim.egos)]
+        self.envs = [wrap(view, **wrappers) for view in self.views]
+        super().__init__(self.sim.egos, self.sim.observation_space, self.sim.action_space)
+        self._obs = np.zeros((self.num_envs, *self.observation_space.shape), dtype=np.float32)
+        self._actions: np.ndarray | None = None
+        self._carry: list[list[tuple]] = [[] for _ in range(self.num_envs)]
+        self._open: dict[int, tuple] = {}  # slot -> the transition that ended its episode, until the next one starts
+        self._replay: list[tuple] | None = None
+        self.closed = False
+
+    # -- the shared simulation, one control step ------------------------------------------------------
+    def _start(self, i: int, start: Any) -> tuple[np.ndarray, dict]:
+        self.views[i].pending = (start.obs, start.info)
+        obs, info = self.envs[i].reset()
+        self._obs[i] = obs
+        return obs, info
+
+    def _sim_step(self, actions: dict[int, np.ndarray]) -> tuple[dict[int, tuple], dict[int, tuple]]:
+        """Step the simulation with the running slots' ``actions``: ({slot: (obs, reward, done, info)},
+        {slot: (obs, reset info)} of the slots whose new episode began)."""
+        sent = {i: sent_action(self.envs[i], a) for i, a in actions.items()}
+        steps, starts = self.sim.step(sent)
+        done_steps: dict[int, tuple] = {}
+        for i, step in steps.items():
+            self.views[i].pending = (step.obs, step.reward, step.terminated, step.truncated, step.info)
+            obs, reward, terminated, truncated, info = self.envs[i].step(actions[i])
+            done = bool(terminated or truncated)
+            info["TimeLimit.truncated"] = bool(truncated and not terminated)
+            if done:
+                info["terminal_observation"] = obs
+            self._obs[i] = obs
+            done_steps[i] = (obs, float(reward), done, info)
+        return done_steps, {i: self._start(i, start) for i, start in starts.items()}
+
+    def reset(self) -> np.ndarray:
+        seed = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
+        starts = self.sim.reset(seed)
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        for i, start in starts.items():
+            _obs, self.reset_infos[i] = self._start(i, start)
+        self._carry = [[] for _ in range(self.num_envs)]
+        self._open.clear()
+        self._reset_seeds()
+        self._reset_options()
+        return self._obs.copy()
+
+    # -- lock-step (placeholder rows for idle slots) -----------------------------------------------------
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions)
+
+    def step_wait(self) -> Any:
+        if self._replay is not None:
+            return self._replay_step()
+        running = self.sim.running
+        steps, starts = self._sim_step({i: self._actions[i] for i in running})
+        obs = np.zeros_like(self._obs)
+        rewards = np.zeros(self.num_envs, dtype=np.float32)
+        dones = np.zeros(self.num_envs, dtype=bool)
+        infos: list[dict] = [{"idle": True} for _ in range(self.num_envs)]
+        for i, (o, reward, done, info) in steps.items():
+            obs[i], rewards[i], dones[i], infos[i] = o, reward, done, info
+        for i, (o, info) in starts.items():
+            self.reset_infos[i] = info
+            if i not in steps:  # an idle slot's new episode: its first observation on a placeholder row
+                infos[i] = {"idle": True, "started": True}
+            obs[i] = o
+        return obs, rewards, dones, infos
+
+    # -- whole rollouts, idle steps left out (ParallelRollouts) --------------------------------------------
+    def collect(self, policy: Any, n_steps: int) -> dict[str, np.ndarray]:
+        """Run the simulation until every slot has ``n_steps`` steps it acted in (module docstring); the steps are
+        then handed out by step_wait, in order, to SB3's collection loop. Returns what the policy saw and chose:
+        observations (n_steps, n_envs, ...), actions (n_steps, n_envs, dim), values and log_probs (n_steps, n_envs)."""
+        import torch as th
+
+        from agents.vecenv import FastPolicy, replay_records
+
+        seed = int(th.randint(0, 2**31 - 1, (1,)).item())  # from the algorithm's seeded torch stream
+        fast = FastPolicy(policy, seed) if FastPolicy.supports(policy) else None
+        policy.set_training_mode(False)
+        low, high = self.action_space.low, self.action_space.high
+        columns = [self._carry[i][:n_steps] for i in range(self.num_envs)]
+        self._carry = [self._carry[i][n_steps:] for i in range(self.num_envs)]
+        # where each column goes on: its first carried step, the step still waiting for its slot's next episode, or
+        # the running slot's observation (each the observation after the last step handed out)
+        start_obs = [col[0][0] if col else self._open[i][0] if i in self._open else self._obs[i].copy()
+                     for i, col in enumerate(columns)]  # fmt: skip
+        while min(len(col) for col in columns) < n_steps:
+            running = self.sim.running
+            before = {i: self._obs[i].copy() for i in running}
+            batch = np.stack([before[i] for i in running]) if running else None
+            if not running:  # every slot waits for its vehicle to enter
+                actions = values = log_probs = np.zeros(0)
+            elif fast is not None:
+                actions, values, log_probs = fast.batch(batch)
+            else:
+                from stable_baselines3.common.utils import obs_as_tensor
+
+                with th.no_grad():
+                    a, v, lp = policy(obs_as_tensor(batch, policy.device))
+                actions, values, log_probs = a.cpu().numpy(), v.cpu().numpy()[:, 0], lp.cpu().numpy()
+            chosen = {i: k for k, i in enumerate(running)}
+            clipped = {i: (policy.unscale_action(actions[k]) if policy.squash_output else np.clip(actions[k], low, high))
+                       for i, k in chosen.items()}  # fmt: skip
+            steps, starts = self._sim_step(clipped)
+            for i, (obs, reward, done, info) in steps.items():
+                k = chosen[i]
+                record = [before[i], actions[k], float(values[k]), float(log_probs[k]), obs, reward, done, info, {}]
+                if done:  # completed when the slot's next episode starts
+                    self._open[i] = record
+                else:
+                    self._append(columns, i, record, n_steps)
+            for i, (obs, info) in starts.items():
+                record = self._open.pop(i, None)
+                if record is not None:
+                    record[4], record[8] = obs, info  # the auto-reset observation and its reset info
+                    self._append(columns, i, record, n_steps)
+        return replay_records(self, [_as_rollout(col, start) for col, start in zip(columns, start_obs, strict=True)])
+
+    def _append(self, columns: list[list], i: int, record: list, n_steps: int) -> None:
+        (columns[i] if len(columns[i]) < n_steps else self._carry[i]).append(tuple(record))
+
+    def _replay_step(self) -> Any:
+        obs, rewards, dones, infos, reset_infos = self._replay.pop()
+        if not self._replay:
+            self._replay = None
+        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
+        return obs, rewards, dones, infos
+
+    def end_replay(self) -> None:
+        """Drop the recorded steps not handed out (collection stopped early)."""
+        self._replay = None
+
+    # -- the rest of the VecEnv interface ---------------------------------------------------------------
+    def close(self) -> None:
+        if not self.closed:
+            self.sim.close()
+            self.closed = True
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        return [self.envs[i].get_wrapper_attr(attr_name) for i in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        for i in self._get_indices(indices):
+            setattr(self.envs[i], attr_name, value)
+
+    def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
+        return [self.envs[i].get_wrapper_attr(method_name)(*method_args, **method_kwargs) for i in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        from stable_baselines3.common.env_util import is_wrapped
+
+        return [is_wrapped(self.envs[i], wrapper_class) for i in self._get_indices(indices)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs
+
+
+def _as_rollout(column: list[tuple], start: np.ndarray) -> dict[str, Any]:
+    """A slot's column of recorded steps in :func:`agents.vecenv.rollout`'s record layout."""
+    keys = ("observations", "actions", "values", "log_probs", "obs", "rewards", "dones", "infos", "reset_infos")
+    rec: dict[str, Any] = {key: [step[k] for step in column] for k, key in enumerate(keys)}
+    rec["start_obs"] = start
+    return rec

@@ -1,0 +1,171 @@
+"""Many automated vehicles in one SUMO simulation: the slots' episodes, the VecEnv face, training with --egos."""
+
+import json
+
+import numpy as np
+import pytest
+from helpers import small_ppo, train_run
+
+from agents import train
+from agents.slots import SlotVecEnv, sent_action
+from agents.vecenv import with_parallel_rollouts
+from sumo_env.errors import ConfigError, UsageError
+from sumo_env.multi import MultiEgoSim, check_egos
+
+THROTTLE = np.array([0.6, 0.0], dtype=np.float32)
+
+
+@pytest.mark.parametrize("bad", [0, -2, 2.5, True, "3", None])
+def test_egos_must_be_a_whole_number_of_vehicles(bad):
+    with pytest.raises(ConfigError, match="egos must be") as err:
+        check_egos(bad)
+    assert "\n" not in str(err.value)
+
+
+def test_more_egos_than_the_entries_hold_is_refused_naming_the_limit():
+    with pytest.raises(ConfigError, match=r"at most \d+"):
+        MultiEgoSim(1000, scenario="tiny")
+    with pytest.raises(ConfigError, match="sumo backend"):
+        MultiEgoSim(2, backend="highway")
+
+
+def _run(sim: MultiEgoSim, steps: int, seed: int) -> list:
+    """(slot, obs, reward, terminated, truncated) of every step, and (slot, obs) of every start."""
+    rng = np.random.default_rng(seed)
+    log = [("start", i, s.obs) for i, s in sim.reset(seed=seed).items()]
+    for _ in range(steps):
+        actions = {i: np.array([rng.uniform(-0.2, 1.0), rng.uniform(-0.2, 0.2)], dtype=np.float32) for i in sim.running}
+        done, started = sim.step(actions)
+        log += [("step", i, s.obs, s.reward, s.terminated, s.truncated) for i, s in done.items()]
+        log += [("start", i, s.obs) for i, s in started.items()]
+    return log
+
+
+def test_four_slots_replay_the_same_transitions_from_the_same_seed_and_episodes_come_and_go():
+    with MultiEgoSim(4, scenario="tiny") as sim:
+        first = _run(sim, 150, seed=11)
+        again = _run(sim, 150, seed=11)
+        other = _run(sim, 150, seed=12)
+    assert len(first) == len(again)
+    for a, b in zip(first, again, strict=True):
+        assert a[:2] == b[:2] and all(np.array_equal(x, y) for x, y in zip(a[2:], b[2:], strict=True))
+    assert any(not np.array_equal(a[2], b[2]) for a, b in zip(first, other, strict=False))
+    ends = [e for e in first if e[0] == "step" and (e[4] or e[5])]
+    starts = [e for e in first if e[0] == "start"]
+    assert len(ends) >= 4 and len(starts) >= 4 + len(ends) - 4  # every slot that ended got a new vehicle (or waits)
+    for i in range(4):  # a slot never acts between its episode's end and its next start
+        events = [e for e in first if e[1] == i]
+        for before, after in zip(events, events[1:], strict=False):
+            if before[0] == "step" and (before[4] or before[5]):
+                assert after[0] == "start"
+
+
+def test_a_finished_vehicle_leaves_the_road_and_its_slot_gets_a_new_one():
+    with MultiEgoSim(2, scenario="tiny") as sim:
+        sim.reset(seed=3)
+        gone = []
+        for _ in range(200):
+            ids = [slot.vid for slot in sim.slots]
+            done, _started = sim.step(dict.fromkeys(sim.running, THROTTLE))
+            gone += [ids[i] for i, s in done.items() if s.terminated or s.truncated]
+            if len(gone) >= 2:
+                break
+        road = set(sim.backend._sim.vehicle.getIDList())
+        assert gone and not road & set(gone)
+        assert all(slot.vid not in gone for slot in sim.slots)  # new ids
+        if sim.running:
+            with pytest.raises(UsageError, match="no action"):
+                sim.step({})
+
+
+def test_slot_vec_env_keeps_subproc_vec_envs_contract_and_marks_idle_rows():
+    venv = SlotVecEnv(3, "tiny")
+    try:
+        venv.seed(4)
+        obs = venv.reset()
+        assert obs.shape == (3, *venv.observation_space.shape) and len(venv.reset_infos) == 3
+        seen_done = seen_idle = False
+        for _ in range(200):
+            obs, rewards, dones, infos = venv.step(np.tile(THROTTLE, (3, 1)))
+            for i in range(3):
+                if dones[i]:
+                    seen_done = True
+                    assert "terminal_observation" in infos[i] and "TimeLimit.truncated" in infos[i]
+                if infos[i].get("idle"):
+                    seen_idle = True
+                    assert rewards[i] == 0 and not dones[i]
+        assert seen_done and seen_idle
+    finally:
+        venv.close()
+
+
+def test_collected_rollouts_leave_idle_steps_out_and_each_column_is_one_slots_steps_in_order():
+    from stable_baselines3 import PPO
+
+    venv = SlotVecEnv(3, "tiny")
+    try:
+        venv.seed(2)
+        model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+        model._last_obs = venv.reset()
+        for _ in range(3):
+            start = model._last_obs.copy()
+            chosen = venv.collect(model.policy, 64)
+            replay = list(reversed(venv._replay))
+            venv.end_replay()
+            assert chosen["observations"].shape[:2] == (64, 3)
+            np.testing.assert_array_equal(chosen["observations"][0], start)
+            for t, (obs, _rewards, _dones, infos, _reset) in enumerate(replay):
+                assert not any(info.get("idle") for info in infos)
+                if t + 1 < 64:  # the next step starts where this one left the slot
+                    np.testing.assert_array_equal(chosen["observations"][t + 1], obs)
+            model._last_obs = replay[-1][0]
+        assert venv.sim.running or venv._open  # episodes went on across rollouts
+    finally:
+        venv.close()
+
+
+def test_each_slot_drives_behind_its_own_safety_layer_and_the_replaced_action_is_what_reaches_sumo():
+    venv = SlotVecEnv(2, "tiny", safety_layer=True)
+    try:
+        venv.seed(1)
+        venv.reset()
+        replaced = 0
+        full = np.tile(np.array([1.0, 0.0], dtype=np.float32), (2, 1))
+        for _ in range(150):
+            expected = {i: sent_action(venv.envs[i], full[i]) for i in venv.sim.running}
+            _obs, _rewards, _dones, infos = venv.step(full)
+            for i, action in expected.items():
+                np.testing.assert_allclose(infos[i]["action"], action)  # what the slot's task scored
+                replaced += bool(infos[i]["safety_replaced"])
+        assert replaced > 0
+        assert venv.get_attr("interventions") == [env.get_wrapper_attr("interventions") for env in venv.envs]
+    finally:
+        venv.close()
+
+
+def test_train_with_four_slots_on_tiny(tmp_path):
+    out = train_run(tmp_path, "ppo", "--egos", "4", "--config", str(small_ppo(tmp_path)), steps=1024)
+    summary = json.loads((out / "training.json").read_text())
+    assert summary["timesteps"] >= 1024
+    assert (out / "model.zip").is_file() and "egos: 4" in (out / "config.yaml").read_text()
+    lines = (out / "monitor.csv").read_text().splitlines()
+    assert len(lines) > 3  # episodes were recorded
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--egos", "0"], "egos must be >= 1"),
+        (["--egos", "2", "--algo", "ddpg"], "off-policy"),
+        (["--egos", "2", "--backend", "highway"], "backend 'highway'"),
+        (["--egos", "2", "--n-envs", "2"], "--n-envs"),
+    ],
+)
+def test_train_refuses_egos_it_cannot_serve_in_one_line(tmp_path, capsys, extra, message):
+    args = ["--scenario", "tiny", "--out", str(tmp_path / "run"), "--no-progress", "--total-timesteps", "64", *extra]
+    if "--algo" not in extra:
+        args += ["--algo", "ppo"]
+    assert train.main(args) != 0
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and "Traceback" not in err
+    assert not (tmp_path / "run").exists()
