@@ -271,7 +271,8 @@ class RunConfig:
     vec_env: str = "hybrid"
     egos: int = 1
     """Automated vehicles per simulation, each a training env of its own (:mod:`agents.slots`; 1: the single-ego
-    env). PPO's ``n_steps`` is per slot, as it is per env."""
+    env). The recipe's ``n_steps`` is then the simulation's rollout, ``n_steps / egos`` per slot, so a recipe
+    updates as often at any ``egos``."""
     checkpoint_freq: int = 20_000
     """Env steps between checkpoints (0: none)."""
     eval_freq: int = 0
@@ -354,6 +355,16 @@ class RunConfig:
         for bad, what in refused:
             if bad:
                 raise ConfigError(f"--egos {self.egos} cannot be combined with {what}")
+        _ = self.slot_steps
+
+    @property
+    def slot_steps(self) -> int:
+        """Rollout steps per slot with ``egos``: the recipe's ``n_steps`` (SB3's default 2048 where it sets none) is
+        the rollout of one simulation, shared by its slots."""
+        n_steps = int(self.hyperparams.get("n_steps", 2048))
+        if n_steps % self.egos:
+            raise ConfigError(f"--egos {self.egos} must divide the rollout's n_steps {n_steps} (each slot collects a share)")
+        return n_steps // self.egos
 
     @functools.cached_property
     def scenario_object(self) -> Scenario:

@@ -152,6 +152,8 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
 
         dim = venv.action_space.shape[0]
         params["action_noise"] = NormalActionNoise(np.zeros(dim), sigma * np.ones(dim))
+    if config.egos > 1:  # the recipe's rollout, shared by the slots: the same update cadence at any --egos
+        params["n_steps"] = config.slot_steps
     try:
         return cls(policy, venv, seed=config.seed, tensorboard_log=str(run_dir / "tb"), device="cpu", verbose=0, **params)
     except (AssertionError, TypeError, ValueError) as exc:  # a combination SB3 refuses (e.g. n_steps x n_envs < 2)

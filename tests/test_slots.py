@@ -159,6 +159,7 @@ def test_train_with_four_slots_on_tiny(tmp_path):
         (["--egos", "2", "--algo", "ddpg"], "off-policy"),
         (["--egos", "2", "--backend", "highway"], "backend 'highway'"),
         (["--egos", "2", "--n-envs", "2"], "--n-envs"),
+        (["--egos", "3"], "must divide the rollout's n_steps"),
     ],
 )
 def test_train_refuses_egos_it_cannot_serve_in_one_line(tmp_path, capsys, extra, message):
