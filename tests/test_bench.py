@@ -15,7 +15,7 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
     out = tmp_path / "bench.json"
     cmd = [sys.executable, "-m", "tools.bench", "--steps", "50", "--repeats", "1", "--resets", "2", "--highway-steps", "10",
            "--render-steps", "10", "--workers", "1", "2", "--vec-steps", "20", "--collect-steps", "128",
-           "--ppo-steps", "256", "--eval-episodes", "1", "--json", str(out)]  # fmt: skip
+           "--ppo-steps", "256", "--eval-episodes", "1", "--egos", "4", "--json", str(out)]  # fmt: skip
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-2000:]
     data = json.loads(out.read_text())
@@ -24,7 +24,8 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
     for key in ("env_to_raw_ratio_default", "reset_ms_median", "ceiling_2_to_1_ratio", "vec_2_to_1_ratio",
                 "hybrid_2_to_1_ratio", "collect_2_parallel_to_1_ratio", "collect_2_parallel_to_independent_ratio",
                 "ppo_sumo_2_to_1_ratio", "ppo_sumo_to_env_ratio", "ppo_sumo_batch256_to_env_ratio", "ppo_sumo_to_stock_ratio",
-                "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s"):  # fmt: skip
+                "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s", "slots_many_to_one_ratio",
+                "slots_ppo_many_to_one_ratio"):  # fmt: skip
         assert figures[key] > 0, key
     assert "| PPO rollout collection" in proc.stdout
     report = tmp_path / "benchmarks.md"

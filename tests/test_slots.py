@@ -170,3 +170,35 @@ def test_train_refuses_egos_it_cannot_serve_in_one_line(tmp_path, capsys, extra,
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err and "Traceback" not in err
     assert not (tmp_path / "run").exists()
+
+
+def test_the_parallel_env_passes_pettingzoos_api_test_and_agents_leave_and_join():
+    pytest.importorskip("pettingzoo")
+    from pettingzoo.test import parallel_api_test
+
+    import sumo_env
+
+    env = sumo_env.parallel_env(egos=3, max_cycles=120, scenario="tiny")
+    try:
+        parallel_api_test(env, num_cycles=120)
+        obs, _infos = env.reset(seed=5)
+        first = set(env.agents)
+        assert len(first) == 3 and set(obs) == first
+        joined = left = 0
+        while env.agents:
+            before = set(env.agents)
+            _obs, rewards, terminated, truncated, _info = env.step({a: THROTTLE for a in env.agents})
+            left += sum(terminated[a] or truncated[a] for a in before)
+            joined += len(set(env.agents) - before)
+            assert set(rewards) >= before
+        assert left >= 3 and joined >= 1 and set(env.possible_agents) >= first
+    finally:
+        env.close()
+
+
+def test_parallel_env_refuses_a_bad_max_cycles_in_one_line():
+    pytest.importorskip("pettingzoo")
+    import sumo_env
+
+    with pytest.raises(ConfigError, match="max_cycles"):
+        sumo_env.parallel_env(egos=2, max_cycles=0, scenario="tiny")

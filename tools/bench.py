@@ -27,6 +27,9 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   the same two envs collecting their rollouts in parallel (agents.vecenv.ParallelRollouts,
   train's path for PPO and TRPO); repeats interleaved, ratios per repeat (target 2 >= 1.7x one),
 * PPO training throughput (env steps per second, updates included) on both backends,
+* many automated vehicles in one SUMO simulation (``--egos`` slots, :mod:`sumo_env.multi`) against the
+  single-ego env, in the same repeats: transitions per second with random actions (resets included), and PPO
+  training with ``train --egos``'s path against 1 env (the same 2048-step rollouts in all),
 * evaluation: wall seconds for 100 test episodes of a 64x64 MLP policy on SUMO on one core
   (a few episodes timed and scaled; target < 60 s).
 
@@ -463,6 +466,83 @@ def bench_ppo(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     }
 
 
+def _random_transitions(scenario: str, steps: int, seed: int, egos: int) -> float:
+    """Transitions per wall-second with random actions, resets included: the single-ego env (``egos`` 0) or
+    ``egos`` slots of one simulation (:class:`sumo_env.multi.MultiEgoSim`; idle slots give none)."""
+    import numpy as np
+
+    from sumo_env.multi import MultiEgoSim
+
+    rng = np.random.default_rng(seed)
+    if not egos:
+        env = gym.make(sumo_env.ENV_ID, scenario=scenario, disable_env_checker=True)
+        try:
+            env.reset(seed=seed)
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+                if terminated or truncated:
+                    env.reset()
+            return steps / (time.perf_counter() - t0)
+        finally:
+            env.close()
+    with MultiEgoSim(egos, scenario=scenario) as sim:
+        sim.reset(seed=seed)
+        n, t0 = 0, time.perf_counter()
+        while n < steps:
+            done, _started = sim.step({i: rng.uniform(-1, 1, 2).astype(np.float32) for i in sim.running})
+            n += len(done)
+        return n / (time.perf_counter() - t0)
+
+
+def _ppo_slots_rate(scenario: str, steps: int, seed: int, egos: int, n_steps: int = 2048, batch_size: int = 256) -> float:
+    """Env steps per second of PPO training (updates included) on ``egos`` slots of one simulation (train
+    --egos), ``n_steps`` a rollout in all, as :func:`_ppo_rate` measures the single-ego env."""
+    from stable_baselines3 import PPO
+
+    from agents.slots import SlotVecEnv
+    from agents.vecenv import with_parallel_rollouts
+
+    venv = SlotVecEnv(egos, scenario)
+    try:
+        venv.seed(seed)
+        model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=n_steps // egos, batch_size=batch_size,
+                                            policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")  # fmt: skip
+        t0 = time.perf_counter()
+        model.learn(steps)
+        return steps / (time.perf_counter() - t0)
+    finally:
+        venv.close()
+
+
+def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str, float]:
+    """Many automated vehicles in one simulation against the single-ego env, in the same repeats (ratios: medians
+    of per-repeat ratios): transitions per second with random actions, and PPO training (2048-step rollouts in
+    all, minibatch 256) with ``egos`` slots against 1 env on train's path."""
+    import torch
+
+    torch.set_num_threads(1)
+    rates: dict[str, list[float]] = {k: [] for k in ("one", "many", "ppo_one", "ppo_many")}
+    for repeat in range(repeats):
+        rates["one"].append(_random_transitions(scenario, steps, repeat, 0))
+        rates["many"].append(_random_transitions(scenario, steps, repeat, egos))
+        rates["ppo_one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=min(steps, 2048), batch_size=256))
+        rates["ppo_many"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=min(steps, 2048)))
+
+    def ratio(a: str, b: str) -> float:
+        return statistics.median(x / y for x, y in zip(rates[a], rates[b], strict=True))
+
+    return {
+        "slots_egos": float(egos),
+        "slots_one_transitions_per_s": statistics.median(rates["one"]),
+        "slots_many_transitions_per_s": statistics.median(rates["many"]),
+        "slots_many_to_one_ratio": ratio("many", "one"),
+        "slots_ppo_one_steps_per_s": statistics.median(rates["ppo_one"]),
+        "slots_ppo_many_steps_per_s": statistics.median(rates["ppo_many"]),
+        "slots_ppo_many_to_one_ratio": ratio("ppo_many", "ppo_one"),
+    }
+
+
 ROWS = [
     ("raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
     ("env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
@@ -514,6 +594,13 @@ ROWS = [
     ("SB3's stock PPO, 1 bare env (reference)", "ppo_sumo_stock_steps_per_s", "env steps/s", ""),
     ("  train's path / stock", "ppo_sumo_to_stock_ratio", "ratio", ""),
     ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
+    ("single-ego env, random actions, resets included", "slots_one_transitions_per_s", "transitions/s", ""),
+    ("K slots in one SUMO simulation (shared traffic), random actions", "slots_many_transitions_per_s", "transitions/s", ""),
+    ("  (K)", "slots_egos", "slots", ""),
+    ("  K slots / single-ego env", "slots_many_to_one_ratio", "ratio", ">= 4"),
+    ("PPO training, 1 env (2048-step rollouts, minibatch 256)", "slots_ppo_one_steps_per_s", "env steps/s", ""),
+    ("PPO training, K slots (train --egos K, same update)", "slots_ppo_many_steps_per_s", "env steps/s", ""),
+    ("  K slots / 1 env", "slots_ppo_many_to_one_ratio", "ratio", ""),
     ("evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
     ("  its env steps per second", "eval_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
@@ -606,6 +693,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--ppo-steps", type=int, default=4096, help="PPO training steps per backend (0: skip)")
     parser.add_argument("--light-demand", type=float, default=0.5, help="demand_scale of the equal-traffic comparison")
     parser.add_argument("--eval-episodes", type=int, default=20, help="test episodes timed for the evaluation figure (0: skip)")
+    parser.add_argument("--egos", type=int, default=8, help="slots of the many-vehicle figures (0: skip; default 8)")
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
@@ -620,6 +708,8 @@ def main(argv: list[str] | None = None) -> int:
         results.update(bench_collect(args.scenario, args.collect_steps, args.repeats))
     if args.ppo_steps:
         results.update(bench_ppo(args.scenario, args.ppo_steps, min(args.repeats, 3)))
+    if args.egos:
+        results.update(bench_slots(args.scenario, max(args.steps, args.ppo_steps), min(args.repeats, 3), args.egos))
     if not args.no_highway:
         results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
         # the same comparison with our inflow thinned to the stock env's vehicle count
