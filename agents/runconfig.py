@@ -272,7 +272,8 @@ class RunConfig:
     egos: int = 1
     """Automated vehicles per simulation, each a training env of its own (:mod:`agents.slots`; 1: the single-ego
     env). The recipe's ``n_steps`` is then the simulation's rollout, ``n_steps / egos`` per slot, so a recipe
-    updates as often at any ``egos``."""
+    updates as often at any ``egos``; with ``n_envs`` > 1, each env is a simulation of ``egos`` slots, in a process
+    of its own (:class:`agents.slots.SlotShards`)."""
     checkpoint_freq: int = 20_000
     """Env steps between checkpoints (0: none)."""
     eval_freq: int = 0
@@ -349,7 +350,6 @@ class RunConfig:
             (self.backend != "sumo", f"backend {self.backend!r} (one controlled vehicle per simulation)"),
             (self.algo not in ON_POLICY, f"--algo {self.algo} (an off-policy learner would store the idle slots' "
                                          "placeholder steps: use ppo or trpo)"),
-            (self.n_envs != 1, "--n-envs > 1 (one simulation per run for now)"),
             (self.pretrain is not None, "a warm start (pretrain: its demonstrations come from the single-ego env)"),
         ]  # fmt: skip
         for bad, what in refused:

@@ -162,9 +162,18 @@ class SlotVecEnv(VecEnv):
         observations (n_steps, n_envs, ...), actions (n_steps, n_envs, dim), values and log_probs (n_steps, n_envs)."""
         import torch as th
 
-        from agents.vecenv import FastPolicy, replay_records
+        from agents.vecenv import replay_records
 
         seed = int(th.randint(0, 2**31 - 1, (1,)).item())  # from the algorithm's seeded torch stream
+        return replay_records(self, self.record(policy, n_steps, seed))
+
+    def record(self, policy: Any, n_steps: int, seed: int) -> list[dict[str, Any]]:
+        """:meth:`collect`'s rollout, one record per slot (:func:`agents.vecenv.rollout`'s layout), actions drawn
+        from a generator seeded with ``seed``."""
+        import torch as th
+
+        from agents.vecenv import FastPolicy
+
         fast = FastPolicy(policy, seed) if FastPolicy.supports(policy) else None
         policy.set_training_mode(False)
         low, high = self.action_space.low, self.action_space.high
@@ -204,7 +213,7 @@ class SlotVecEnv(VecEnv):
                 if record is not None:
                     record[4], record[8] = obs, info  # the auto-reset observation and its reset info
                     self._append(columns, i, record, n_steps)
-        return replay_records(self, [_as_rollout(col, start) for col, start in zip(columns, start_obs, strict=True)])
+        return [_as_rollout(col, start) for col, start in zip(columns, start_obs, strict=True)]
 
     def _append(self, columns: list[list], i: int, record: list, n_steps: int) -> None:
         (columns[i] if len(columns[i]) < n_steps else self._carry[i]).append(tuple(record))
@@ -251,3 +260,217 @@ def _as_rollout(column: list[tuple], start: np.ndarray) -> dict[str, Any]:
     rec: dict[str, Any] = {key: [step[k] for step in column] for k, key in enumerate(keys)}
     rec["start_obs"] = start
     return rec
+
+
+def _shard_worker(conn: Any, egos: int, scenario: Any, env_options: dict, wrappers: dict, rank: int) -> None:
+    """A worker process holding one simulation's :class:`SlotVecEnv` (shard ``rank`` of a :class:`SlotShards`)."""
+    import pickle
+    import signal
+    import traceback
+
+    from agents.envs import _limit_threads, _pin
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the training process's to handle
+    _limit_threads()
+    _pin(rank)
+    try:
+        venv = SlotVecEnv(egos, scenario, env_options, **wrappers)
+    except Exception:  # noqa: BLE001 - reported to the training process
+        conn.send(("error", traceback.format_exc()))
+        return
+    conn.send(("ok", None))
+    while True:
+        try:
+            command, *payload = conn.recv()
+        except (EOFError, OSError):
+            return
+        try:
+            if command == "reset":
+                venv._seeds = [payload[0]] * venv.num_envs
+                result: Any = (venv.reset(), venv.reset_infos)
+            elif command == "record":
+                import torch as th
+
+                n_steps, blob, seed = payload
+                th.set_num_threads(1)
+                result = venv.record(pickle.loads(blob), n_steps, seed)
+            elif command == "step":
+                result = (*venv.step(payload[0]), venv.reset_infos)
+            elif command == "get_attr":
+                result = venv.get_attr(payload[0])
+            elif command == "set_attr":
+                result = venv.set_attr(payload[0], payload[1])
+            elif command == "close":
+                venv.close()
+                conn.send(("ok", None))
+                return
+            else:
+                raise UsageError(f"unknown command {command!r}")
+            conn.send(("ok", result))
+        except Exception:  # noqa: BLE001
+            conn.send(("error", traceback.format_exc()))
+
+
+class SlotShards(VecEnv):
+    """``shards`` simulations of ``egos`` slots each, as one VecEnv of ``shards x egos`` envs: shard 0 in this
+    process, the others in worker processes (one libsumo simulation per process), each pinned to its own CPU as
+    HybridVecEnv's are. PPO/TRPO rollouts run in every shard at once (:meth:`collect`); lock-step steps go to
+    every shard in turn. ``train --egos K --n-envs P`` builds it."""
+
+    def __init__(self, shards: int, egos: int, scenario: Any, env_options: dict[str, Any] | None = None,
+                 start_method: str = "forkserver", **wrappers: Any):  # fmt: skip
+        import multiprocessing as mp
+        import os
+
+        self._affinity = os.sched_getaffinity(0) if hasattr(os, "sched_setaffinity") else None
+        self.local = SlotVecEnv(egos, scenario, env_options, **wrappers)
+        ctx = mp.get_context(start_method if start_method in mp.get_all_start_methods() else None)
+        self.conns, self.processes = [], []
+        try:
+            for rank in range(1, shards):
+                conn, child = ctx.Pipe()
+                process = ctx.Process(target=_shard_worker, args=(child, egos, scenario, dict(env_options or {}),
+                                                                  wrappers, rank), daemon=True)  # fmt: skip
+                process.start()
+                child.close()
+                self.conns.append(conn)
+                self.processes.append(process)
+            for i in range(len(self.conns)):
+                self._receive(i)
+        except BaseException:
+            self.close()
+            raise
+        if self._affinity is not None:
+            os.sched_setaffinity(0, {sorted(self._affinity)[0]})  # shard k pins itself to CPU k
+        self.egos = egos
+        super().__init__(shards * egos, self.local.observation_space, self.local.action_space)
+        self._replay: list[tuple] | None = None
+        self.closed = False
+
+    def _receive(self, i: int, timeout: float | None = None) -> Any:
+        import time
+
+        from agents.vecenv import WORKER_TIMEOUT, WorkerError
+
+        conn, process = self.conns[i], self.processes[i]
+        deadline = time.monotonic() + (timeout or WORKER_TIMEOUT)
+        try:
+            while not conn.poll(0.2):
+                if not process.is_alive():
+                    raise EOFError
+                if time.monotonic() > deadline:
+                    raise WorkerError(f"slot worker {process.pid} did not answer within {timeout or WORKER_TIMEOUT:g} s")
+            status, result = conn.recv()
+        except (EOFError, ConnectionResetError, BrokenPipeError, OSError):
+            process.join(1)
+            raise WorkerError(f"slot worker {process.pid} died (exit code {process.exitcode})") from None
+        if status == "error":
+            raise WorkerError(f"in slot worker {process.pid}: {result}")
+        return result
+
+    def _call(self, *message: Any) -> list[Any]:
+        for conn in self.conns:
+            conn.send(message)
+        return [self._receive(i) for i in range(len(self.conns))]
+
+    def reset(self) -> np.ndarray:
+        seeds = [self._seeds[k * self.egos] if self._seeds else None for k in range(len(self.conns) + 1)]
+        for conn, seed in zip(self.conns, seeds[1:], strict=True):
+            conn.send(("reset", seed))
+        self.local._seeds = [seeds[0]] * self.egos
+        obs = [self.local.reset()]
+        self.reset_infos = list(self.local.reset_infos)
+        for i in range(len(self.conns)):
+            shard_obs, infos = self._receive(i)
+            obs.append(shard_obs)
+            self.reset_infos += infos
+        self._reset_seeds()
+        self._reset_options()
+        return np.concatenate(obs)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions)
+
+    def step_wait(self) -> Any:
+        if self._replay is not None:
+            return self._replay_step()
+        k = self.egos
+        for i, conn in enumerate(self.conns, 1):
+            conn.send(("step", self._actions[i * k : (i + 1) * k]))
+        obs, rewards, dones, infos = self.local.step(self._actions[:k])
+        parts = [(obs, rewards, dones, list(infos), self.local.reset_infos)]
+        parts += [self._receive(i) for i in range(len(self.conns))]
+        self.reset_infos = [info for part in parts for info in part[4]]
+        return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
+                np.concatenate([p[2] for p in parts]), [info for part in parts for info in part[3]])  # fmt: skip
+
+    def collect(self, policy: Any, n_steps: int) -> dict[str, np.ndarray]:
+        """:meth:`SlotVecEnv.collect` in every shard at once: the workers on a copy of the policy."""
+        import pickle
+
+        import torch as th
+
+        from agents.vecenv import WORKER_TIMEOUT, replay_records
+
+        seeds = th.randint(0, 2**31 - 1, (len(self.conns) + 1,)).tolist()
+        blob = pickle.dumps(policy, protocol=pickle.HIGHEST_PROTOCOL)
+        for conn, seed in zip(self.conns, seeds[1:], strict=True):
+            conn.send(("record", n_steps, blob, seed))
+        records = self.local.record(policy, n_steps, seeds[0])
+        for i in range(len(self.conns)):
+            records += self._receive(i, timeout=WORKER_TIMEOUT * (1 + n_steps / 100))
+        return replay_records(self, records)
+
+    def _replay_step(self) -> Any:
+        obs, rewards, dones, infos, reset_infos = self._replay.pop()
+        if not self._replay:
+            self._replay = None
+        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
+        return obs, rewards, dones, infos
+
+    def end_replay(self) -> None:
+        self._replay = None
+
+    def close(self) -> None:
+        import os
+
+        if getattr(self, "closed", False):
+            return
+        for i, conn in enumerate(self.conns):
+            try:
+                conn.send(("close",))
+                self._receive(i, timeout=5.0)
+            except Exception:  # noqa: BLE001 - a dead or frozen worker is killed below
+                pass
+        for process in self.processes:
+            process.join(2)
+            if process.is_alive():
+                process.kill()
+                process.join(2)
+        self.local.close()
+        if self._affinity is not None:
+            os.sched_setaffinity(0, self._affinity)
+        self.closed = True
+
+    def _shard_of(self, indices: Any) -> list[tuple[int, int]]:
+        return [(i // self.egos, i % self.egos) for i in self._get_indices(indices)]
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        values = [self.local.get_attr(attr_name), *self._call("get_attr", attr_name)]
+        return [values[shard][slot] for shard, slot in self._shard_of(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        if indices is not None:
+            raise UsageError("SlotShards.set_attr sets an attribute of every slot (indices=None)")
+        self.local.set_attr(attr_name, value)
+        self._call("set_attr", attr_name, value)
+
+    def env_method(self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any) -> list[Any]:
+        raise UsageError("SlotShards.env_method: call methods on one shard's SlotVecEnv")
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        flags = self.local.env_is_wrapped(wrapper_class)
+        return [flags[slot] for _shard, slot in self._shard_of(indices)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs

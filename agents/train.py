@@ -118,11 +118,14 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     from agents.vecenv import HybridVecEnv, TimedSubprocVecEnv
 
     if config.egos > 1:
-        from agents.slots import SlotVecEnv
+        from agents.slots import SlotShards, SlotVecEnv
 
-        venv = SlotVecEnv(config.egos, config.scenario_object, config.env, safety_layer=config.safety_layer,
-                          objective=config.objective, safety_penalty=config.safety_penalty,
-                          lagrangian=config.lagrangian)  # fmt: skip
+        wrappers = {"safety_layer": config.safety_layer, "objective": config.objective,
+                    "safety_penalty": config.safety_penalty, "lagrangian": config.lagrangian}  # fmt: skip
+        if config.n_envs > 1:
+            venv = SlotShards(config.n_envs, config.egos, config.scenario_object, config.env, **wrappers)
+        else:
+            venv = SlotVecEnv(config.egos, config.scenario_object, config.env, **wrappers)
         venv.seed(seed)
         return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
     n = config.n_envs

@@ -591,9 +591,9 @@ class ParallelRollouts:
         inner = env
         while isinstance(inner, VecMonitor):
             inner = inner.venv
-        from agents.slots import SlotVecEnv
+        from agents.slots import SlotShards, SlotVecEnv
 
-        if (not isinstance(inner, HybridVecEnv | SlotVecEnv) or self.use_sde
+        if (not isinstance(inner, HybridVecEnv | SlotVecEnv | SlotShards) or self.use_sde
                 or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)

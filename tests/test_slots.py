@@ -143,6 +143,32 @@ def test_each_slot_drives_behind_its_own_safety_layer_and_the_replaced_action_is
         venv.close()
 
 
+def test_two_shards_of_slots_collect_in_parallel_with_the_contract_of_one():
+    from stable_baselines3 import PPO
+
+    from agents.slots import SlotShards
+
+    venv = SlotShards(2, 2, "tiny")
+    try:
+        venv.seed(3)
+        obs = venv.reset()
+        assert obs.shape == (4, *venv.observation_space.shape) and len(venv.reset_infos) == 4
+        single = SlotVecEnv(2, "tiny", {"sumo_interface": "traci"})  # this process's libsumo is shard 0's
+        try:
+            single._seeds = [5] * 2  # shard 1's seed: the run's + the index of its first env, as SubprocVecEnv counts
+            np.testing.assert_array_equal(single.reset(), obs[2:])
+        finally:
+            single.close()
+        stepped, rewards, dones, infos = venv.step(np.tile(THROTTLE, (4, 1)))
+        assert stepped.shape == obs.shape and len(infos) == 4
+        model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=32, batch_size=64, seed=0, device="cpu")
+        model.learn(256)
+        assert model.num_timesteps >= 256
+        assert venv.get_attr("render_mode") == [None] * 4
+    finally:
+        venv.close()
+
+
 def test_train_with_four_slots_on_tiny(tmp_path):
     out = train_run(tmp_path, "ppo", "--egos", "4", "--config", str(small_ppo(tmp_path)), steps=1024)
     summary = json.loads((out / "training.json").read_text())
@@ -158,7 +184,6 @@ def test_train_with_four_slots_on_tiny(tmp_path):
         (["--egos", "0"], "egos must be >= 1"),
         (["--egos", "2", "--algo", "ddpg"], "off-policy"),
         (["--egos", "2", "--backend", "highway"], "backend 'highway'"),
-        (["--egos", "2", "--n-envs", "2"], "--n-envs"),
         (["--egos", "3"], "must divide the rollout's n_steps"),
     ],
 )
