@@ -31,7 +31,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from agents.envs import wrap
 from sumo_env.errors import UsageError
-from sumo_env.multi import MultiEgoSim
+from sumo_env.multi import MultiEgoSim, check_egos
 
 #: Wrappers that pass the action on unchanged (their ``step`` only rescores); the safety layer's is its inspection.
 _PASS_THROUGH = ("DrivingScoreReward", "InterventionCost", "LagrangianCost")
@@ -86,7 +86,7 @@ class SlotVecEnv(VecEnv):
     ``reset_infos``, a seed applied at the next :meth:`reset` (the whole simulation's: slot 0's seed)."""
 
     def __init__(self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, **wrappers: Any):
-        self.sim = MultiEgoSim(egos, scenario=scenario, **(env_options or {}))
+        self.sim = MultiEgoSim(check_egos(egos), scenario=scenario, **(env_options or {}))
         self.views = [SlotView(self.sim, i) for i in range(self.sim.egos)]
         self.envs = [wrap(view, **wrappers) for view in self.views]
         super().__init__(self.sim.egos, self.sim.observation_space, self.sim.action_space)

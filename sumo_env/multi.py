@@ -65,12 +65,12 @@ class SlotStart:
     info: dict[str, Any]
 
 
-def check_egos(egos: Any, limit: int | None = None) -> int:
-    """``egos`` checked: a whole number from 1 to ``limit``; a one-line :class:`ConfigError` otherwise."""
+def check_egos(egos: Any, limit: int | None = None, minimum: int = 1) -> int:
+    """``egos`` checked: a whole number from ``minimum`` to ``limit``; a one-line :class:`ConfigError` otherwise."""
     if isinstance(egos, bool) or not isinstance(egos, (int, np.integer)):
-        raise ConfigError(f"egos must be a whole number of automated vehicles (>= 1), got {egos!r}")
-    if egos < 1:
-        raise ConfigError(f"egos must be >= 1, got {egos}")
+        raise ConfigError(f"egos must be a whole number of automated vehicles (>= {minimum}), got {egos!r}")
+    if egos < minimum:
+        raise ConfigError(f"egos must be >= {minimum}, got {egos}")
     if limit is not None and egos > limit:
         raise ConfigError(f"egos={egos} is more than this scenario's entries hold at once (at most {limit})")
     return int(egos)
@@ -81,13 +81,14 @@ class MultiEgoSim:
 
     ``options`` are the env's (:class:`~sumo_env.config.EnvConfig`); the backend is SUMO. Slots are numbered
     0..egos-1; :meth:`reset` begins an episode in every slot, :meth:`step` takes the actions of the running slots.
+    ``egos=0`` runs the human traffic alone (a mixed-autonomy study's baseline).
     """
 
     def __init__(self, egos: int, **options: Any):
         from sumo_env.backends.sumo import SumoBackend
         from sumo_env.backends.sumo.backend import Slot
 
-        egos = check_egos(egos)
+        egos = check_egos(egos, minimum=0)
         config = from_mapping(EnvConfig, {"backend": "sumo", **options})
         if config.backend != "sumo":
             raise ConfigError(f"egos > 1 needs the sumo backend (backend {config.backend!r} has one controlled vehicle)")
@@ -97,7 +98,7 @@ class MultiEgoSim:
         self.backend = SumoBackend(config, config.scenario)
         entries = {entry for entry, _exit in self.backend.ego_pairs}
         try:
-            self.egos = check_egos(egos, EGOS_PER_ENTRY * len(entries))
+            self.egos = check_egos(egos, EGOS_PER_ENTRY * len(entries), minimum=0)
         except ConfigError:
             self.backend.close()
             raise

@@ -179,6 +179,46 @@ def simulator_errors() -> tuple[type[BaseException], ...]:
     return (libsumo.TraCIException, traci.exceptions.TraCIException, traci.exceptions.FatalTraCIError)
 
 
+class TrafficMeter:
+    """What a mixed-autonomy study reads of the whole traffic, split into automated vehicles (AVs: the slots') and
+    human drivers: departures, arrivals and travel times, distance and time driven, and collisions by the kinds of
+    the two vehicles (each pair once, however many steps they overlap)."""
+
+    def __init__(self, step_length: float, start: float):
+        self.step_length = step_length
+        self.start = start
+        self.now = start
+        self.departed: dict[str, float] = {}
+        self.travel: dict[str, list[float]] = {"av": [], "human": []}
+        self.metres = {"av": 0.0, "human": 0.0}
+        self.seconds = {"av": 0.0, "human": 0.0}
+        self.entered = {"av": 0, "human": 0}
+        self.collisions = {"av-av": 0, "av-human": 0, "human-human": 0}
+        self._pairs: set[tuple[str, str]] = set()
+
+    def read(self, sim: Any, avs: set[str]) -> None:
+        """After a simulation step: add what it did."""
+        simulation, vehicle = sim.simulation, sim.vehicle
+        self.now = simulation.getTime()
+        for vid in simulation.getDepartedIDList():
+            self.departed[vid] = self.now
+            self.entered["av" if vid in avs else "human"] += 1
+        for vid in simulation.getArrivedIDList():
+            begun = self.departed.pop(vid, None)
+            if begun is not None:
+                self.travel["av" if vid in avs else "human"].append(self.now - begun)
+        for vid in vehicle.getIDList():
+            kind = "av" if vid in avs else "human"
+            self.metres[kind] += vehicle.getSpeed(vid) * self.step_length
+            self.seconds[kind] += self.step_length
+        for collision in simulation.getCollisions():
+            pair = tuple(sorted((collision.collider, collision.victim)))
+            if pair not in self._pairs:
+                self._pairs.add(pair)
+                kinds = sorted("av" if vid in avs else "human" for vid in pair)
+                self.collisions["-".join(kinds)] += 1
+
+
 class SumoBackend:
     """A :class:`~sumo_env.backends.base.Backend` on SUMO (see module docstring)."""
 
@@ -215,6 +255,9 @@ class SumoBackend:
         self._lane_lengths: dict[str, float] = {}
         self._ego = Slot(EGO)
         self._on_substep: Any = None  # a many-slot step's hook after every simulation step (departures)
+        self.meter: TrafficMeter | None = None
+        """While set (:meth:`start_meter`), every simulation step of the controlled vehicles is measured."""
+        self._av_ids: set[str] = set()  # every controlled vehicle this simulation has had
         """The single-ego env's controlled vehicle (:meth:`reset`, :meth:`step`); many-slot runs have their own."""
         self._type_sizes: dict[str, tuple[float, float]] = {}
         self._renderer: TopDownRenderer | None = None
@@ -442,6 +485,7 @@ class SumoBackend:
             departPos="base",
             departSpeed=str(self.scenario.ego.depart_speed),
         )
+        self._av_ids.add(slot.vid)
         slot.episode = {"entry": entry, "exit": exit_, "route": edges, "simulator_seed": self._seed}
         slot.route_length = sum(self.network.edge_length(e) for e in edges)
         slot.waiting_since = sim.simulation.getTime()
@@ -503,10 +547,17 @@ class SumoBackend:
         """Take a slot's vehicle off the road, its subscriptions first (libsumo's next step fails on a subscription
         of a vehicle removed through it)."""
         vehicle = self._sim.vehicle
+        if self.meter is not None:  # an episode that ends off its route is no trip
+            self.meter.departed.pop(slot.vid, None)
         with contextlib.suppress(*simulator_errors()):
             vehicle.unsubscribeContext(slot.vid, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius)
             vehicle.unsubscribe(slot.vid)
             vehicle.remove(slot.vid)
+
+    def start_meter(self) -> TrafficMeter:
+        """Measure the traffic from now on (every simulation step of :meth:`step_slots`): a mixed-autonomy study."""
+        self.meter = TrafficMeter(self.config.step_length, self._sim.simulation.getTime())
+        return self.meter
 
     def withdraw(self, slot: Slot) -> None:
         """Take a waiting slot's vehicle off the entry it could not enter (the caller spawns it elsewhere)."""
@@ -563,6 +614,8 @@ class SumoBackend:
             sim.simulationStep()
             if self._on_substep is not None:
                 self._on_substep()
+            if self.meter is not None:
+                self.meter.read(sim, self._av_ids)
             self._events(running, frames, speed0, gap, single)
             if single and not running:
                 break
