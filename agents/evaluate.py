@@ -137,7 +137,18 @@ ALGO_SIGNATURES = {"ppo": ("clip_range", "n_epochs"), "trpo": ("cg_max_steps",),
 
 #: Run-config keys that do not change what is trained (which seed, where it is written, how fast it runs) or that
 #: describe a run's target rather than a model (a checkpoint of a run is evaluated at its own steps: model_timesteps).
-NOT_RECIPE = ("seed", "versions", "checkpoint_freq", "eval_freq", "eval_episodes", "n_envs", "vec_env", "total_timesteps", "egos")
+NOT_RECIPE = (
+    "seed",
+    "versions",
+    "checkpoint_freq",
+    "eval_freq",
+    "eval_episodes",
+    "n_envs",
+    "vec_env",
+    "total_timesteps",
+    "egos",
+    "layout",
+)
 
 
 def recipe_id(config: dict[str, Any]) -> str:

@@ -269,6 +269,9 @@ class RunConfig:
     total_timesteps: int = 100_000
     n_envs: int = 1
     vec_env: str = "hybrid"
+    layout: str = "shared"
+    """With ``egos`` > 1, where the slots drive (:data:`sumo_env.multi.LAYOUTS`): "shared" (among the human drivers of
+    one network) or "tiled" (each in its own copy of the network, with the scenario's demand)."""
     egos: int = 1
     """Automated vehicles per simulation, each a training env of its own (:mod:`agents.slots`; 1: the single-ego
     env). The recipe's ``n_steps`` is then the simulation's rollout, ``n_steps / egos`` per slot, so a recipe
@@ -311,6 +314,10 @@ class RunConfig:
             raise ConfigError(f"--total-timesteps must be in [0, {MAX_TIMESTEPS:.0e}], got {self.total_timesteps}")
         if not 1 <= self.n_envs <= MAX_ENVS:
             raise ConfigError(f"--n-envs must be in [1, {MAX_ENVS}], got {self.n_envs}")
+        from sumo_env.multi import LAYOUTS
+
+        if self.layout not in LAYOUTS:
+            raise ConfigError(f"--layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
         if self.egos != 1:
             self._check_egos()
         if self.vec_env not in VEC_ENVS:

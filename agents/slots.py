@@ -85,8 +85,9 @@ class SlotVecEnv(VecEnv):
     auto-reset per slot, ``terminal_observation`` and ``TimeLimit.truncated`` in the info of a done step,
     ``reset_infos``, a seed applied at the next :meth:`reset` (the whole simulation's: slot 0's seed)."""
 
-    def __init__(self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, **wrappers: Any):
-        self.sim = MultiEgoSim(check_egos(egos), scenario=scenario, **(env_options or {}))
+    def __init__(self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, layout: str = "shared",
+                 **wrappers: Any):  # fmt: skip
+        self.sim = MultiEgoSim(check_egos(egos), layout=layout, scenario=scenario, **(env_options or {}))
         self.views = [SlotView(self.sim, i) for i in range(self.sim.egos)]
         self.envs = [wrap(view, **wrappers) for view in self.views]
         super().__init__(self.sim.egos, self.sim.observation_space, self.sim.action_space)
@@ -318,7 +319,8 @@ class SlotShards(VecEnv):
     every shard in turn. ``train --egos K --n-envs P`` builds it."""
 
     def __init__(self, shards: int, egos: int, scenario: Any, env_options: dict[str, Any] | None = None,
-                 start_method: str = "forkserver", **wrappers: Any):  # fmt: skip
+                 start_method: str = "forkserver", layout: str = "shared", **wrappers: Any):  # fmt: skip
+        wrappers = {**wrappers, "layout": layout}
         import multiprocessing as mp
         import os
 

@@ -43,7 +43,8 @@ from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
-DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid", "egos": 1,
+DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
+            "egos": 1, "layout": "shared",
             "total_timesteps": 100_000,
             "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
@@ -63,6 +64,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
     p.add_argument("--egos", type=int, help="automated vehicles per SUMO simulation, each a training env of its own "
                    "(PPO/TRPO; default 1: the single-ego env)")  # fmt: skip
+    p.add_argument("--layout", choices=("shared", "tiled"), help="with --egos: the slots among one network's human "
+                   "drivers (shared, default) or each in its own copy of the network (tiled)")  # fmt: skip
     p.add_argument(
         "--vec-env",
         choices=VEC_ENVS,
@@ -121,7 +124,8 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
         from agents.slots import SlotShards, SlotVecEnv
 
         wrappers = {"safety_layer": config.safety_layer, "objective": config.objective,
-                    "safety_penalty": config.safety_penalty, "lagrangian": config.lagrangian}  # fmt: skip
+                    "safety_penalty": config.safety_penalty, "lagrangian": config.lagrangian,
+                    "layout": config.layout}  # fmt: skip
         if config.n_envs > 1:
             venv = SlotShards(config.n_envs, config.egos, config.scenario_object, config.env, **wrappers)
         else:
@@ -271,7 +275,8 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     config = runconfig.build(
         _value(args, "algo"), _value(args, "backend"), scenario, args.config,
         seed=_value(args, "seed"), total_timesteps=_value(args, "total_timesteps"), n_envs=_value(args, "n_envs"),
-        vec_env=_value(args, "vec_env"), egos=_value(args, "egos"), checkpoint_freq=_value(args, "checkpoint_freq"),
+        vec_env=_value(args, "vec_env"), egos=_value(args, "egos"), layout=_value(args, "layout"),
+        checkpoint_freq=_value(args, "checkpoint_freq"),
         eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"), privileged=args.privileged,
     )  # fmt: skip
     run_dir = args.out if args.out is not None else run_dir_for(config)
@@ -301,7 +306,8 @@ def _clear_run(run_dir: Path) -> None:
 def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
     """``--resume`` continues the run as it was configured: a flag that says otherwise is refused."""
     stored = {"algo": config.algo, "backend": config.backend, "seed": config.seed, "n_envs": config.n_envs,
-              "vec_env": config.vec_env, "egos": config.egos, "checkpoint_freq": config.checkpoint_freq,
+              "vec_env": config.vec_env, "egos": config.egos, "layout": config.layout,
+              "checkpoint_freq": config.checkpoint_freq,
               "eval_freq": config.eval_freq,
               "eval_episodes": config.eval_episodes}  # fmt: skip
     for name, value in stored.items():

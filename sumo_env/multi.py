@@ -34,12 +34,16 @@ from gymnasium import spaces
 from sumo_env import action as action_map
 from sumo_env import observation
 from sumo_env.backends.pool import UNSEEDED_SEED_LIMIT
-from sumo_env.config import EnvConfig, from_mapping
+from sumo_env.config import EnvConfig, from_mapping, replace
 from sumo_env.errors import ConfigError, UsageError
 from sumo_env.task import EpisodeTask
 
-#: The most slots per entry edge of the scenario (``egos`` is refused above ``entries x`` this).
+#: The most slots per entry edge of the scenario in the shared layout (``egos`` is refused above ``entries x`` this).
 EGOS_PER_ENTRY = 4
+#: Where the slots drive: "shared" (among one network's human drivers) or "tiled" (one copy of the network each).
+LAYOUTS = ("shared", "tiled")
+#: The most copies of a network a tiled simulation holds.
+MAX_COPIES = 64
 #: Seconds a slot's new vehicle may wait at its entry before it is spawned at another.
 SPAWN_WAIT = 10.0
 #: Seconds ``reset`` may take to get every slot's first vehicle onto the road.
@@ -65,6 +69,24 @@ class SlotStart:
     info: dict[str, Any]
 
 
+def _tiled(scenario: Any, copies: int) -> Any:
+    """``scenario`` on ``copies`` disconnected copies of its network (:func:`~sumo_env.backends.sumo.network.tile_network`),
+    each with the scenario's own demand and ego routes."""
+    import dataclasses
+    import tempfile
+    from pathlib import Path
+
+    from sumo_env.backends.sumo.network import tile_network
+
+    if scenario.network is None:
+        raise ConfigError(f"scenario {scenario.name} has no SUMO network to tile")
+    if scenario.routes is not None:
+        raise ConfigError(f"scenario {scenario.name} brings its own route file: layout 'tiled' cannot copy its demand")
+    network = tile_network(scenario.network, copies, Path(tempfile.gettempdir()) / "sumo_env_tiled")
+    # the backend draws from every copy's routes; each slot keeps its copy's, within the scenario's own lists
+    return dataclasses.replace(scenario, network=network, ego=dataclasses.replace(scenario.ego, entries=(), exits=()))
+
+
 def check_egos(egos: Any, limit: int | None = None, minimum: int = 1) -> int:
     """``egos`` checked: a whole number from ``minimum`` to ``limit``; a one-line :class:`ConfigError` otherwise."""
     if isinstance(egos, bool) or not isinstance(egos, (int, np.integer)):
@@ -84,24 +106,52 @@ class MultiEgoSim:
     ``egos=0`` runs the human traffic alone (a mixed-autonomy study's baseline).
     """
 
-    def __init__(self, egos: int, **options: Any):
+    def __init__(self, egos: int, layout: str = "shared", **options: Any):
         from sumo_env.backends.sumo import SumoBackend
         from sumo_env.backends.sumo.backend import Slot
 
         egos = check_egos(egos, minimum=0)
+        if layout not in LAYOUTS:
+            raise ConfigError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
         config = from_mapping(EnvConfig, {"backend": "sumo", **options})
         if config.backend != "sumo":
             raise ConfigError(f"egos > 1 needs the sumo backend (backend {config.backend!r} has one controlled vehicle)")
         if config.sumo_gui:
             raise ConfigError("egos > 1 cannot run in sumo-gui (it follows one vehicle): sumo_gui=False")
+        self.layout = layout
+        self.scenario_name = config.scenario.name
+        wanted = config.scenario.ego  # the scenario's own ego routes (a tiled copy keeps them)
+        if layout == "tiled":
+            if egos > MAX_COPIES:
+                raise ConfigError(f"egos={egos} tiled copies: at most {MAX_COPIES} copies of a network in one simulation")
+            config = replace(config, scenario=_tiled(config.scenario, max(egos, 1)))
         self.config = config
         self.backend = SumoBackend(config, config.scenario)
         entries = {entry for entry, _exit in self.backend.ego_pairs}
         try:
-            self.egos = check_egos(egos, EGOS_PER_ENTRY * len(entries), minimum=0)
+            limit = MAX_COPIES if layout == "tiled" else EGOS_PER_ENTRY * len(entries)
+            self.egos = check_egos(egos, limit, minimum=0)
         except ConfigError:
             self.backend.close()
             raise
+        self._pairs = [self.backend.ego_pairs] * self.egos  # the routes each slot's vehicles drive
+        self._references = [self.backend.reference_point] * self.egos
+        if layout == "tiled":  # slot k drives copy k: its routes, its roundabout's centre
+            from sumo_env.backends.sumo.network import TILE_PREFIX
+
+            for k in range(self.egos):
+                prefix = TILE_PREFIX.format(k)
+                self._pairs[k] = [
+                    (a, b) for a, b in self.backend.ego_pairs
+                    if a.startswith(prefix) and b.startswith(prefix)
+                    and (not wanted.entries or a[len(prefix):] in wanted.entries)
+                    and (not wanted.exits or b[len(prefix):] in wanted.exits)
+                ]  # fmt: skip
+                if not self._pairs[k]:
+                    self.backend.close()
+                    raise ConfigError(f"scenario {self.scenario_name}: copy {k} has none of the scenario's ego routes")
+                rings = [r for r in self.backend.network.rings if r.nodes[0].startswith(prefix)]
+                self._references[k] = rings[0].centre if rings else self.backend.reference_point
         self.scenario = self.backend.scenario
         self.reference_point = self.backend.reference_point
         self.observation_space = observation.observation_space(config)
@@ -172,7 +222,7 @@ class MultiEgoSim:
             frame = frames[self.slots[i]]
             reward, terminated, truncated, info = self.tasks[i].score(frame, action)
             info["slot"] = i
-            steps[i] = SlotStep(self._observe(frame), reward, terminated, truncated, info)
+            steps[i] = SlotStep(self._observe(frame, i), reward, terminated, truncated, info)
             if terminated or truncated:
                 self.backend.end_slot(self.slots[i])
                 self._next_vehicle(i)
@@ -182,7 +232,7 @@ class MultiEgoSim:
             info = self.tasks[i].begin(slot.last)
             info.update(slot.episode)
             info["slot"] = i
-            starts[i] = SlotStart(self._observe(slot.last), info)
+            starts[i] = SlotStart(self._observe(slot.last, i), info)
         for i, slot in enumerate(self.slots):
             if slot.waiting_since is not None and self.backend.waited(slot) >= SPAWN_WAIT:
                 self.backend.withdraw(slot)
@@ -195,11 +245,11 @@ class MultiEgoSim:
         self._spawn(i)
 
     def _spawn(self, i: int) -> None:
-        pairs = self.backend.ego_pairs
+        pairs = self._pairs[i]
         self.backend.spawn(self.slots[i], pairs[int(self._rng.integers(len(pairs)))])
 
-    def _observe(self, frame: Any) -> np.ndarray:
-        return observation.observe(frame, self.config, self.reference_point)
+    def _observe(self, frame: Any, i: int) -> np.ndarray:
+        return observation.observe(frame, self.config, self._references[i])
 
     # ------------------------------------------------------------------ life cycle
     def _check_open(self) -> None:

@@ -227,3 +227,25 @@ def test_parallel_env_refuses_a_bad_max_cycles_in_one_line():
 
     with pytest.raises(ConfigError, match="max_cycles"):
         sumo_env.parallel_env(egos=2, max_cycles=0, scenario="tiny")
+
+
+def test_tiled_slots_each_drive_their_own_copy_of_the_network_seen_from_its_centre():
+    with MultiEgoSim(3, layout="tiled", scenario="tiny") as sim:
+        starts = sim.reset(seed=2)
+        for i, start in starts.items():
+            assert start.info["entry"].startswith(f"c{i}_") and start.info["exit"].startswith(f"c{i}_")
+            assert np.all(np.abs(start.obs) <= 1.0)
+        centres = {round(x) for x, _y in sim._references}
+        assert len(centres) == 3  # three copies, three centres
+        first = _run(sim, 60, seed=4)
+        again = _run(sim, 60, seed=4)
+        assert all(a[:2] == b[:2] and np.array_equal(a[2], b[2]) for a, b in zip(first, again, strict=True))
+        single_copy_x = abs(starts[0].obs[0, 1])
+        assert all(abs(s.obs[0, 1]) < 0.9 for s in starts.values()) and single_copy_x < 0.9
+    with pytest.raises(ConfigError, match="layout"):
+        MultiEgoSim(2, layout="grid", scenario="tiny")
+
+
+def test_train_tiled_on_tiny(tmp_path):
+    out = train_run(tmp_path, "ppo", "--egos", "2", "--layout", "tiled", "--config", str(small_ppo(tmp_path)), steps=512)
+    assert (out / "model.zip").is_file() and "layout: tiled" in (out / "config.yaml").read_text()

@@ -231,3 +231,54 @@ def check_routes_file(path: str | Path) -> list[str]:
             )
         types.append(str(vtype.get("id")))
     return types
+
+
+#: Metres between neighbouring copies of a tiled network, beyond the network's own width (far beyond sensing).
+TILE_MARGIN = 500.0
+#: The id prefix of copy ``k`` of a tiled network.
+TILE_PREFIX = "c{}_"
+
+
+def tile_network(path: str | Path, copies: int, folder: str | Path) -> Path:
+    """``copies`` disconnected copies of the network at ``path`` in one file, copy ``k``'s edge and junction ids
+    prefixed ``c<k>_`` and shifted :data:`TILE_MARGIN` m past the one before it along x; netconvert rebuilds each
+    copy's junctions as it built the original's. Made once per network and count (kept in ``folder``)."""
+    import hashlib
+    import os
+    import tempfile
+
+    import sumo as sumo_wheel
+
+    path = Path(path)
+    key = hashlib.sha1(path.read_bytes() + str(copies).encode()).hexdigest()[:16]
+    out = Path(folder) / f"tiled-{key}.net.xml"
+    if out.is_file():
+        return out
+    (xmin, _), (xmax, _) = sumolib.net.readNet(str(path)).getBBoxXY()
+    spacing = (xmax - xmin) + TILE_MARGIN
+    netconvert = str(Path(sumo_wheel.SUMO_HOME) / "bin" / "netconvert")
+    env = {**os.environ, "SUMO_HOME": str(sumo_wheel.SUMO_HOME)}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=out.parent) as tmp:
+        parts = []
+        for k in range(copies):
+            part = Path(tmp) / f"copy{k}.net.xml"
+            _netconvert([netconvert, "-s", str(path), "--prefix", TILE_PREFIX.format(k), "--offset.x", f"{k * spacing:.2f}",
+                         "-o", str(part)], env, path)  # fmt: skip
+            parts.append(str(part))
+        merged = Path(tmp) / "tiled.net.xml"
+        _netconvert([netconvert, "-s", ",".join(parts), "-o", str(merged)], env, path)
+        os.replace(merged, out)
+    return out
+
+
+def _netconvert(args: list[str], env: dict[str, str], source: Path) -> None:
+    import subprocess
+
+    try:
+        done = subprocess.run([*args, "--no-warnings", "true"], capture_output=True, text=True, env=env, timeout=300,
+                              check=False)  # fmt: skip
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise ScenarioError(f"network {source}: netconvert could not tile it ({_one_line(exc)})") from exc
+    if done.returncode != 0:
+        raise ScenarioError(f"network {source}: netconvert could not tile it: {_one_line(Exception(done.stderr[-300:]))}")
