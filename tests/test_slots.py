@@ -249,3 +249,22 @@ def test_tiled_slots_each_drive_their_own_copy_of_the_network_seen_from_its_cent
 def test_train_tiled_on_tiny(tmp_path):
     out = train_run(tmp_path, "ppo", "--egos", "2", "--layout", "tiled", "--config", str(small_ppo(tmp_path)), steps=512)
     assert (out / "model.zip").is_file() and "layout: tiled" in (out / "config.yaml").read_text()
+
+
+def test_a_slots_vehicle_starts_its_episode_at_the_depart_speed_as_the_single_ego_does():
+    import gymnasium as gym
+
+    import sumo_env
+
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny")
+    try:
+        _obs, info = env.reset(seed=1)
+        single = info["speed"]
+    finally:
+        env.close()
+    with MultiEgoSim(3, scenario="tiny") as sim:
+        speeds = [s.info["speed"] for s in sim.reset(seed=1).values()]
+        for _ in range(60):
+            _done, started = sim.step(dict.fromkeys(sim.running, np.array([-0.3, 0.0], dtype=np.float32)))
+            speeds += [s.info["speed"] for s in started.values()]
+    assert speeds and all(s == pytest.approx(single) for s in speeds)

@@ -490,21 +490,26 @@ class SumoBackend:
         slot.route_length = sum(self.network.edge_length(e) for e in edges)
         slot.waiting_since = sim.simulation.getTime()
 
+    def _take_over(self, vid: str) -> None:
+        """The controller's speed and lane-change modes for vehicle ``vid`` (SUMO's own checks off, unless asked)."""
+        vehicle = self._sim.vehicle
+        if self.config.autopilot:  # SUMO drives the ego like one of its human drivers
+            vehicle.setSpeedMode(vid, SPEED_MODE_SAFE)
+            vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_AUTOPILOT)
+            for setter, value in (("setAccel", 2.6), ("setDecel", 4.5), ("setEmergencyDecel", 9.0)):
+                getattr(vehicle, setter)(vid, value)  # SUMO's passenger-car defaults, as its humans have
+        else:
+            safety = self.config.sumo_safety
+            vehicle.setSpeedMode(vid, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
+            vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+
     def _begin(self, slot: Slot) -> None:
         """The slot's vehicle has entered: hand it to the controller and take its first frame."""
         sim = self._sim
         vid = slot.vid
         slot.t0 = slot.waiting_since if slot.waiting_since is not None else sim.simulation.getTime()  # the wait counts
         slot.waiting_since = None
-        if self.config.autopilot:  # SUMO drives the ego like one of its human drivers
-            sim.vehicle.setSpeedMode(vid, SPEED_MODE_SAFE)
-            sim.vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_AUTOPILOT)
-            for setter, value in (("setAccel", 2.6), ("setDecel", 4.5), ("setEmergencyDecel", 9.0)):
-                getattr(sim.vehicle, setter)(vid, value)  # SUMO's passenger-car defaults, as its humans have
-        else:
-            safety = self.config.sumo_safety
-            sim.vehicle.setSpeedMode(vid, SPEED_MODE_SAFE if safety else SPEED_MODE_UNSAFE)
-            sim.vehicle.setLaneChangeMode(vid, LANE_CHANGE_MODE_SAFE if safety else LANE_CHANGE_MODE_UNSAFE)
+        self._take_over(vid)
         if self.config.sumo_gui:
             sim.gui.trackVehicle("View #0", vid)
             sim.gui.setZoom("View #0", 800)
@@ -571,12 +576,22 @@ class SumoBackend:
 
     def step_slots(self, commands: dict[Slot, Command], waiting: list[Slot]) -> tuple[dict[Slot, Frame], list[Slot]]:
         """One control period of a many-slot simulation: (the frame of each commanded slot, the ``waiting`` slots
-        whose vehicle entered: their first frame is ``slot.last``). Until then a waiting vehicle is SUMO's to drive,
-        as any car entering the road; its controller takes it over at the end of the period it entered in."""
+        whose vehicle entered: their first frame is ``slot.last``). A vehicle that enters keeps its depart speed (in
+        the controller's modes) for the rest of the period it entered in, as the single-ego env's ego starts; its
+        episode begins at the end of that period."""
         entered = {slot.vid: slot for slot in waiting}
         departed: set[str] = set()
+
+        def hold() -> None:
+            for vid in self._sim.simulation.getDepartedIDList():
+                if vid in entered:
+                    departed.add(vid)
+                    self._take_over(vid)
+                    if not self.config.autopilot:
+                        self._sim.vehicle.setSpeed(vid, self._sim.vehicle.getSpeed(vid))
+
         if entered:
-            self._on_substep = lambda: departed.update(self._sim.simulation.getDepartedIDList())
+            self._on_substep = hold
         try:
             frames = self._advance(commands)
         finally:
