@@ -11,9 +11,10 @@ and the traffic never restarts while the slots' episodes come and go:
   a random entry, bound for a random exit (the scenario's ego routes), with a new SUMO id.
 * **Idle slots.** The new vehicle enters when a gap allows (SUMO's insertion), at the earliest in the next
   simulation step, and until it does the slot is *idle*: it takes no action, has no observation, reward or done,
-  and :meth:`MultiEgoSim.step` reports nothing for it. A vehicle that enters is SUMO's to drive for the rest of
-  the control period it entered in; the slot's episode begins at the end of that period (its reset
-  observation). A vehicle that waits :data:`SPAWN_WAIT` seconds is taken off its entry and spawned at another.
+  and :meth:`MultiEgoSim.step` reports nothing for it. A vehicle that enters keeps its depart speed for the rest
+  of the control period it entered in (as the single-ego env's ego starts); the slot's episode begins at the end
+  of that period (its reset observation). A vehicle that waits :data:`SPAWN_WAIT` seconds is taken off its entry
+  and spawned again on a route drawn anew.
 * **Fidelity.** An AV sees the other AVs as it sees any vehicle; an AV-AV collision ends both episodes, fault
   decided for each vehicle by the single-ego rule (:func:`sumo_env.frame.collision_at_fault`).
 * **Seeding.** ``reset(seed)`` restarts SUMO with ``seed`` and draws every route from a generator seeded with it:
