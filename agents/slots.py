@@ -15,9 +15,11 @@ SB3 expects), so the idle steps between them appear nowhere. Each slot's record 
 a slot whose column is full before the others' keeps driving, and those steps open its next rollout's column
 (taken with the previous policy: PPO's ratio is to the policy that acted, as its clipping expects).
 
-The lock-step ``step_async``/``step_wait`` (SB3's own collection, other algorithms) returns a placeholder row for
-an idle slot (zero observation, reward 0, not done, ``info["idle"] = True``): a learner that stored those would
-learn from them, so ``train`` refuses ``--egos`` > 1 for DDPG.
+The lock-step ``step_async``/``step_wait`` (SB3's own collection, other algorithms) cannot wait for a slot's
+next vehicle: a done row carries its terminal observation (also in ``info["terminal_observation"]``), the slot's
+rows until its next episode starts are placeholders (zero observation, reward 0, not done, ``info["idle"]``), and
+the row of the step it starts in holds the new episode's first observation (``info["started"]``). A learner that
+stored those rows would learn from them, so ``train`` refuses ``--egos`` > 1 for DDPG.
 """
 
 from __future__ import annotations
