@@ -268,3 +268,11 @@ def test_a_slots_vehicle_starts_its_episode_at_the_depart_speed_as_the_single_eg
             _done, started = sim.step(dict.fromkeys(sim.running, np.array([-0.3, 0.0], dtype=np.float32)))
             speeds += [s.info["speed"] for s in started.values()]
     assert speeds and all(s == pytest.approx(single) for s in speeds)
+
+
+def test_a_many_slot_run_resumes_as_configured_and_refuses_another_k(tmp_path, capsys):
+    out = train_run(tmp_path, "ppo", "--egos", "2", "--config", str(small_ppo(tmp_path)), steps=256)
+    assert train.main(["--resume", str(out), "--total-timesteps", "512", "--no-progress"]) == 0
+    assert json.loads((out / "training.json").read_text())["timesteps"] >= 512
+    assert train.main(["--resume", str(out), "--egos", "4", "--total-timesteps", "768", "--no-progress"]) != 0
+    assert "--egos 4 contradicts the run's 2" in capsys.readouterr().err
