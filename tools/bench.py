@@ -27,9 +27,9 @@ Figures (each the median of ``--repeats`` runs, on the same scenario and traffic
   the same two envs collecting their rollouts in parallel (agents.vecenv.ParallelRollouts,
   train's path for PPO and TRPO); repeats interleaved, ratios per repeat (target 2 >= 1.7x one),
 * PPO training throughput (env steps per second, updates included) on both backends,
-* many automated vehicles in one SUMO simulation (``--egos`` slots, :mod:`sumo_env.multi`) against the
-  single-ego env, in the same repeats: transitions per second with random actions (resets included), and PPO
-  training with ``train --egos``'s path against 1 env (the same 2048-step rollouts in all),
+* many automated vehicles in one SUMO simulation (``--egos`` slots, :mod:`sumo_env.multi`, shared and tiled)
+  against the single-ego env, in the same repeats: transitions per second with random actions (resets
+  included), and PPO training with ``train --egos``'s path against 1 env (the same rollout length in all),
 * evaluation: wall seconds for 100 test episodes of a 64x64 MLP policy on SUMO on one core
   (a few episodes timed and scaled; target < 60 s).
 
@@ -466,9 +466,9 @@ def bench_ppo(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     }
 
 
-def _random_transitions(scenario: str, steps: int, seed: int, egos: int) -> float:
+def _random_transitions(scenario: str, steps: int, seed: int, egos: int, layout: str = "shared") -> float:
     """Transitions per wall-second with random actions, resets included: the single-ego env (``egos`` 0) or
-    ``egos`` slots of one simulation (:class:`sumo_env.multi.MultiEgoSim`; idle slots give none)."""
+    ``egos`` slots of one simulation in ``layout`` (:class:`sumo_env.multi.MultiEgoSim`; idle slots give none)."""
     import numpy as np
 
     from sumo_env.multi import MultiEgoSim
@@ -486,7 +486,7 @@ def _random_transitions(scenario: str, steps: int, seed: int, egos: int) -> floa
             return steps / (time.perf_counter() - t0)
         finally:
             env.close()
-    with MultiEgoSim(egos, scenario=scenario) as sim:
+    with MultiEgoSim(egos, layout=layout, scenario=scenario) as sim:
         sim.reset(seed=seed)
         n, t0 = 0, time.perf_counter()
         while n < steps:
@@ -495,7 +495,9 @@ def _random_transitions(scenario: str, steps: int, seed: int, egos: int) -> floa
         return n / (time.perf_counter() - t0)
 
 
-def _ppo_slots_rate(scenario: str, steps: int, seed: int, egos: int, n_steps: int = 2048, batch_size: int = 256) -> float:
+def _ppo_slots_rate(
+    scenario: str, steps: int, seed: int, egos: int, n_steps: int = 2048, batch_size: int = 256, layout: str = "shared"
+) -> float:
     """Env steps per second of PPO training (updates included) on ``egos`` slots of one simulation (train
     --egos), ``n_steps`` a rollout in all, as :func:`_ppo_rate` measures the single-ego env."""
     from stable_baselines3 import PPO
@@ -503,7 +505,7 @@ def _ppo_slots_rate(scenario: str, steps: int, seed: int, egos: int, n_steps: in
     from agents.slots import SlotVecEnv
     from agents.vecenv import with_parallel_rollouts
 
-    venv = SlotVecEnv(egos, scenario)
+    venv = SlotVecEnv(egos, scenario, layout=layout)
     try:
         venv.seed(seed)
         model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=n_steps // egos, batch_size=batch_size,
@@ -522,12 +524,15 @@ def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str,
     import torch
 
     torch.set_num_threads(1)
-    rates: dict[str, list[float]] = {k: [] for k in ("one", "many", "ppo_one", "ppo_many")}
+    rates: dict[str, list[float]] = {k: [] for k in ("one", "many", "tiled", "ppo_one", "ppo_many", "ppo_tiled")}
+    rollout = min(steps, 2048) // egos * egos
     for repeat in range(repeats):
         rates["one"].append(_random_transitions(scenario, steps, repeat, 0))
         rates["many"].append(_random_transitions(scenario, steps, repeat, egos))
-        rates["ppo_one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=min(steps, 2048), batch_size=256))
-        rates["ppo_many"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=min(steps, 2048)))
+        rates["tiled"].append(_random_transitions(scenario, steps, repeat, egos, layout="tiled"))
+        rates["ppo_one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=rollout, batch_size=256))
+        rates["ppo_many"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=rollout))
+        rates["ppo_tiled"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=rollout, layout="tiled"))
 
     def ratio(a: str, b: str) -> float:
         return statistics.median(x / y for x, y in zip(rates[a], rates[b], strict=True))
@@ -540,6 +545,10 @@ def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str,
         "slots_ppo_one_steps_per_s": statistics.median(rates["ppo_one"]),
         "slots_ppo_many_steps_per_s": statistics.median(rates["ppo_many"]),
         "slots_ppo_many_to_one_ratio": ratio("ppo_many", "ppo_one"),
+        "slots_tiled_transitions_per_s": statistics.median(rates["tiled"]),
+        "slots_tiled_to_one_ratio": ratio("tiled", "one"),
+        "slots_ppo_tiled_steps_per_s": statistics.median(rates["ppo_tiled"]),
+        "slots_ppo_tiled_to_one_ratio": ratio("ppo_tiled", "ppo_one"),
     }
 
 
@@ -598,9 +607,13 @@ ROWS = [
     ("K slots in one SUMO simulation (shared traffic), random actions", "slots_many_transitions_per_s", "transitions/s", ""),
     ("  (K)", "slots_egos", "slots", ""),
     ("  K slots / single-ego env", "slots_many_to_one_ratio", "ratio", ">= 4"),
+    ("K slots, tiled (one copy of the network each), random actions", "slots_tiled_transitions_per_s", "transitions/s", ""),
+    ("  tiled / single-ego env", "slots_tiled_to_one_ratio", "ratio", ">= 2"),
     ("PPO training, 1 env (2048-step rollouts, minibatch 256)", "slots_ppo_one_steps_per_s", "env steps/s", ""),
-    ("PPO training, K slots (train --egos K, same update)", "slots_ppo_many_steps_per_s", "env steps/s", ""),
-    ("  K slots / 1 env", "slots_ppo_many_to_one_ratio", "ratio", ""),
+    ("PPO training, K shared slots (train --egos K, same update)", "slots_ppo_many_steps_per_s", "env steps/s", ""),
+    ("  K shared slots / 1 env", "slots_ppo_many_to_one_ratio", "ratio", ""),
+    ("PPO training, K tiled slots (train --egos K --layout tiled)", "slots_ppo_tiled_steps_per_s", "env steps/s", ""),
+    ("  K tiled slots / 1 env", "slots_ppo_tiled_to_one_ratio", "ratio", ""),
     ("evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
     ("  its env steps per second", "eval_steps_per_s", "steps/s", ""),
     ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
