@@ -276,3 +276,21 @@ def test_a_many_slot_run_resumes_as_configured_and_refuses_another_k(tmp_path, c
     assert json.loads((out / "training.json").read_text())["timesteps"] >= 512
     assert train.main(["--resume", str(out), "--egos", "4", "--total-timesteps", "768", "--no-progress"]) != 0
     assert "--egos 4 contradicts the run's 2" in capsys.readouterr().err
+
+
+def test_a_tiled_network_holds_faithful_copies_of_the_original(tmp_path):
+    from sumo_env.backends.sumo.network import RoundaboutNetwork, tile_network
+    from sumo_env.scenarios import load_scenario
+
+    original = load_scenario("roundabout").network
+    tiled = RoundaboutNetwork(tile_network(original, 3, tmp_path))
+    base = RoundaboutNetwork(original)
+    assert len(tiled.rings) == 3 and len(tiled.od_pairs) == 3 * len(base.od_pairs)
+    for edge in base.net.getEdges():
+        for k in range(3):
+            copy = tiled.net.getEdge(f"c{k}_{edge.getID()}")
+            assert copy.getLength() == pytest.approx(edge.getLength(), abs=0.01)
+            assert copy.getLaneNumber() == edge.getLaneNumber() and copy.getSpeed() == edge.getSpeed()
+    assert len(tiled.yield_links) == 3 * len(base.yield_links)  # the right of way of every junction, copied
+    centres = sorted(r.centre[0] for r in tiled.rings)
+    assert min(b - a for a, b in zip(centres, centres[1:], strict=False)) > 2 * 60.0  # beyond sensing of each other
