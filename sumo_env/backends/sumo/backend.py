@@ -254,11 +254,11 @@ class SumoBackend:
         self._lane_cache: dict[str, tuple[float, float]] = {}
         self._lane_lengths: dict[str, float] = {}
         self._ego = Slot(EGO)
+        """The single-ego env's controlled vehicle (:meth:`reset`, :meth:`step`); many-slot runs have their own."""
         self._on_substep: Any = None  # a many-slot step's hook after every simulation step (departures)
         self.meter: TrafficMeter | None = None
-        """While set (:meth:`start_meter`), every simulation step of the controlled vehicles is measured."""
-        self._av_ids: set[str] = set()  # every controlled vehicle this simulation has had
-        """The single-ego env's controlled vehicle (:meth:`reset`, :meth:`step`); many-slot runs have their own."""
+        """While set (:meth:`start_meter`), every simulation step of the traffic is measured."""
+        self._av_ids: set[str] = set()  # every controlled vehicle this simulation has had (the meter's AVs)
         self._type_sizes: dict[str, tuple[float, float]] = {}
         self._renderer: TopDownRenderer | None = None
         self._crashed_humans: set[str] = set()
