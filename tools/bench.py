@@ -382,9 +382,8 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     return results
 
 
-def _ppo_rate(
-    backend: str, scenario: str, steps: int, n_envs: int, seed: int, n_steps: int = 512, batch_size: int = 64, stock: bool = False
-) -> float:
+def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int, n_steps: int = 512, batch_size: int = 64,
+              stock: bool = False, warm: bool = False) -> float:  # fmt: skip
     """Env steps per second of ``steps`` of PPO training (updates included), the way ``train`` runs
     it: HybridVecEnv (env 0 in this process) with parallel rollouts, for 1 env too, ``n_steps``
     env steps a rollout in all; ``stock``: SB3's own PPO on the bare env (1 env), for reference."""
@@ -400,11 +399,22 @@ def _ppo_rate(
     try:
         model = cls("MlpPolicy", env, n_steps=n_steps // n_envs, batch_size=batch_size, policy_kwargs={"net_arch": [64, 64]},
                     seed=seed, device="cpu")  # fmt: skip
-        t0 = time.perf_counter()
-        model.learn(steps)
-        return steps / (time.perf_counter() - t0)
+        return _timed_learn(model, steps, n_steps, warm)
     finally:
         env.close()
+
+
+def _timed_learn(model: Any, steps: int, rollout: int, warm: bool) -> float:
+    """Env steps per second of ``model.learn(steps)``; ``warm``: after one untimed rollout (the first reset's
+    warm-up of the traffic, and of every copy of a tiled network, is then outside the timing)."""
+    if warm:
+        model.learn(rollout)
+        t0 = time.perf_counter()
+        model.learn(steps, reset_num_timesteps=False)
+    else:
+        t0 = time.perf_counter()
+        model.learn(steps)
+    return steps / (time.perf_counter() - t0)
 
 
 def _env_rate(backend: str, scenario: str, steps: int, seed: int) -> float:
@@ -510,9 +520,7 @@ def _ppo_slots_rate(
         venv.seed(seed)
         model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=n_steps // egos, batch_size=batch_size,
                                             policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")  # fmt: skip
-        t0 = time.perf_counter()
-        model.learn(steps)
-        return steps / (time.perf_counter() - t0)
+        return _timed_learn(model, steps, n_steps, warm=True)
     finally:
         venv.close()
 
@@ -520,7 +528,7 @@ def _ppo_slots_rate(
 def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str, float]:
     """Many automated vehicles in one simulation against the single-ego env, in the same repeats (ratios: medians
     of per-repeat ratios): transitions per second with random actions, and PPO training (2048-step rollouts in
-    all, minibatch 256) with ``egos`` slots against 1 env on train's path."""
+    all, minibatch 256, timed after one rollout) with ``egos`` slots against 1 env on train's path."""
     import torch
 
     torch.set_num_threads(1)
@@ -530,7 +538,7 @@ def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str,
         rates["one"].append(_random_transitions(scenario, steps, repeat, 0))
         rates["many"].append(_random_transitions(scenario, steps, repeat, egos))
         rates["tiled"].append(_random_transitions(scenario, steps, repeat, egos, layout="tiled"))
-        rates["ppo_one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=rollout, batch_size=256))
+        rates["ppo_one"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, n_steps=rollout, batch_size=256, warm=True))
         rates["ppo_many"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=rollout))
         rates["ppo_tiled"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=rollout, layout="tiled"))
 
