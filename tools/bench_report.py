@@ -41,6 +41,11 @@ NOTES = """\
   so with 2 envs the update's share grows: a larger minibatch (teacher.yml's 256) scales better.
 * **Rendering off costs nothing**: `render_mode="rgb_array"` without `render()` calls runs at
   about the rate of `render_mode=None`.
+* **K slots** (`train --egos K`, `docs/many-vehicles.md`): K automated vehicles in one SUMO
+  simulation against the single-ego env, random actions (resets included) and PPO (timed after
+  one rollout, so the first warm-up of K network copies is outside). Shared slots move fewer
+  vehicles per AV (faster, a different task); tiled copies move the single-ego task's vehicles
+  for each AV, so SUMO's share of a transition stays and the gain is small.
 """
 
 
