@@ -32,6 +32,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from agents.envs import wrap
+from agents.vecenv import RecordedReplay
 from sumo_env.errors import UsageError
 from sumo_env.multi import MultiEgoSim, check_egos
 
@@ -80,7 +81,7 @@ def sent_action(env: gym.Env, action: np.ndarray) -> np.ndarray:
     return action
 
 
-class SlotVecEnv(VecEnv):
+class SlotVecEnv(RecordedReplay, VecEnv):
     """One :class:`~sumo_env.multi.MultiEgoSim` as an SB3 VecEnv, a slot per env (module docstring).
 
     ``env_options`` are the env's; ``wrappers`` the keywords of :func:`agents.envs.wrap`. SubprocVecEnv's contract:
@@ -221,17 +222,6 @@ class SlotVecEnv(VecEnv):
     def _append(self, columns: list[list], i: int, record: list, n_steps: int) -> None:
         (columns[i] if len(columns[i]) < n_steps else self._carry[i]).append(tuple(record))
 
-    def _replay_step(self) -> Any:
-        obs, rewards, dones, infos, reset_infos = self._replay.pop()
-        if not self._replay:
-            self._replay = None
-        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
-        return obs, rewards, dones, infos
-
-    def end_replay(self) -> None:
-        """Drop the recorded steps not handed out (collection stopped early)."""
-        self._replay = None
-
     # -- the rest of the VecEnv interface ---------------------------------------------------------------
     def close(self) -> None:
         if not self.closed:
@@ -259,8 +249,8 @@ class SlotVecEnv(VecEnv):
 
 def _as_rollout(column: list[tuple], start: np.ndarray) -> dict[str, Any]:
     """A slot's column of recorded steps in :func:`agents.vecenv.rollout`'s record layout."""
-    keys = ("observations", "actions", "values", "log_probs", "obs", "rewards", "dones", "infos", "reset_infos")
-    rec: dict[str, Any] = {key: [step[k] for step in column] for k, key in enumerate(keys)}
+    keys = (None, "actions", "values", "log_probs", "obs", "rewards", "dones", "infos", "reset_infos")  # [0]: obs before
+    rec: dict[str, Any] = {key: [step[k] for step in column] for k, key in enumerate(keys) if key is not None}
     rec["start_obs"] = start
     return rec
 
@@ -314,7 +304,7 @@ def _shard_worker(conn: Any, egos: int, scenario: Any, env_options: dict, wrappe
             conn.send(("error", traceback.format_exc()))
 
 
-class SlotShards(VecEnv):
+class SlotShards(RecordedReplay, VecEnv):
     """``shards`` simulations of ``egos`` slots each, as one VecEnv of ``shards x egos`` envs: shard 0 in this
     process, the others in worker processes (one libsumo simulation per process), each pinned to its own CPU as
     HybridVecEnv's are. PPO/TRPO rollouts run in every shard at once (:meth:`collect`); lock-step steps go to
@@ -424,16 +414,6 @@ class SlotShards(VecEnv):
         for i in range(len(self.conns)):
             records += self._receive(i, timeout=WORKER_TIMEOUT * (1 + n_steps / 100))
         return replay_records(self, records)
-
-    def _replay_step(self) -> Any:
-        obs, rewards, dones, infos, reset_infos = self._replay.pop()
-        if not self._replay:
-            self._replay = None
-        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
-        return obs, rewards, dones, infos
-
-    def end_replay(self) -> None:
-        self._replay = None
 
     def close(self) -> None:
         import os

@@ -396,7 +396,27 @@ def _unwrap(payload: tuple, pid: int) -> tuple:
     return payload
 
 
-class HybridVecEnv(VecEnv):
+class RecordedReplay:
+    """Mixin for a VecEnv whose ``collect`` runs whole rollouts and leaves them in ``self._replay``
+    (:func:`replay_records`): step_wait then hands them out, one recorded step at a time
+    (:class:`ParallelRollouts` drives it). HybridVecEnv and the many-slot envs of :mod:`agents.slots`."""
+
+    _replay: list[tuple] | None
+    reset_infos: list[dict]
+
+    def _replay_step(self) -> Any:
+        obs, rewards, dones, infos, reset_infos = self._replay.pop()
+        if not self._replay:
+            self._replay = None
+        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
+        return obs, rewards, dones, infos
+
+    def end_replay(self) -> None:
+        """Drop the recorded steps not handed out (collection stopped early)."""
+        self._replay = None
+
+
+class HybridVecEnv(RecordedReplay, VecEnv):
     """``n`` envs: ``env_fns[0]`` in this process, the rest in shared-memory workers (module docstring)."""
 
     def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], pin: bool = True, start_method: str = "forkserver"):
@@ -488,17 +508,6 @@ class HybridVecEnv(VecEnv):
             raise RuntimeError("HybridVecEnv.collect: a rollout ended early")
         return replay_records(self, records)
 
-    def _replay_step(self) -> Any:
-        obs, rewards, dones, infos, reset_infos = self._replay.pop()
-        if not self._replay:
-            self._replay = None
-        self.reset_infos = [new if done else old for new, old, done in zip(reset_infos, self.reset_infos, dones, strict=True)]
-        return obs, rewards, dones, infos
-
-    def end_replay(self) -> None:
-        """Drop the recorded steps not handed out (collection stopped early)."""
-        self._replay = None
-
     def close(self) -> None:
         if self.closed:
             return
@@ -571,8 +580,9 @@ def replay_records(venv: Any, records: list[dict[str, Any]]) -> dict[str, np.nda
 
 
 class ParallelRollouts:
-    """Mixin for SB3 on-policy algorithms (PPO, TRPO): on a :class:`HybridVecEnv` (under a
-    VecMonitor at most), each rollout runs in every env at once instead of in lock-step.
+    """Mixin for SB3 on-policy algorithms (PPO, TRPO): on a :class:`HybridVecEnv` or another
+    :class:`RecordedReplay` env (under a VecMonitor at most), each rollout runs in every env at once
+    instead of in lock-step.
 
     The policy does not change during a rollout, so each env can run its ``n_steps`` on its
     own with a copy of it. Lock-step stepping waits at every step for the slowest env (SUMO
@@ -591,9 +601,7 @@ class ParallelRollouts:
         inner = env
         while isinstance(inner, VecMonitor):
             inner = inner.venv
-        from agents.slots import SlotShards, SlotVecEnv
-
-        if (not isinstance(inner, HybridVecEnv | SlotVecEnv | SlotShards) or self.use_sde
+        if (not isinstance(inner, RecordedReplay) or self.use_sde
                 or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)

@@ -154,7 +154,6 @@ class MultiEgoSim:
                 rings = [r for r in self.backend.network.rings if r.nodes[0].startswith(prefix)]
                 self._references[k] = rings[0].centre if rings else self.backend.reference_point
         self.scenario = self.backend.scenario
-        self.reference_point = self.backend.reference_point
         self.observation_space = observation.observation_space(config)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         max_time = config.max_episode_time if config.max_episode_time is not None else self.scenario.episode.max_time

@@ -57,6 +57,11 @@ import sumo_env
 from sumo_env.controllers import LaneFollower
 
 
+def _median_ratio(a: list[float], b: list[float]) -> float:
+    """The median of the per-repeat ratios a / b (figures measured side by side, repeat by repeat)."""
+    return statistics.median(x / y for x, y in zip(a, b, strict=True))
+
+
 def _timed_steps(
     env: gym.Env, seed: int, steps: int, policy: Any = None, render: bool = False, probe: Any = None
 ) -> tuple[float, list[float]]:
@@ -317,7 +322,7 @@ def bench_ceiling(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     return {
         "ceiling_1_process_steps_per_s": statistics.median(alone),
         "ceiling_2_processes_steps_per_s": statistics.median(pair),
-        "ceiling_2_to_1_ratio": statistics.median(b / a for a, b in zip(alone, pair, strict=True)),
+        "ceiling_2_to_1_ratio": _median_ratio(pair, alone),
     }
 
 
@@ -375,7 +380,7 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
         rates["2_independent"].append(sum(_in_processes(_independent_collect, halves)))
     results = {f"collect_{kind}_steps_per_s": statistics.median(r) for kind, r in rates.items()}
     for kind in ("2_lockstep", "2_parallel", "2_independent"):
-        results[f"collect_{kind}_to_1_ratio"] = statistics.median(a / b for a, b in zip(rates[kind], rates["1_env"], strict=True))
+        results[f"collect_{kind}_to_1_ratio"] = _median_ratio(rates[kind], rates["1_env"])
     results["collect_2_parallel_to_independent_ratio"] = statistics.median(
         a / b for a, b in zip(rates["2_parallel"], rates["2_independent"], strict=True)
     )
@@ -458,7 +463,7 @@ def bench_ppo(scenario: str, steps: int, repeats: int) -> dict[str, float]:
         rates["stock"].append(_ppo_rate("sumo", scenario, steps, 1, repeat, stock=True))
 
     def ratio(a: str, b: str) -> float:
-        return statistics.median(x / y for x, y in zip(rates[a], rates[b], strict=True))
+        return _median_ratio(rates[a], rates[b])
 
     return {
         "ppo_env_alone_steps_per_s": statistics.median(rates["env"]),
@@ -543,7 +548,7 @@ def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str,
         rates["ppo_tiled"].append(_ppo_slots_rate(scenario, steps, repeat, egos, n_steps=rollout, layout="tiled"))
 
     def ratio(a: str, b: str) -> float:
-        return statistics.median(x / y for x, y in zip(rates[a], rates[b], strict=True))
+        return _median_ratio(rates[a], rates[b])
 
     return {
         "slots_egos": float(egos),

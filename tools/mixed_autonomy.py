@@ -73,25 +73,28 @@ def avs_for(share: float, demand: float, crossing: float) -> int:
     return max(1, round(share * demand * crossing / 3600.0))
 
 
-def run_share(share: float, driver: _Driver, scenario: str, env_options: dict[str, Any], seconds: float,
-              seed: int, crossing: float | None = None) -> dict[str, Any]:  # fmt: skip
-    """One share's figures (module docstring); ``crossing``: the trip time K is sized with (default: the estimate)."""
+def demand_of(scenario: str, env_options: dict[str, Any]) -> tuple[float, float]:
+    """(the scenario's human demand in vehicles per hour, the free-flow crossing time of its AV routes plus
+    :data:`ENTRY_SECONDS`): read once from the network, before any share runs."""
     from sumo_env.multi import MultiEgoSim
 
-    probe = MultiEgoSim(0, scenario=scenario, **env_options)
-    try:
-        backend = probe.backend
-        traffic = probe.scenario.traffic
-        base = float(env_options.get("demand_scale", 1.0))
-        demand = traffic.vehicles_per_hour * base * len(backend.network.od_pairs)
-        routes = [sum(backend.network.edge_length(e) for e in backend.network.route(a, b)) for a, b in backend.ego_pairs]
-        limit = float(np.mean([lane.getSpeed() for edge in backend.network.net.getEdges() for lane in edge.getLanes()]))
-        if crossing is None:
-            crossing = float(np.mean(routes)) / limit + ENTRY_SECONDS
-    finally:
-        probe.close()
-    if probe.scenario.routes is not None:
-        raise ConfigError(f"scenario {probe.scenario.name} brings its own route file: its demand cannot be shared out")
+    with MultiEgoSim(0, scenario=scenario, **env_options) as probe:
+        if probe.scenario.routes is not None:
+            raise ConfigError(f"scenario {probe.scenario.name} brings its own route file: its demand cannot be shared out")
+        network = probe.backend.network
+        demand = probe.scenario.traffic.vehicles_per_hour * probe.config.demand_scale * len(network.od_pairs)
+        routes = [sum(network.edge_length(e) for e in network.route(a, b)) for a, b in probe.backend.ego_pairs]
+        limit = float(np.mean([lane.getSpeed() for edge in network.net.getEdges() for lane in edge.getLanes()]))
+    return demand, float(np.mean(routes)) / limit + ENTRY_SECONDS
+
+
+def run_share(share: float, driver: _Driver, scenario: str, env_options: dict[str, Any], seconds: float,
+              seed: int, demand: float, crossing: float) -> dict[str, Any]:  # fmt: skip
+    """One share's figures (module docstring): ``demand`` vehicles per hour in all, AV fleets sized at ``crossing``
+    seconds a trip."""
+    from sumo_env.multi import MultiEgoSim
+
+    base = float(env_options.get("demand_scale", 1.0))
     egos = avs_for(share, demand, crossing)
     options = {**env_options, "demand_scale": base * (1.0 - share)}
     started = time.perf_counter()
@@ -239,9 +242,9 @@ def _main(args: argparse.Namespace) -> None:
         raise ConfigError(f"--out {args.out} is a file")
     driver, options, label = _driver(args)
     rows: list[dict[str, Any]] = []
-    crossing = None
+    demand, crossing = demand_of(args.scenario, options)
     for share in sorted(args.shares):
-        row = run_share(share, driver, args.scenario, options, args.seconds, args.seed, crossing)
+        row = run_share(share, driver, args.scenario, options, args.seconds, args.seed, demand, crossing)
         if share == 0 and row["human_travel_time_s"]:  # the humans' own crossing time sizes the AV fleets
             crossing = row["human_travel_time_s"]
         rows.append(row)
