@@ -4,7 +4,12 @@ The problem is ``max E[return]`` subject to ``E[cost per episode] <= cost_limit`
 cost of a step is the number of safety events in it: an at-fault collision
 (:func:`sumo_env.frame.collision_at_fault`) and a right-of-way violation
 (:func:`sumo_env.frame.right_of_way_violation`), the events the evaluation's safety rate
-counts. Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the
+counts, and optionally a **near miss** (``near_miss_cost`` > 0): the step on which the ego, moving,
+comes under ``near_miss_ttc`` seconds to collision (``info["ttc"]``) from above, weighted
+``near_miss_cost``; one near miss per approach, whether or not a collision follows. Near misses
+are the traffic-conflict technique's surrogate of a collision (Hayward 1972): many more
+episodes show one than end in a crash, so the cost reaches the car-following errors (closing
+on the car ahead too fast) that a collision-only cost signals rarely. Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the
 policy with ``lambda`` fixed, and minimised in ``lambda >= 0`` by gradient steps, the way
 PPO-Lagrangian does it (Ray, Achiam & Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's
 ``PPOLag``):
@@ -28,6 +33,7 @@ penalty is as large as the budget needs instead of fixed by hand. Evaluation nev
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,6 +44,7 @@ import numpy as np
 from agents.atomic import write_text
 from sumo_env.config import check_types
 from sumo_env.errors import ConfigError
+from sumo_env.frame import STANDING_SPEED
 
 HISTORY_FILE = "lagrangian.json"
 #: DDPG and the like collect a step per rollout: their multiplier steps once per this many env steps instead (PPO's
@@ -59,6 +66,10 @@ class LagrangianConfig:
     """Reward units one event costs at multiplier 1."""
     max_multiplier: float = 100.0
     """An upper bound on the multiplier (a policy that cannot meet the budget must not blow the reward up)."""
+    near_miss_cost: float = 0.0
+    """The cost of a near miss in events (0: near misses cost nothing)."""
+    near_miss_ttc: float = 1.5
+    """A near miss: the moving ego's TTC falls below this (s); the driving score's TTC bound by default."""
 
     def __post_init__(self) -> None:
         check_types(self, "lagrangian")
@@ -72,6 +83,11 @@ class LagrangianConfig:
                 f"lagrangian: cost_scale must be in (0, 1e4] and max_multiplier in [multiplier_init, 1e4], got "
                 f"{self.cost_scale}, {self.max_multiplier}"
             )
+        if not 0 <= self.near_miss_cost <= 10 or not 0 < self.near_miss_ttc <= 10:
+            raise ConfigError(
+                "lagrangian: near_miss_cost must be in [0, 10] and near_miss_ttc in (0, 10] s, got "
+                f"{self.near_miss_cost}, {self.near_miss_ttc}"
+            )
 
 
 def step_cost(info: dict[str, Any]) -> float:
@@ -84,6 +100,13 @@ def step_cost(info: dict[str, Any]) -> float:
     return cost
 
 
+def near_miss(info: dict[str, Any], ttc: float) -> bool:
+    """Whether the step's ``info`` is close to a collision: the moving ego's TTC under ``ttc`` s (a collision step is
+    not: it is an event of its own)."""
+    return (not info.get("collided") and float(info.get("ttc", math.inf)) < ttc
+            and float(info.get("speed", 0.0)) >= STANDING_SPEED)  # fmt: skip
+
+
 class LagrangianCost(gym.Wrapper):
     """Training reward minus ``multiplier * cost_scale * cost``; ``info["cost"]`` is the step's cost."""
 
@@ -91,10 +114,22 @@ class LagrangianCost(gym.Wrapper):
         super().__init__(env)
         self.cost_scale = config.cost_scale
         self.multiplier = config.multiplier_init if multiplier is None else float(multiplier)
+        self.near_miss_cost, self.near_miss_ttc = config.near_miss_cost, config.near_miss_ttc
+        self._close = False
+
+    def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        self._close = False
+        return self.env.reset(**kwargs)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         obs, reward, terminated, truncated, info = self.env.step(action)
         cost = step_cost(info)
+        if self.near_miss_cost > 0:
+            close = near_miss(info, self.near_miss_ttc)
+            if close and not self._close:
+                cost += self.near_miss_cost
+                info["near_miss"] = True
+            self._close = close
         info["cost"] = cost
         return obs, float(reward) - self.multiplier * self.cost_scale * cost, terminated, truncated, info
 

@@ -40,9 +40,58 @@ def test_the_reward_is_charged_the_multiplier_times_the_scale_per_event():
     assert env.step(np.zeros(2, np.float32))[1] == pytest.approx(1.0)
 
 
+class _Approach(gym.Env):
+    """An ego closing on a car ahead: TTC per step from ``ttcs`` at 5 m/s, the last step a collision if ``crash``."""
+
+    observation_space = gym.spaces.Box(-1, 1, (1,))
+    action_space = gym.spaces.Box(-1, 1, (2,))
+
+    def __init__(self, ttcs, crash=False, speed=5.0):
+        self.ttcs, self.crash, self.speed = ttcs, crash, speed
+
+    def reset(self, *, seed=None, options=None):
+        self.t = 0
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action):
+        ttc = self.ttcs[self.t]
+        self.t += 1
+        end = self.t == len(self.ttcs)
+        collided = self.crash and end
+        info = {"collided": collided, "collision_at_fault": True if collided else None, "ttc": 0.0 if collided else ttc,
+                "speed": self.speed}  # fmt: skip
+        return np.zeros(1, np.float32), 0.0, end, False, info
+
+
+def _costs(env):
+    env.reset()
+    costs, done = [], False
+    while not done:
+        *_head, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+        costs.append(info["cost"])
+        done = terminated or truncated
+    return costs
+
+
+def test_a_near_miss_costs_once_per_approach_and_only_when_asked():
+    config = LagrangianConfig(near_miss_cost=0.5, near_miss_ttc=1.5)
+    # under the bound for three steps, back above it, under it again: two approaches, two near misses
+    assert _costs(LagrangianCost(_Approach([5.0, 1.4, 1.0, 1.2, 3.0, 1.0, 4.0]), config)) == [0, 0.5, 0, 0, 0, 0.5, 0]
+    # an approach that ends in a collision: the near miss, then the collision
+    assert _costs(LagrangianCost(_Approach([3.0, 1.0, 0.5], crash=True), config)) == [0, 0.5, 1.0]
+    # a standing ego that a car closes on is not the one nearly colliding
+    assert _costs(LagrangianCost(_Approach([1.0, 0.5], speed=0.2), config)) == [0, 0]
+    # a new episode starts clear: an approach under way at the end of the last one does not carry over
+    env = LagrangianCost(_Approach([1.0, 1.0]), config)
+    assert _costs(env) == [0.5, 0] and _costs(env) == [0.5, 0]
+    # off by default: the collision-and-violation cost of before
+    assert _costs(LagrangianCost(_Approach([3.0, 1.0, 0.5], crash=True), LagrangianConfig())) == [0, 0, 1.0]
+
+
 @pytest.mark.parametrize(
     "content, match",
-    [("lagrangian: {cost_limit: -1}\n", "cost_limit"), ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
+    [("lagrangian: {cost_limit: -1}\n", "cost_limit"), ("lagrangian: {near_miss_cost: -1}\n", "near_miss_cost"),
+     ("lagrangian: {near_miss_ttc: 0}\n", "near_miss_ttc"), ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
      ("lagrangian: {budget: 1}\n", "unknown option lagrangian.budget"), ("lagrangian: {cost_scale: .nan}\n", "finite")],
 )  # fmt: skip
 def test_bad_lagrangian_sections_are_one_line_errors(tmp_path, content, match):
