@@ -9,10 +9,11 @@ comes under ``near_miss_ttc`` seconds to collision (``info["ttc"]``) from above,
 ``near_miss_cost``; one near miss per approach, whether or not a collision follows. Near misses
 are the traffic-conflict technique's surrogate of a collision (Hayward 1972): many more
 episodes show one than end in a crash, so the cost reaches the car-following errors (closing
-on the car ahead too fast) that a collision-only cost signals rarely. Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the
-policy with ``lambda`` fixed, and minimised in ``lambda >= 0`` by gradient steps, the way
-PPO-Lagrangian does it (Ray, Achiam & Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's
-``PPOLag``):
+on the car ahead too fast) that a collision-only cost signals rarely.
+
+Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the policy with ``lambda``
+fixed, and minimised in ``lambda >= 0`` by gradient steps, the way PPO-Lagrangian does it (Ray, Achiam &
+Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's ``PPOLag``):
 
 * every step the training reward becomes ``r - lambda * cost_scale * cost``
   (:class:`LagrangianCost`, the outermost env wrapper, so that it works the same in the
