@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import hashlib
 import itertools
 import json
 import sys
@@ -57,15 +58,17 @@ def load_grid(path: Path) -> dict[str, Any]:
     if not isinstance(grid, dict):
         raise ConfigError(f"sweep file {path}: grid must be a mapping of grid keys to lists, got {grid!r}")
     for key, values in grid.items():
-        if not (key == "algo" or key.startswith(GRID_PREFIXES[1:])):
+        if not isinstance(key, str) or not (key == "algo" or key.startswith(GRID_PREFIXES[1:])):
             raise ConfigError(
                 f"sweep file {path}: grid key {key!r} must be 'algo', 'hyperparams.NAME', 'env.NAME' or 'pretrain.NAME'"
             )
         if not isinstance(values, list) or not values:
             raise ConfigError(f"sweep file {path}: grid key {key!r} needs a non-empty list of values")
     seeds = data.get("seeds", [0])
-    if not isinstance(seeds, list) or not all(isinstance(s, int) for s in seeds):
-        raise ConfigError(f"sweep file {path}: seeds must be a list of integers")
+    if not isinstance(seeds, list) or not seeds or not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
+        raise ConfigError(f"sweep file {path}: seeds must be a non-empty list of integers, got {seeds!r}")
+    if len(set(seeds)) < len(seeds):
+        raise ConfigError(f"sweep file {path}: seeds lists a seed twice ({seeds}): each seed is one trial")
     for key, default, low in (("total_timesteps", 100_000, 0), ("episodes", 50, 1)):
         value = data.get(key, default)
         if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -125,6 +128,16 @@ def check_trials(grid: dict[str, Any], configs: list[dict[str, Any]]) -> None:
                                 total_timesteps=grid["total_timesteps"])  # fmt: skip
             except SumoEnvError as exc:
                 raise ConfigError(f"sweep: configuration {config['name']} (seed {seed}): {exc}") from exc
+
+
+def trial_key(config: dict[str, Any], seed: int, grid: dict[str, Any]) -> str:
+    """A trial's key, from what it trains and tests (its train --config content, backend, scenario, budget, test
+    episodes) and its seed, not from its place in the grid: after the grid changes, ``--resume`` runs exactly the
+    trials whose content is new and reuses the ones recorded with the same content."""
+    content = {"config": _config_file(config), "backend": grid["backend"], "scenario": grid["scenario"],
+               "total_timesteps": grid["total_timesteps"], "episodes": grid["episodes"]}  # fmt: skip
+    digest = hashlib.sha256(json.dumps(content, sort_keys=True, default=str).encode()).hexdigest()[:12]
+    return f"{digest}-s{seed}"
 
 
 def _config_file(trial: dict[str, Any]) -> dict[str, Any]:
@@ -205,12 +218,18 @@ def sweep(
     if records and not resume:
         raise ConfigError(f"sweep folder {out} holds results already: continue it with --resume, or choose a new --out")
     trials = [
-        {**c, "key": f"{i:02d}-s{seed}", "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"],
+        {**c, "key": trial_key(c, seed, grid), "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"],
          "total_timesteps": grid["total_timesteps"], "episodes": grid["episodes"],
-         "out": str(out / "trials" / f"{i:02d}-s{seed}")}
-        for i, c in enumerate(configs) for seed in grid["seeds"]
+         "out": str(out / "trials" / trial_key(c, seed, grid))}
+        for c in configs for seed in grid["seeds"]
     ]  # fmt: skip
+    if len({t["key"] for t in trials}) < len(trials):
+        raise ConfigError("sweep: two grid points train the same configuration (a grid key lists a value twice?)")
     pending = [t for t in trials if t["key"] not in records]
+    stale = len(set(records) - {t["key"] for t in trials})
+    if stale:
+        print(f"sweep: {stale} recorded trial(s) of {out} are not in this grid any more; the tables leave them out",
+              file=sys.stderr)  # fmt: skip
     interrupted = False
     if pending:
         out.mkdir(parents=True, exist_ok=True)

@@ -19,9 +19,12 @@ def test_grid_expansion_and_bad_grids(tmp_path):
     grid_file.write_text("grid:\n  learning_rate: [1]\n")
     with pytest.raises(ConfigError, match="'learning_rate' must be"):
         sweep.load_grid(grid_file)
-    grid_file.write_text("seeds: 3\n")
-    with pytest.raises(ConfigError, match="seeds must be a list"):
-        sweep.load_grid(grid_file)
+    for content, match in [("seeds: 3\n", "seeds must be a non-empty list"), ("seeds: []\n", "non-empty list"),
+                           ("seeds: [0, 0]\n", "a seed twice"), ("grid:\n  1: [2]\n", "grid key 1 must be"),
+                           ("grid:\n  null: [2]\n", "grid key None must be")]:  # fmt: skip
+        grid_file.write_text(content)
+        with pytest.raises(ConfigError, match=match):
+            sweep.load_grid(grid_file)
     grid_file.write_text("trials: 3\n")
     with pytest.raises(ConfigError, match="unknown key.*trials"):
         sweep.load_grid(grid_file)
@@ -109,4 +112,30 @@ def test_an_interrupted_sweep_keeps_its_finished_trials_and_resumes(tmp_path):
     assert sweep.main([str(grid_file), "--out", str(out)]) == 2  # no silent overwrite
     assert sweep.main([str(grid_file), "--out", str(out), "--resume", "--num-cpus", "1"]) == 0
     keys = [json.loads(line)["key"] for line in (out / "trials.jsonl").read_text().splitlines()]
-    assert sorted(keys) == ["00-s0", "00-s1", "00-s2", "00-s3"]  # each trial once: the finished ones were not rerun
+    grid = sweep.load_grid(grid_file)
+    assert sorted(keys) == sorted(sweep.trial_key(sweep.configurations(grid)[0], s, grid) for s in range(4))  # each once
+
+
+def test_trial_keys_follow_the_content_not_the_place_in_the_grid(tmp_path):
+    grid_file = tmp_path / "g.yml"
+    grid_file.write_text("seeds: [0, 1]\ngrid:\n  hyperparams.learning_rate: [0.001, 0.01]\n")
+    grid = sweep.load_grid(grid_file)
+    before = {c["name"]: sweep.trial_key(c, 0, grid) for c in sweep.configurations(grid)}
+    grid_file.write_text("seeds: [0, 1]\ngrid:\n  hyperparams.learning_rate: [0.0003, 0.01, 0.001]\n")  # a new point first
+    grid = sweep.load_grid(grid_file)
+    after = {c["name"]: sweep.trial_key(c, 0, grid) for c in sweep.configurations(grid)}
+    assert after["hyperparams.learning_rate=0.001"] == before["hyperparams.learning_rate=0.001"]
+    assert after["hyperparams.learning_rate=0.01"] == before["hyperparams.learning_rate=0.01"]
+    assert after["hyperparams.learning_rate=0.0003"] not in before.values()
+    config = sweep.configurations(grid)[0]
+    assert sweep.trial_key(config, 0, grid) != sweep.trial_key(config, 1, grid)
+    grid_file.write_text("total_timesteps: 5000\nseeds: [0, 1]\ngrid:\n  hyperparams.learning_rate: [0.001]\n")
+    longer = sweep.load_grid(grid_file)  # another budget is another trial
+    assert sweep.trial_key(sweep.configurations(longer)[0], 0, longer) != before["hyperparams.learning_rate=0.001"]
+
+
+def test_a_grid_that_lists_a_value_twice_is_refused(tmp_path):
+    grid_file = tmp_path / "g.yml"
+    grid_file.write_text("scenario: tiny\nseeds: [0]\ngrid:\n  hyperparams.learning_rate: [0.001, 0.001]\n")
+    with pytest.raises(ConfigError, match="same configuration"):
+        sweep.sweep(grid_file, tmp_path / "out")
