@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m pip install --quiet --upgrade pip
 	# CPU build of PyTorch first: a plain 'torch' would pull a multi-GB CUDA build
 	$(PY) -m pip install --quiet torch==2.13.0 -c constraints.txt
-	$(PY) -m pip install --quiet -e ".[dev,highway,sweep,multiagent]" -c constraints.txt
+	$(PY) -m pip install --quiet -e ".[dev,highway,sweep,multiagent,video]" -c constraints.txt
 	touch $(STAMP)
 
 demo: $(STAMP)
