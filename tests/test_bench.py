@@ -25,8 +25,12 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
                 "hybrid_2_to_1_ratio", "collect_2_parallel_to_1_ratio", "collect_2_parallel_to_independent_ratio",
                 "ppo_sumo_2_to_1_ratio", "ppo_sumo_to_env_ratio", "ppo_sumo_batch256_to_env_ratio", "ppo_sumo_to_stock_ratio",
                 "ppo_highway_steps_per_s", "highway_to_stock_ratio", "eval_100_episodes_s", "slots_many_to_one_ratio",
-                "slots_ppo_many_to_one_ratio", "slots_tiled_to_one_ratio", "slots_ppo_tiled_to_one_ratio"):  # fmt: skip
+                "slots_ppo_many_to_one_ratio", "slots_tiled_to_one_ratio", "slots_ppo_tiled_to_one_ratio",
+                "libsumo_to_traci_ratio"):  # fmt: skip
         assert figures[key] > 0, key
+    from tools.bench import ROWS
+
+    assert not [key for _label, key, *_rest in ROWS if key not in figures]  # a row whose figure nothing produced
     assert "| PPO rollout collection" in proc.stdout
     report = tmp_path / "benchmarks.md"
     assert subprocess.run([sys.executable, "-m", "tools.bench_report", str(out), "--out", str(report)], cwd=ROOT).returncode == 0

@@ -144,11 +144,22 @@ def bench_sumo(scenario: str, steps: int, repeats: int, resets: int) -> dict[str
 
 
 def bench_traci(scenario: str, steps: int, repeats: int) -> dict[str, float]:
-    """The env's step rate through traci (socket) instead of libsumo, same scenario and driver."""
-    env = gym.make(sumo_env.ENV_ID, scenario=scenario, sumo_interface="traci", disable_env_checker=True)
-    rates = [_timed_steps(env, seed, steps)[0] for seed in range(repeats)]
-    env.close()
-    return {"env_traci_steps_per_s": statistics.median(rates)}
+    """The env's step rate through traci (socket) against libsumo, side by side: each repeat runs the same seed and
+    driver through both, one after the other, and the figure is the median of the per-repeat ratios, so a machine
+    that is busier in one phase of the benchmark than in another does not decide it."""
+    traci = gym.make(sumo_env.ENV_ID, scenario=scenario, sumo_interface="traci", disable_env_checker=True)
+    libsumo = gym.make(sumo_env.ENV_ID, scenario=scenario, disable_env_checker=True)
+    rates: dict[str, list[float]] = {"traci": [], "libsumo": []}
+    try:
+        for seed in range(repeats):
+            rates["traci"].append(_timed_steps(traci, seed, steps)[0])
+            rates["libsumo"].append(_timed_steps(libsumo, seed, steps)[0])
+    finally:
+        traci.close()
+        libsumo.close()
+    return {"env_traci_steps_per_s": statistics.median(rates["traci"]),
+            "env_libsumo_beside_traci_steps_per_s": statistics.median(rates["libsumo"]),
+            "libsumo_to_traci_ratio": _median_ratio(rates["libsumo"], rates["traci"])}  # fmt: skip
 
 
 def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float = 1.0) -> dict[str, float]:
@@ -573,6 +584,8 @@ ROWS = [
     ("env, control period 0.1 s (1 sim step per env step)", "env_sim_steps_per_s_strict", "sim steps/s", ""),
     ("env / raw, 1 sim step per env step", "env_to_raw_ratio_strict", "ratio", ""),
     ("env step via traci, default control period", "env_traci_steps_per_s", "env steps/s", ""),
+    ("  the same seeds via libsumo, side by side", "env_libsumo_beside_traci_steps_per_s", "env steps/s", ""),
+    ("  libsumo / traci (per-repeat ratio)", "libsumo_to_traci_ratio", "ratio", ""),
     ("env step via libsumo, default control period", "env_steps_per_s_default", "env steps/s", ""),
     ("reset (restore state + insert ego)", "reset_ms_median", "ms", "< 10"),
     ("seeded reset (restart SUMO + warm-up)", "seeded_reset_ms_median", "ms", ""),
