@@ -13,12 +13,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from agents import compare, evaluate, train
+from agents import algorithms, compare, evaluate, train
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="demo", description=__doc__.splitlines()[0])
-    p.add_argument("--algo", default="ppo", choices=("ppo", "trpo", "ddpg"), help="algorithm (default ppo)")
+    p.add_argument("--algo", default="ppo", choices=algorithms.names(), help="algorithm (default ppo)")
     p.add_argument("--scenario", default="roundabout", help="scenario (default roundabout)")
     p.add_argument("--timesteps", type=int, default=8192, help="env steps of the short training (default 8192)")
     p.add_argument("--episodes", type=int, default=10, help="test episodes after training (default 10)")

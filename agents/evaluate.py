@@ -42,12 +42,12 @@ from typing import Any
 
 import numpy as np
 
-from agents import runconfig, safety, seeds
+from agents import algorithms, runconfig, safety, seeds
 from agents.ahp import load_weights
 from agents.atomic import model_data, saved_steps, write_text
 from agents.envs import make_env
 from agents.metrics import EpisodeRecorder, aggregate, markdown_table, records_as_dicts
-from agents.runconfig import ALGOS, algorithm_class
+from agents.runconfig import algorithm_class
 from sumo_env.backends import BACKENDS
 from sumo_env.cli import one_line, run_cli
 from sumo_env.config import privileged_options
@@ -72,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--privileged", action="store_true",
                    help="allow a model whose run config lets SUMO drive or protect the ego (sumo_safety, autopilot); "
                    "its result is marked privileged")  # fmt: skip
-    p.add_argument("--algo", choices=ALGOS, help="algorithm of a bare model .zip (read from config.yaml otherwise)")
+    p.add_argument("--algo", choices=algorithms.names(), help="algorithm of a bare model .zip (read from config.yaml otherwise)")
     p.add_argument("--backend", choices=BACKENDS, help="default: the run's backend")
     p.add_argument("--scenario", help="default: the run's scenario")
     p.add_argument("--episodes", type=int, default=100, help="test episodes per family (default 100)")
@@ -130,11 +130,6 @@ def load_model(model_path: Path, algo: str, env: Any) -> Any:
     return model
 
 
-#: Hyperparameters only one algorithm saves in its zip's ``data``: what tells a PPO zip from a TRPO one (SB3 would
-#: load either as the other without a word).
-ALGO_SIGNATURES = {"ppo": ("clip_range", "n_epochs"), "trpo": ("cg_max_steps",), "ddpg": ("tau", "replay_buffer_class")}
-
-
 #: Run-config keys that do not change what is trained (which seed, where it is written, how fast it runs) or that
 #: describe a run's target rather than a model (a checkpoint of a run is evaluated at its own steps: model_timesteps).
 NOT_RECIPE = (
@@ -171,7 +166,7 @@ def saved_algo(model_path: Path) -> str | None:
     data = model_data(model_path)
     if data is None:
         return None  # not a readable model: loading it says so
-    found = [algo for algo, keys in ALGO_SIGNATURES.items() if all(k in data for k in keys)]
+    found = [a.name for a in algorithms.ALGORITHMS.values() if a.saved(data)]
     return found[0] if len(found) == 1 else None
 
 

@@ -34,7 +34,7 @@ from typing import Any
 
 import yaml
 
-from agents import seeds
+from agents import algorithms, seeds
 from agents.atomic import write_text
 from agents.lagrangian import LagrangianConfig
 from sumo_env.backends import BACKENDS
@@ -43,13 +43,8 @@ from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import Scenario, load_scenario
 
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
-ALGOS = ("ddpg", "ppo", "trpo")
 VEC_ENVS = ("hybrid", "subproc")
-#: The on-policy algorithms: their rollouts can leave idle slots out (``--egos``).
-ON_POLICY = ("ppo", "trpo")
 CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective", "lagrangian")
-#: Keys of ours in the hyperparameter files, turned into SB3 objects by agents.train.
-EXTRA_KEYS = ("action_noise_sigma",)
 #: Env options a run config may not set: the run's own arguments decide them.
 RUN_ENV_KEYS = ("backend", "scenario")
 MAX_ENVS = seeds.MAX_ENVS
@@ -57,23 +52,8 @@ MAX_TIMESTEPS = 10**10
 
 
 def algorithm_class(algo: str) -> type:
-    if algo == "ppo":
-        from stable_baselines3 import PPO
-
-        from agents.vecenv import with_parallel_rollouts
-
-        return with_parallel_rollouts(PPO)
-    if algo == "ddpg":
-        from stable_baselines3 import DDPG
-
-        return DDPG
-    if algo == "trpo":
-        from sb3_contrib import TRPO
-
-        from agents.vecenv import with_parallel_rollouts
-
-        return with_parallel_rollouts(TRPO)
-    raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
+    """The SB3 class of ``algo`` (:meth:`agents.algorithms.Algorithm.sb3_class`)."""
+    return algorithms.get(algo).sb3_class()
 
 
 def read_yaml(path: str | Path, what: str) -> dict[str, Any]:
@@ -106,15 +86,16 @@ _FLAGS = ("normalize_advantage", "use_sde", "optimize_memory_usage")
 
 def check_hyperparams(algo: str, params: Mapping[str, Any]) -> None:
     """Unknown hyperparameters (not in the algorithm's constructor), and values of the wrong type or range."""
-    cls = algorithm_class(algo)
+    algorithm = algorithms.get(algo)
+    cls = algorithm.sb3_class()
     accepted = _accepted(cls)
-    unknown = sorted(set(params) - accepted - set(EXTRA_KEYS))
+    unknown = sorted(set(params) - accepted - set(algorithm.extra_keys))
     if unknown:
         raise ConfigError(f"unknown hyperparameter(s) {', '.join(unknown)} for {cls.__name__}")
     for name, value in params.items():
         _check_hyperparam(name, value)
-    if algo == "ppo" and params.get("batch_size", 64) < 2:
-        raise ConfigError("hyperparams.batch_size must be >= 2 for PPO (it normalises advantages over a minibatch)")
+    if algorithm.check is not None:
+        algorithm.check(params)
 
 
 @functools.cache
@@ -189,7 +170,8 @@ MAX_WEIGHTS = 16_000_000
 
 def default_hyperparams(algo: str, scenario: str) -> dict[str, Any]:
     """The algorithm's defaults with the scenario's section (by scenario name) applied."""
-    table = read_yaml(HYPERPARAMS_DIR / f"{algo}.yml", "hyperparameter file")
+    path = HYPERPARAMS_DIR / f"{algo}.yml"
+    table = read_yaml(path, "hyperparameter file") if path.is_file() else {}  # none: SB3's defaults
     params = copy.deepcopy(table.get("default", {}))
     params.update(copy.deepcopy(table.get(scenario, {})))
     return params
@@ -305,8 +287,7 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         check_types(self)
-        if self.algo not in ALGOS:
-            raise ConfigError(f"unknown algorithm {self.algo!r}; known: {', '.join(ALGOS)}")
+        algorithms.get(self.algo)
         if self.backend not in BACKENDS:
             raise ConfigError(f"unknown backend {self.backend!r}; known: {', '.join(BACKENDS)}")
         seeds.check_run_seed(self.seed)
@@ -355,7 +336,7 @@ class RunConfig:
         check_egos(self.egos)
         refused = [
             (self.backend != "sumo", f"backend {self.backend!r} (one controlled vehicle per simulation)"),
-            (self.algo not in ON_POLICY, f"--algo {self.algo} (an off-policy learner would store the idle slots' "
+            (not algorithms.get(self.algo).on_policy, f"--algo {self.algo} (an off-policy learner would store the idle slots' "
                                          "placeholder steps: use ppo or trpo)"),
             (self.pretrain is not None, "a warm start (pretrain: its demonstrations come from the single-ego env)"),
         ]  # fmt: skip
@@ -483,8 +464,7 @@ def build(
         safety_layer = data.get("safety_layer", False)
         safety_penalty = data.get("safety_penalty", 0.0)
         objective = data.get("objective", "env")
-    if algo not in ALGOS:
-        raise ConfigError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
+    algorithms.get(algo)
     hyperparams = {**default_hyperparams(algo, scenario.name), **overrides}
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(

@@ -38,8 +38,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents import runconfig, stats
-from agents.runconfig import ALGOS, read_yaml
+from agents import algorithms, runconfig, stats
+from agents.runconfig import read_yaml
 from sumo_env.cli import run_cli
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import load_scenario
@@ -111,8 +111,8 @@ def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
                 for part in path[:-1]:
                     node = node.setdefault(part, {})
                 node[path[-1]] = value
-        if config["algo"] not in ALGOS:
-            raise ConfigError(f"sweep: unknown algorithm {config['algo']!r}; known: {', '.join(ALGOS)}")
+        if config["algo"] not in algorithms.ALGORITHMS:
+            raise ConfigError(f"sweep: unknown algorithm {config['algo']!r}; known: {', '.join(algorithms.names())}")
         name = ",".join(f"{k}={v}" for k, v in zip(keys, values, strict=True)) or "base"
         out.append({"name": name, **config})
     return out

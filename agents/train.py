@@ -32,10 +32,10 @@ from typing import Any
 
 import numpy as np
 
-from agents import runconfig, seeds
+from agents import algorithms, runconfig, seeds
 from agents.atomic import is_valid_zip, save_model, saved_steps, write_text, write_with
 from agents.envs import env_factory
-from agents.runconfig import ALGOS, VEC_ENVS, RunConfig, algorithm_class
+from agents.runconfig import VEC_ENVS, RunConfig, algorithm_class
 from agents.vecenv import WorkerError
 from sumo_env.backends import BACKENDS
 from sumo_env.cli import one_line, run_cli
@@ -56,7 +56,7 @@ RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected", "best")
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="train", description="Train an agent on the roundabout driving task.")
     p.add_argument("--backend", choices=BACKENDS, help="simulator (default sumo)")
-    p.add_argument("--algo", choices=ALGOS, help="algorithm (default ppo)")
+    p.add_argument("--algo", choices=algorithms.names(), help="algorithm (default ppo)")
     p.add_argument("--scenario", help="a shipped scenario's name or a path (default roundabout)")
     p.add_argument("--total-timesteps", type=int,
                    help="env steps in all (default 100000; with --resume: a new total, else the run's own)")  # fmt: skip
@@ -136,7 +136,7 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
                              objective=config.objective, safety_penalty=config.safety_penalty,
                              lagrangian=config.lagrangian) for i in range(n)]  # fmt: skip
-    if config.vec_env == "hybrid" and config.algo != "ddpg":  # one env too: its rollouts go the fast way (vecenv)
+    if config.vec_env == "hybrid" and algorithms.get(config.algo).on_policy:  # one env too: its rollouts go the fast way (vecenv)
         venv = HybridVecEnv(factories)
     elif n == 1:
         venv = DummyVecEnv(factories)
@@ -149,16 +149,10 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
 
 
 def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
-    cls = algorithm_class(config.algo)
-    params = dict(config.hyperparams)
+    algorithm = algorithms.get(config.algo)
+    cls = algorithm.sb3_class()
+    params = algorithm.sb3_kwargs(config.hyperparams, venv.action_space.shape[0])  # our keys -> SB3 objects
     policy = params.pop("policy", "MlpPolicy")
-    sigma = params.pop("action_noise_sigma", None)  # our one key beside SB3's (runconfig.EXTRA_KEYS)
-    if sigma is not None:
-        import numpy as np
-        from stable_baselines3.common.noise import NormalActionNoise
-
-        dim = venv.action_space.shape[0]
-        params["action_noise"] = NormalActionNoise(np.zeros(dim), sigma * np.ones(dim))
     if config.egos > 1:  # the recipe's rollout, shared by the slots: the same update cadence at any --egos
         params["n_steps"] = config.slot_steps
     try:

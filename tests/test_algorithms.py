@@ -1,0 +1,45 @@
+"""The algorithm table (agents.algorithms): each entry's class and signature, and a new algorithm as one entry."""
+
+import json
+
+import pytest
+from helpers import train_run
+
+from agents import algorithms, evaluate, runconfig
+from sumo_env.errors import ConfigError
+from sumo_env.scenarios import load_scenario
+
+
+def test_the_table_names_the_papers_three_algorithms_with_their_classes():
+    assert algorithms.names() == ("ddpg", "ppo", "trpo")
+    for name, cls_name, on_policy in (("ddpg", "DDPG", False), ("ppo", "PPO", True), ("trpo", "TRPO", True)):
+        algorithm = algorithms.get(name)
+        assert algorithm.sb3_class().__name__ == cls_name and algorithm.on_policy is on_policy
+    with pytest.raises(ConfigError, match="unknown algorithm 'sac'; known: ddpg, ppo, trpo"):
+        algorithms.get("sac")
+
+
+def test_our_hyperparameter_keys_belong_to_the_algorithm_that_knows_them(tmp_path):
+    config = tmp_path / "c.yml"
+    config.write_text("hyperparams: {action_noise_sigma: 0.1}\n")
+    assert runconfig.build("ddpg", "sumo", load_scenario("tiny"), config).hyperparams["action_noise_sigma"] == 0.1
+    with pytest.raises(ConfigError, match="unknown hyperparameter.*action_noise_sigma.*PPO"):
+        runconfig.build("ppo", "sumo", load_scenario("tiny"), config)
+    kwargs = algorithms.get("ddpg").sb3_kwargs({"action_noise_sigma": 0.3, "tau": 0.01}, 2)
+    assert "action_noise_sigma" not in kwargs and kwargs["tau"] == 0.01
+    assert kwargs["action_noise"]._sigma.tolist() == [0.3, 0.3]
+
+
+@pytest.mark.slow
+def test_a_new_algorithm_is_one_entry_and_trains_evaluates_and_is_told_apart(tmp_path, monkeypatch):
+    """A2C, registered in one line (no hyperparameter file: SB3's defaults), trains with the fast rollouts, saves,
+    and evaluate reads it back; its zip is not mistaken for PPO's or TRPO's."""
+    a2c = algorithms.Algorithm("a2c", "stable_baselines3", "A2C", on_policy=True, signature=("gae_lambda",),
+                               absent=("clip_range", "cg_max_steps"))  # A2C writes no key of its own  # fmt: skip
+    monkeypatch.setitem(algorithms.ALGORITHMS, "a2c", a2c)
+    run = train_run(tmp_path, "a2c", steps=128)
+    assert evaluate.saved_algo(run / "model.zip") == "a2c"
+    ppo = train_run(tmp_path, "ppo", steps=128)
+    assert evaluate.saved_algo(ppo / "model.zip") == "ppo"  # the new entry does not claim PPO's zips
+    assert evaluate.main([str(run), "--episodes", "1", "--no-progress", "--plots", "0", "--out", str(tmp_path / "e")]) == 0
+    assert json.loads((tmp_path / "e" / "eval.json").read_text())["algo"] == "a2c"
