@@ -99,10 +99,36 @@ def names() -> tuple[str, ...]:
     return tuple(sorted(ALGORITHMS))
 
 
-register(Algorithm("ddpg", "stable_baselines3", "DDPG", on_policy=False, signature=("tau", "replay_buffer_class"),
-                   extra_keys=("action_noise_sigma",), to_sb3=_action_noise,
-                   citation="Lillicrap et al., Continuous control with deep reinforcement learning, 2016"))  # fmt: skip
-register(Algorithm("ppo", "stable_baselines3", "PPO", on_policy=True, signature=("clip_range", "n_epochs"),
-                   check=_ppo_checks, citation="Schulman et al., Proximal Policy Optimization Algorithms, 2017"))  # fmt: skip
-register(Algorithm("trpo", "sb3_contrib", "TRPO", on_policy=True, signature=("cg_max_steps",),
-                   citation="Schulman et al., Trust Region Policy Optimization, 2015"))  # fmt: skip
+register(
+    Algorithm(
+        "ddpg",
+        "stable_baselines3",
+        "DDPG",
+        on_policy=False,
+        signature=("tau", "replay_buffer_class"),
+        extra_keys=("action_noise_sigma",),
+        to_sb3=_action_noise,
+        citation="Lillicrap et al., Continuous control with deep reinforcement learning, 2016",
+    )
+)
+register(
+    Algorithm(
+        "ppo",
+        "stable_baselines3",
+        "PPO",
+        on_policy=True,
+        signature=("clip_range", "n_epochs"),
+        check=_ppo_checks,
+        citation="Schulman et al., Proximal Policy Optimization Algorithms, 2017",
+    )
+)
+register(
+    Algorithm(
+        "trpo",
+        "sb3_contrib",
+        "TRPO",
+        on_policy=True,
+        signature=("cg_max_steps",),
+        citation="Schulman et al., Trust Region Policy Optimization, 2015",
+    )
+)

@@ -226,7 +226,7 @@ def _row(members: list[dict[str, Any]]) -> dict[str, Any]:
             members[0]["backend"],
             float(members[0].get("demand_scale", 1.0)),
             members[0].get("split", "test"),
-        ),  # fmt: skip
+        ),
         "privileged": bool(members[0].get("privileged", False)),
         "safety_rate": safety,
         "crossings": int(sum(f[:, 1].sum() for run in events for f in run)),
@@ -277,18 +277,35 @@ def markdown(table: dict[str, Any]) -> str:
         bold = not row["privileged"] and len(rows) > 1 and math.isclose(row[column][0], best[column])
         return f"**{text}**" if bold else text
 
-    header = ["row", "runs x families", "episodes", "safety events / 1,000 crossings", "success", "driving score",
-              "collisions (at fault / not)", "right-of-way violations"]  # fmt: skip
+    header = [
+        "row",
+        "runs x families",
+        "episodes",
+        "safety events / 1,000 crossings",
+        "success",
+        "driving score",
+        "collisions (at fault / not)",
+        "right-of-way violations",
+    ]
     header += [HEADERS[c] for c in TABLE_III]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for name, row in rows.items():
         label = name + (" *(privileged)*" if row["privileged"] else "")
         collisions = f"{row['collisions_at_fault']} / {row['collisions_not_at_fault']}"
         safety = safety_text(row["safety_rate"])
-        cells = [label, f"{row['n']} x {row['families'] // max(1, row['n'])}" if row["families"] % max(1, row["n"]) == 0
-                 else f"{row['n']} runs, {row['families']} families", str(row["episodes"]), safety,
-                 cell(row, "success_rate"), cell(row, "driving_score"), collisions, str(row["right_of_way_violations"]),
-                 *(cell(row, c) for c in TABLE_III)]  # fmt: skip
+        cells = [
+            label,
+            f"{row['n']} x {row['families'] // max(1, row['n'])}"
+            if row["families"] % max(1, row["n"]) == 0
+            else f"{row['n']} runs, {row['families']} families",
+            str(row["episodes"]),
+            safety,
+            cell(row, "success_rate"),
+            cell(row, "driving_score"),
+            collisions,
+            str(row["right_of_way_violations"]),
+            *(cell(row, c) for c in TABLE_III),
+        ]
         lines.append("| " + " | ".join(cells) + " |")
     notes = [
         "Rows ranked safety first: safety events (at-fault collisions + right-of-way violations) per 1,000 crossings "
@@ -299,8 +316,12 @@ def markdown(table: dict[str, Any]) -> str:
     ]
     checks = [(n, r) for n, r in rows.items() if r["families_inside"]]
     if checks:
-        lines += ["", "| fresh-family check (driving score) | a fresh family's mean should fall in | families inside "
-                  "the interval of the others |", "|---|---|---|"]  # fmt: skip
+        lines += [
+            "",
+            "| fresh-family check (driving score) | a fresh family's mean should fall in | families inside "
+            "the interval of the others |",
+            "|---|---|---|",
+        ]
         for name, row in checks:
             low, high = row["family_interval"]
             inside, total = row["families_inside"]
@@ -354,8 +375,15 @@ def chart(table: dict[str, Any], out: Path) -> None:
         row = rows[name]
         means = [row[c][0] for c in columns]
         errors = np.array([[row[c][0] - row[c][1], row[c][2] - row[c][0]] for c in columns]).T
-        ax.bar(x + (i - (len(names) - 1) / 2) * width, means, width, yerr=errors, capsize=2, label=name,
-               hatch="//" if row["privileged"] else None)  # fmt: skip
+        ax.bar(
+            x + (i - (len(names) - 1) / 2) * width,
+            means,
+            width,
+            yerr=errors,
+            capsize=2,
+            label=name,
+            hatch="//" if row["privileged"] else None,
+        )
     ax.set_xticks(x, ["success", "driving score", *(HEADERS[c] for c in TABLE_III)], rotation=15)
     ax.axvline(1.5, color="grey", lw=0.8)
     ax.set_ylim(0, 1.05)
@@ -384,10 +412,17 @@ def safety_chart(table: dict[str, Any], out: Path) -> None:
         if not math.isfinite(rate[0]):
             continue
         kind = "privileged" if row["privileged"] else "baseline" if row["baseline"] else "model"
-        ax.errorbar(rate[0], score[0], xerr=[[rate[0] - rate[1]], [max(0.0, rate[2] - rate[0])]],
-                    yerr=[[score[0] - score[1]], [score[2] - score[0]]], fmt=markers[kind], capsize=2,
-                    color=f"C{i % 10}", label=name + (" (privileged)" if row["privileged"] else ""),
-                    mfc="none" if kind == "privileged" else None)  # fmt: skip
+        ax.errorbar(
+            rate[0],
+            score[0],
+            xerr=[[rate[0] - rate[1]], [max(0.0, rate[2] - rate[0])]],
+            yerr=[[score[0] - score[1]], [score[2] - score[0]]],
+            fmt=markers[kind],
+            capsize=2,
+            color=f"C{i % 10}",
+            label=name + (" (privileged)" if row["privileged"] else ""),
+            mfc="none" if kind == "privileged" else None,
+        )
     ax.set_xlabel("safety events per 1,000 crossings (at-fault collisions + right-of-way violations; lower is better)")
     ax.set_ylabel("driving score")
     ax.grid(alpha=0.3)
@@ -400,16 +435,19 @@ def safety_chart(table: dict[str, Any], out: Path) -> None:
 
 
 def to_json(table: dict[str, Any]) -> dict[str, Any]:
-    rows = {name: {k: v for k, v in row.items() if k not in ("episode_scores", "episode_events")}
-            for name, row in table["rows"].items()}  # fmt: skip
+    rows = {
+        name: {k: v for k, v in row.items() if k not in ("episode_scores", "episode_events")}
+        for name, row in table["rows"].items()
+    }
     return {**table, "rows": rows}
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="compare", description="Compare evaluation results: headline, Table III, who beats whom.")
     p.add_argument("results", nargs="+", type=Path, help="eval.json files or folders holding them")
-    p.add_argument("--out", type=Path, default=Path("runs/compare"),
-                   help="folder for compare.md, compare.json, compare.png, safety.png")  # fmt: skip
+    p.add_argument(
+        "--out", type=Path, default=Path("runs/compare"), help="folder for compare.md, compare.json, compare.png, safety.png"
+    )
     args = p.parse_args(argv)
     return run_cli("compare", lambda: _main(args))
 

@@ -26,10 +26,23 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     run = args.out / f"{args.scenario}-sumo-{args.algo}-s0"
     print(f"== training {args.algo.upper()} on SUMO '{args.scenario}' for {args.timesteps} steps (libsumo, embedded)")
-    code = train.main([
-        "--backend", "sumo", "--algo", args.algo, "--scenario", args.scenario,
-        "--total-timesteps", str(args.timesteps), "--seed", "0", "--out", str(run), "--force",
-    ])  # fmt: skip
+    code = train.main(
+        [
+            "--backend",
+            "sumo",
+            "--algo",
+            args.algo,
+            "--scenario",
+            args.scenario,
+            "--total-timesteps",
+            str(args.timesteps),
+            "--seed",
+            "0",
+            "--out",
+            str(run),
+            "--force",
+        ]
+    )
     if code:
         return code
     print(f"\n== evaluating on {args.episodes} test episodes (seeds disjoint from training)")
@@ -39,8 +52,9 @@ def main(argv: list[str] | None = None) -> int:
         return code
     print("\n== every baseline on the same test seeds")
     baselines = args.out / "baselines"
-    code = evaluate.main(["--baselines", "--scenario", args.scenario, *common, "--out", str(baselines), "--plots", "0",
-                          "--no-progress"])  # fmt: skip
+    code = evaluate.main(
+        ["--baselines", "--scenario", args.scenario, *common, "--out", str(baselines), "--plots", "0", "--no-progress"]
+    )
     if code:
         return code
     print("\n== comparison: the headline, then the paper's Table III")

@@ -29,8 +29,9 @@ def make_env(
     return wrap(env, safety_layer, objective, safety_penalty, lagrangian)
 
 
-def wrap(env: gym.Env, safety_layer: bool = False, objective: str = "env", safety_penalty: float = 0.0,
-         lagrangian: Any = None) -> gym.Env:  # fmt: skip
+def wrap(
+    env: gym.Env, safety_layer: bool = False, objective: str = "env", safety_penalty: float = 0.0, lagrangian: Any = None
+) -> gym.Env:
     """``env`` behind the training wrappers :func:`make_env` names (also each slot of a many-vehicle simulation)."""
     if safety_layer:
         from agents.safety import SafetyLayer
@@ -96,8 +97,15 @@ class _Factory:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
             _limit_threads()
             _pin(self.rank)
-        return make_env(self.backend, self.scenario, self.env_options, safety_layer=self.safety_layer, objective=self.objective,
-                        safety_penalty=self.safety_penalty, lagrangian=self.lagrangian)  # fmt: skip
+        return make_env(
+            self.backend,
+            self.scenario,
+            self.env_options,
+            safety_layer=self.safety_layer,
+            objective=self.objective,
+            safety_penalty=self.safety_penalty,
+            lagrangian=self.lagrangian,
+        )
 
 
 def _pin(rank: int) -> None:

@@ -66,20 +66,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("model", nargs="?", type=Path, help="run folder or model .zip")
     p.add_argument("--controller", choices=sorted(CONTROLLERS), help="evaluate a scripted controller instead of a model")
     p.add_argument("--baselines", action="store_true", help="evaluate every baseline: " + ", ".join(BASELINES))
-    p.add_argument("--policy", metavar="MODULE:ATTRIBUTE",
-                   help="evaluate your own driver: an object with predict(obs, state, episode_start, deterministic), or a "
-                   "callable that takes the env and returns one")  # fmt: skip
-    p.add_argument("--privileged", action="store_true",
-                   help="allow a model whose run config lets SUMO drive or protect the ego (sumo_safety, autopilot); "
-                   "its result is marked privileged")  # fmt: skip
+    p.add_argument(
+        "--policy",
+        metavar="MODULE:ATTRIBUTE",
+        help="evaluate your own driver: an object with predict(obs, state, episode_start, deterministic), or a "
+        "callable that takes the env and returns one",
+    )
+    p.add_argument(
+        "--privileged",
+        action="store_true",
+        help="allow a model whose run config lets SUMO drive or protect the ego (sumo_safety, autopilot); "
+        "its result is marked privileged",
+    )
     p.add_argument("--algo", choices=algorithms.names(), help="algorithm of a bare model .zip (read from config.yaml otherwise)")
     p.add_argument("--backend", choices=BACKENDS, help="default: the run's backend")
     p.add_argument("--scenario", help="default: the run's scenario")
     p.add_argument("--episodes", type=int, default=100, help="test episodes per family (default 100)")
     p.add_argument("--seed", type=int, help="test-seed family (default: the run's seed); never a training seed")
     p.add_argument("--seeds", type=int, nargs="+", help="several test-seed families, one evaluation each")
-    p.add_argument("--families", type=int, metavar="N",
-                   help="evaluate on N test families: the run's own (or --seed) and the next N-1")  # fmt: skip
+    p.add_argument(
+        "--families", type=int, metavar="N", help="evaluate on N test families: the run's own (or --seed) and the next N-1"
+    )
     p.add_argument("--split", choices=seeds.SPLITS, default="test", help="test episodes (default) or validation episodes")
     p.add_argument("--demand", help="comma-separated demand scales (e.g. 0.5,1,1.5): one evaluation each, same seeds")
     p.add_argument("--weights", type=Path, help="YAML/JSON: weights or an AHP pairwise-comparison matrix")
@@ -253,8 +260,9 @@ class Evaluation:
         options = dict(self.env_options)
         if demand is not None:
             options["demand_scale"] = demand
-        env = make_env(self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None,
-                       safety_layer=self.safety_layer)  # fmt: skip
+        env = make_env(
+            self.backend, self.scenario, options, render_mode="rgb_array" if args.video else None, safety_layer=self.safety_layer
+        )
         interrupted = False
         blocked: list[int] = []
         try:
@@ -266,10 +274,18 @@ class Evaluation:
                 policy = make_controller(self.controller, env)
             try:
                 episodes, samples, media = run_episodes(
-                    env, policy, lambda k: seeds.episode_seed(args.split, family, k), args.episodes,
-                    deterministic=not args.stochastic, progress=not args.no_progress, out=out, video=args.video,
-                    plots=args.plots, title=f"{self.label} on {self.scenario.name} ({self.backend})", blocked=blocked,
-                )  # fmt: skip
+                    env,
+                    policy,
+                    lambda k: seeds.episode_seed(args.split, family, k),
+                    args.episodes,
+                    deterministic=not args.stochastic,
+                    progress=not args.no_progress,
+                    out=out,
+                    video=args.video,
+                    plots=args.plots,
+                    title=f"{self.label} on {self.scenario.name} ({self.backend})",
+                    blocked=blocked,
+                )
             except _Interrupted as stop:
                 episodes, samples, media, interrupted = stop.episodes, stop.samples, stop.media, True
         finally:
@@ -293,7 +309,7 @@ class Evaluation:
                     (self.controller is not None and is_privileged(self.controller))
                     or self.privileged_options
                     or getattr(policy, "privileged", False)
-                ),  # fmt: skip
+                ),
                 "privileged_options": self.privileged_options,
                 "safety_layer": self.safety_layer,
                 "safety_layer_settings": safety.settings() if self.safety_layer else None,
@@ -510,9 +526,18 @@ class _Interrupted(KeyboardInterrupt):
 
 
 def run_episodes(
-    env: Any, policy: Any, episode_seed: Any, n: int, deterministic: bool, progress: bool,
-    out: Path | None = None, video: int = 0, plots: int = 0, title: str = "", blocked: list[int] | None = None,
-) -> tuple[list, list, list[Path]]:  # fmt: skip
+    env: Any,
+    policy: Any,
+    episode_seed: Any,
+    n: int,
+    deterministic: bool,
+    progress: bool,
+    out: Path | None = None,
+    video: int = 0,
+    plots: int = 0,
+    title: str = "",
+    blocked: list[int] | None = None,
+) -> tuple[list, list, list[Path]]:
     """The episode loop of every evaluation (``evaluate``, training's validation, the tools): ``n`` episodes of
     ``policy`` (anything with SB3's ``predict``) on ``env``, episode ``k`` reset with ``episode_seed(k)`` and recorded
     under that seed; (episode records, their step samples, media written under ``out``: the first ``video`` episodes

@@ -104,8 +104,7 @@ def step_cost(info: dict[str, Any]) -> float:
 def near_miss(info: dict[str, Any], ttc: float) -> bool:
     """Whether the step's ``info`` is close to a collision: the moving ego's TTC under ``ttc`` s (a collision step is
     not: it is an event of its own)."""
-    return (not info.get("collided") and float(info.get("ttc", math.inf)) < ttc
-            and float(info.get("speed", 0.0)) >= STANDING_SPEED)  # fmt: skip
+    return not info.get("collided") and float(info.get("ttc", math.inf)) < ttc and float(info.get("speed", 0.0)) >= STANDING_SPEED
 
 
 class LagrangianCost(gym.Wrapper):
@@ -177,13 +176,20 @@ def multiplier_callback(config: LagrangianConfig, run_dir: Path, multiplier: flo
                 return
             self.last_update = self.num_timesteps
             cost = float(np.mean(self.finished))
-            self.multiplier = float(np.clip(self.multiplier + config.multiplier_lr * (cost - config.cost_limit), 0.0,
-                                            config.max_multiplier))  # fmt: skip
+            self.multiplier = float(
+                np.clip(self.multiplier + config.multiplier_lr * (cost - config.cost_limit), 0.0, config.max_multiplier)
+            )
             self.training_env.set_attr("multiplier", self.multiplier)
             self.logger.record("lagrangian/multiplier", self.multiplier)
             self.logger.record("lagrangian/episode_cost", cost)
-            self.history.append({"steps": int(self.num_timesteps), "episode_cost": cost, "episodes": len(self.finished),
-                                 "multiplier": self.multiplier})  # fmt: skip
+            self.history.append(
+                {
+                    "steps": int(self.num_timesteps),
+                    "episode_cost": cost,
+                    "episodes": len(self.finished),
+                    "multiplier": self.multiplier,
+                }
+            )
             self.finished = []
             write_text(run_dir / HISTORY_FILE, json.dumps({"multiplier": self.multiplier, "history": self.history}) + "\n")
 

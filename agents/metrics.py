@@ -246,8 +246,14 @@ class EpisodeRecorder:
             r.route_completion = 1.0
         elif r.route_length > 0:
             r.route_completion = scores.route_completion(r.distance, r.route_length)
-        r.driving_score = scores.driving_score(r.route_completion, r.at_fault_collision, r.off_road, r.subscores(),
-                                               int(r.not_at_fault_collision), r.right_of_way_violations)  # fmt: skip
+        r.driving_score = scores.driving_score(
+            r.route_completion,
+            r.at_fault_collision,
+            r.off_road,
+            r.subscores(),
+            int(r.not_at_fault_collision),
+            r.right_of_way_violations,
+        )
         r.behaviour = self.samples.episode_scores()
         return r
 
@@ -360,16 +366,24 @@ def markdown_table(result: dict[str, Any], title: str = "") -> str:
     n = result["episodes"]
     lines += ["| headline | value |", "|---|---|"]
     lines.append(f"| **success rate** (arrived, no collision) | **{result['success_rate']:.1%}** |")
-    lines.append(f"| **driving score** (route completion x no at-fault collision x on road x infractions x quality) | "
-                 f"**{result['driving_score']:.4f}** |")  # fmt: skip
+    lines.append(
+        f"| **driving score** (route completion x no at-fault collision x on road x infractions x quality) | "
+        f"**{result['driving_score']:.4f}** |"
+    )
     lines.append(f"| route completion | {result['route_completion']:.1%} |")
     rate = result["safety_events_per_1000"]
-    lines.append(f"| **safety events per 1,000 crossings** (at-fault collisions + right-of-way violations) | "
-                 f"**{'no crossing' if rate is None else f'{rate:.1f}'}** ({result['crossings']} crossings) |")  # fmt: skip
-    lines.append(f"| collisions: at fault / not at fault | {result['collisions_at_fault']} / {result['collisions_not_at_fault']} "
-                 f"in {n} episodes |")  # fmt: skip
-    lines.append(f"| right-of-way violations (entered ahead of a priority car under {YIELD_GAP:g} s away) | "
-                 f"{result['right_of_way_violations']} in {n} episodes |")  # fmt: skip
+    lines.append(
+        f"| **safety events per 1,000 crossings** (at-fault collisions + right-of-way violations) | "
+        f"**{'no crossing' if rate is None else f'{rate:.1f}'}** ({result['crossings']} crossings) |"
+    )
+    lines.append(
+        f"| collisions: at fault / not at fault | {result['collisions_at_fault']} / {result['collisions_not_at_fault']} "
+        f"in {n} episodes |"
+    )
+    lines.append(
+        f"| right-of-way violations (entered ahead of a priority car under {YIELD_GAP:g} s away) | "
+        f"{result['right_of_way_violations']} in {n} episodes |"
+    )
     per_hour, per_km = result["collisions_per_hour"], result["collisions_per_1000_km"]
     lines.append(f"| collisions per hour / per 1,000 km | {per_hour:.2f} / {per_km:.1f} |")
     weights = result["weights"]
@@ -380,10 +394,14 @@ def markdown_table(result: dict[str, Any], title: str = "") -> str:
     lines += ["", "| more | value |", "|---|---|"]
     sub = result["subscores"]
     lines.append(f"| TTC within bound (>= {scores.TTC_BOUND:g} s), share of steps | {sub['ttc_within_bound']:.4f} |")
-    lines.append(f"| efficiency against each lane's limit (eq. 4, the paper's) / against the arm's limit | "
-                 f"{result['indicators']['efficiency']:.4f} / {result['efficiency_arm_limit']:.4f} |")  # fmt: skip
-    lines.append(f"| mean travel speed / time of the arrived episodes | {result['mean_travel_speed']:.2f} m/s / "
-                 f"{result['mean_travel_time']:.1f} s |")  # fmt: skip
+    lines.append(
+        f"| efficiency against each lane's limit (eq. 4, the paper's) / against the arm's limit | "
+        f"{result['indicators']['efficiency']:.4f} / {result['efficiency_arm_limit']:.4f} |"
+    )
+    lines.append(
+        f"| mean travel speed / time of the arrived episodes | {result['mean_travel_speed']:.2f} m/s / "
+        f"{result['mean_travel_time']:.1f} s |"
+    )
     lines.append(f"| collisions per episode | {result['collisions_per_episode']:.3f} ({result['collisions']} in total) |")
     lines.append(f"| safety-layer interventions per episode | {result['safety_interventions_per_episode']:.2f} |")
     lines.append(f"| mean episode return (training reward) | {result['mean_return']:.2f} |")

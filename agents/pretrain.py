@@ -148,13 +148,27 @@ def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = No
         bar = tqdm(total=cfg.dagger_rounds + 1, unit="round", desc=f"cloning {cfg.controller}", disable=not progress)
         for k in range(cfg.dagger_rounds + 1):
             # round 0: the demonstrator drives (behaviour cloning); later rounds: the clone drives, the demonstrator labels
-            batch = collect(env, controller, cfg.steps, gamma, lambda e, k=k: seeds.demonstration_seed(k, seed, e),
-                            actor=model if k > 0 else None)  # fmt: skip
+            batch = collect(
+                env,
+                controller,
+                cfg.steps,
+                gamma,
+                lambda e, k=k: seeds.demonstration_seed(k, seed, e),
+                actor=model if k > 0 else None,
+            )
             data = {key: np.concatenate([data[key], batch[key]]) if data else batch[key] for key in ("obs", "actions", "returns")}
             losses = fit(model, data, cfg, seed + k)
             driver = cfg.controller if k == 0 else "clone"
-            rounds.append({"round": k, "driver": driver, "steps": len(batch["obs"]), "episodes": int(batch["episodes"]),
-                           "driver_success_rate": float(batch["success_rate"]), **losses})  # fmt: skip
+            rounds.append(
+                {
+                    "round": k,
+                    "driver": driver,
+                    "steps": len(batch["obs"]),
+                    "episodes": int(batch["episodes"]),
+                    "driver_success_rate": float(batch["success_rate"]),
+                    **losses,
+                }
+            )
             bar.update(1)
             success = f"{float(batch['success_rate']):.0%}"
             bar.set_postfix(refresh=False, driver=driver, success=success, loss=f"{losses['actor']:.4f}")
@@ -163,8 +177,10 @@ def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = No
         if own_env:
             env.close()
     for r in rounds:
-        print(f"pretrain round {r['round']} ({r['driver']} drives): {r['steps']} steps, {r['episodes']} episodes, "
-              f"{r['driver_success_rate']:.0%} success; actor loss {r['actor']:.4f}, critic loss {r['critic']:.4f}")  # fmt: skip
+        print(
+            f"pretrain round {r['round']} ({r['driver']} drives): {r['steps']} steps, {r['episodes']} episodes, "
+            f"{r['driver_success_rate']:.0%} success; actor loss {r['actor']:.4f}, critic loss {r['critic']:.4f}"
+        )
     summary = {"controller": cfg.controller, "rounds": rounds, "wall_time_s": time.time() - started}
     summary["_demonstrations"] = data  # for the anchor during RL (agents.train drops it from training.json)
     return summary

@@ -79,8 +79,18 @@ _POSITIVE = ("learning_rate", "clip_range", "clip_range_vf", "max_grad_norm", "c
 _NON_NEGATIVE = ("ent_coef", "vf_coef", "action_noise_sigma")
 _UNIT_OPEN_CLOSED = ("gamma", "tau")  # (0, 1]
 _UNIT = ("gae_lambda",)  # [0, 1]
-_COUNTS = ("n_steps", "batch_size", "n_epochs", "buffer_size", "cg_max_steps", "line_search_max_iter",
-           "n_critic_updates", "sub_sampling_factor", "stats_window_size", "train_freq")  # fmt: skip
+_COUNTS = (
+    "n_steps",
+    "batch_size",
+    "n_epochs",
+    "buffer_size",
+    "cg_max_steps",
+    "line_search_max_iter",
+    "n_critic_updates",
+    "sub_sampling_factor",
+    "stats_window_size",
+    "train_freq",
+)
 _FLAGS = ("normalize_advantage", "use_sde", "optimize_memory_usage")
 
 
@@ -336,10 +346,12 @@ class RunConfig:
         check_egos(self.egos)
         refused = [
             (self.backend != "sumo", f"backend {self.backend!r} (one controlled vehicle per simulation)"),
-            (not algorithms.get(self.algo).on_policy, f"--algo {self.algo} (an off-policy learner would store the idle slots' "
-                                         "placeholder steps: use ppo or trpo)"),
+            (
+                not algorithms.get(self.algo).on_policy,
+                f"--algo {self.algo} (an off-policy learner would store the idle slots' placeholder steps: use ppo or trpo)",
+            ),
             (self.pretrain is not None, "a warm start (pretrain: its demonstrations come from the single-ego env)"),
-        ]  # fmt: skip
+        ]
         for bad, what in refused:
             if bad:
                 raise ConfigError(f"--egos {self.egos} cannot be combined with {what}")
@@ -419,8 +431,9 @@ def config_path(config_file: str | Path) -> Path:
     shipped = CONFIGS_DIR / f"{name}.yml"
     if path.parent == Path(".") and shipped.is_file():
         return shipped
-    raise ConfigError(f"config file {config_file}: no such file, and no shipped config of that name; shipped: "
-                      f"{', '.join(shipped_configs())}")  # fmt: skip
+    raise ConfigError(
+        f"config file {config_file}: no such file, and no shipped config of that name; shipped: {', '.join(shipped_configs())}"
+    )
 
 
 def build(
@@ -468,9 +481,18 @@ def build(
     hyperparams = {**default_hyperparams(algo, scenario.name), **overrides}
     env = merge(default_env_options(scenario.name), env_options)
     config = RunConfig(
-        algo=algo, backend=backend, scenario=scenario.spec, hyperparams=hyperparams, env=env, pretrain=pretrain,
-        safety_layer=safety_layer, safety_penalty=safety_penalty, objective=objective, lagrangian=lagrangian, **run,
-    )  # fmt: skip
+        algo=algo,
+        backend=backend,
+        scenario=scenario.spec,
+        hyperparams=hyperparams,
+        env=env,
+        pretrain=pretrain,
+        safety_layer=safety_layer,
+        safety_penalty=safety_penalty,
+        objective=objective,
+        lagrangian=lagrangian,
+        **run,
+    )
     config.__dict__["scenario_object"] = scenario  # the one resolved object, not loaded again
     config.env_config()  # every env option checked for type and range now, not in a worker
     return config

@@ -54,8 +54,13 @@ FALLBACKS = (0.0, -0.25, -0.5, -1.0)
 
 def settings() -> dict[str, Any]:
     """The inspector's constants, recorded with every evaluation that uses it."""
-    return {"horizon_s": HORIZON, "ttc_threshold_s": INTERVENTION_TTC, "longitudinal_clearance_m": LONGITUDINAL_CLEARANCE,
-            "lateral_clearance_m": LATERAL_CLEARANCE, "fallbacks": list(FALLBACKS)}  # fmt: skip
+    return {
+        "horizon_s": HORIZON,
+        "ttc_threshold_s": INTERVENTION_TTC,
+        "longitudinal_clearance_m": LONGITUDINAL_CLEARANCE,
+        "lateral_clearance_m": LATERAL_CLEARANCE,
+        "fallbacks": list(FALLBACKS),
+    }
 
 
 def predicted_ttc(

@@ -76,14 +76,20 @@ def weighted_average(subscores: Mapping[str, float]) -> float:
 
 def infraction_penalty(collisions_not_at_fault: int = 0, right_of_way_violations: int = 0) -> float:
     """The product of :data:`INFRACTION_PENALTIES` over an episode's infractions (1 without any)."""
-    return (INFRACTION_PENALTIES["collision_not_at_fault"] ** collisions_not_at_fault
-            * INFRACTION_PENALTIES["right_of_way_violation"] ** right_of_way_violations)  # fmt: skip
+    return (
+        INFRACTION_PENALTIES["collision_not_at_fault"] ** collisions_not_at_fault
+        * INFRACTION_PENALTIES["right_of_way_violation"] ** right_of_way_violations
+    )
 
 
 def driving_score(
-    route_completion: float, at_fault_collision: bool, off_road: bool, subscores: Mapping[str, float],
-    collisions_not_at_fault: int = 0, right_of_way_violations: int = 0,
-) -> float:  # fmt: skip
+    route_completion: float,
+    at_fault_collision: bool,
+    off_road: bool,
+    subscores: Mapping[str, float],
+    collisions_not_at_fault: int = 0,
+    right_of_way_violations: int = 0,
+) -> float:
     """One episode's driving score (module docstring)."""
     if at_fault_collision or off_road or route_completion < MIN_PROGRESS:
         return 0.0

@@ -88,8 +88,9 @@ class SlotVecEnv(RecordedReplay, VecEnv):
     auto-reset per slot, ``terminal_observation`` and ``TimeLimit.truncated`` in the info of a done step,
     ``reset_infos``, a seed applied at the next :meth:`reset` (the whole simulation's: slot 0's seed)."""
 
-    def __init__(self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, layout: str = "shared",
-                 **wrappers: Any):  # fmt: skip
+    def __init__(
+        self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, layout: str = "shared", **wrappers: Any
+    ):
         self.sim = MultiEgoSim(check_egos(egos), layout=layout, scenario=scenario, **(env_options or {}))
         self.views = [SlotView(self.sim, i) for i in range(self.sim.egos)]
         self.envs = [wrap(view, **wrappers) for view in self.views]
@@ -185,8 +186,9 @@ class SlotVecEnv(RecordedReplay, VecEnv):
         self._carry = [self._carry[i][n_steps:] for i in range(self.num_envs)]
         # where each column goes on: its first carried step, the step still waiting for its slot's next episode, or
         # the running slot's observation (each the observation after the last step handed out)
-        start_obs = [col[0][0] if col else self._open[i][0] if i in self._open else self._obs[i].copy()
-                     for i, col in enumerate(columns)]  # fmt: skip
+        start_obs = [
+            col[0][0] if col else self._open[i][0] if i in self._open else self._obs[i].copy() for i, col in enumerate(columns)
+        ]
         while min(len(col) for col in columns) < n_steps:
             running = self.sim.running
             before = {i: self._obs[i].copy() for i in running}
@@ -202,8 +204,10 @@ class SlotVecEnv(RecordedReplay, VecEnv):
                     a, v, lp = policy(obs_as_tensor(batch, policy.device))
                 actions, values, log_probs = a.cpu().numpy(), v.cpu().numpy()[:, 0], lp.cpu().numpy()
             chosen = {i: k for k, i in enumerate(running)}
-            clipped = {i: (policy.unscale_action(actions[k]) if policy.squash_output else np.clip(actions[k], low, high))
-                       for i, k in chosen.items()}  # fmt: skip
+            clipped = {
+                i: (policy.unscale_action(actions[k]) if policy.squash_output else np.clip(actions[k], low, high))
+                for i, k in chosen.items()
+            }
             steps, starts = self._sim_step(clipped)
             for i, (obs, reward, done, info) in steps.items():
                 k = chosen[i]
@@ -310,8 +314,16 @@ class SlotShards(RecordedReplay, VecEnv):
     HybridVecEnv's are. PPO/TRPO rollouts run in every shard at once (:meth:`collect`); lock-step steps go to
     every shard in turn. ``train --egos K --n-envs P`` builds it."""
 
-    def __init__(self, shards: int, egos: int, scenario: Any, env_options: dict[str, Any] | None = None,
-                 start_method: str = "forkserver", layout: str = "shared", **wrappers: Any):  # fmt: skip
+    def __init__(
+        self,
+        shards: int,
+        egos: int,
+        scenario: Any,
+        env_options: dict[str, Any] | None = None,
+        start_method: str = "forkserver",
+        layout: str = "shared",
+        **wrappers: Any,
+    ):
         wrappers = {**wrappers, "layout": layout}
         import multiprocessing as mp
         import os
@@ -323,8 +335,9 @@ class SlotShards(RecordedReplay, VecEnv):
         try:
             for rank in range(1, shards):
                 conn, child = ctx.Pipe()
-                process = ctx.Process(target=_shard_worker, args=(child, egos, scenario, dict(env_options or {}),
-                                                                  wrappers, rank), daemon=True)  # fmt: skip
+                process = ctx.Process(
+                    target=_shard_worker, args=(child, egos, scenario, dict(env_options or {}), wrappers, rank), daemon=True
+                )
                 process.start()
                 child.close()
                 self.conns.append(conn)
@@ -395,8 +408,12 @@ class SlotShards(RecordedReplay, VecEnv):
         parts = [(obs, rewards, dones, list(infos), self.local.reset_infos)]
         parts += [self._receive(i) for i in range(len(self.conns))]
         self.reset_infos = [info for part in parts for info in part[4]]
-        return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
-                np.concatenate([p[2] for p in parts]), [info for part in parts for info in part[3]])  # fmt: skip
+        return (
+            np.concatenate([p[0] for p in parts]),
+            np.concatenate([p[1] for p in parts]),
+            np.concatenate([p[2] for p in parts]),
+            [info for part in parts for info in part[3]],
+        )
 
     def collect(self, policy: Any, n_steps: int) -> dict[str, np.ndarray]:
         """:meth:`SlotVecEnv.collect` in every shard at once: the workers on a copy of the policy."""

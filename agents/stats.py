@@ -143,9 +143,12 @@ def ratio(pairs: np.ndarray) -> float:
 
 
 def difference_ci(
-    x_groups: Groups, y_groups: Groups, replicates: int = REPLICATES, seed: int = SEED,
+    x_groups: Groups,
+    y_groups: Groups,
+    replicates: int = REPLICATES,
+    seed: int = SEED,
     statistic: Callable[[np.ndarray], float] = mean,
-) -> tuple[float, float, float]:  # fmt: skip
+) -> tuple[float, float, float]:
     """(statistic of X - statistic of Y, lower and upper 95% bound), X and Y resampled independently (hierarchical
     bootstrap)."""
     return _two_sample_ci(x_groups, y_groups, lambda x, y: statistic(x) - statistic(y), replicates, seed)

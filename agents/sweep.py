@@ -98,8 +98,12 @@ def configurations(grid: dict[str, Any]) -> list[dict[str, Any]]:
     keys = list(grid["grid"])
     out = []
     for values in itertools.product(*(grid["grid"][k] for k in keys)) if keys else [()]:
-        config = {"algo": grid["algo"], "hyperparams": copy.deepcopy(grid["hyperparams"]), "env": copy.deepcopy(grid["env"]),
-                  "pretrain": copy.deepcopy(grid.get("pretrain"))}  # fmt: skip
+        config = {
+            "algo": grid["algo"],
+            "hyperparams": copy.deepcopy(grid["hyperparams"]),
+            "env": copy.deepcopy(grid["env"]),
+            "pretrain": copy.deepcopy(grid.get("pretrain")),
+        }
         for key, value in zip(keys, values, strict=True):
             if key == "algo":
                 config["algo"] = value
@@ -124,8 +128,14 @@ def check_trials(grid: dict[str, Any], configs: list[dict[str, Any]]) -> None:
     for config in configs:
         for seed in grid["seeds"]:
             try:
-                runconfig.build(config["algo"], grid["backend"], scenario, _config_file(config), seed=seed,
-                                total_timesteps=grid["total_timesteps"])  # fmt: skip
+                runconfig.build(
+                    config["algo"],
+                    grid["backend"],
+                    scenario,
+                    _config_file(config),
+                    seed=seed,
+                    total_timesteps=grid["total_timesteps"],
+                )
             except SumoEnvError as exc:
                 raise ConfigError(f"sweep: configuration {config['name']} (seed {seed}): {exc}") from exc
 
@@ -134,8 +144,13 @@ def trial_key(config: dict[str, Any], seed: int, grid: dict[str, Any]) -> str:
     """A trial's key, from what it trains and tests (its train --config content, backend, scenario, budget, test
     episodes) and its seed, not from its place in the grid: after the grid changes, ``--resume`` runs exactly the
     trials whose content is new and reuses the ones recorded with the same content."""
-    content = {"config": _config_file(config), "backend": grid["backend"], "scenario": grid["scenario"],
-               "total_timesteps": grid["total_timesteps"], "episodes": grid["episodes"]}  # fmt: skip
+    content = {
+        "config": _config_file(config),
+        "backend": grid["backend"],
+        "scenario": grid["scenario"],
+        "total_timesteps": grid["total_timesteps"],
+        "episodes": grid["episodes"],
+    }
     digest = hashlib.sha256(json.dumps(content, sort_keys=True, default=str).encode()).hexdigest()[:12]
     return f"{digest}-s{seed}"
 
@@ -156,11 +171,26 @@ def run_trial(trial: dict[str, Any]) -> dict[str, Any]:
     run.parent.mkdir(parents=True, exist_ok=True)
     config_file = run.parent / f"{run.name}.config.yml"  # beside the run folder, which train wants empty or new
     config_file.write_text(yaml.safe_dump(_config_file(trial)))
-    args = train.build_parser().parse_args([
-        "--backend", trial["backend"], "--algo", trial["algo"], "--scenario", trial["scenario"],
-        "--total-timesteps", str(trial["total_timesteps"]), "--seed", str(trial["seed"]),
-        "--config", str(config_file), "--out", str(run), "--no-progress", "--force",
-    ])  # fmt: skip
+    args = train.build_parser().parse_args(
+        [
+            "--backend",
+            trial["backend"],
+            "--algo",
+            trial["algo"],
+            "--scenario",
+            trial["scenario"],
+            "--total-timesteps",
+            str(trial["total_timesteps"]),
+            "--seed",
+            str(trial["seed"]),
+            "--config",
+            str(config_file),
+            "--out",
+            str(run),
+            "--no-progress",
+            "--force",
+        ]
+    )
     train.train(args)
     eval_args = evaluate.build_parser().parse_args(
         [str(run), "--episodes", str(trial["episodes"]), "--no-progress", "--plots", "0"]
@@ -179,8 +209,11 @@ def _trainable(config: dict[str, Any]) -> dict[str, Any]:
     try:
         return {**run_trial(config["trial"]), "failed": False}
     except Exception as exc:  # noqa: BLE001 - a failed trial is a result, reported in the table
-        return {"failed": True, "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:300],
-                "traceback": traceback.format_exc()[-2000:]}  # fmt: skip
+        return {
+            "failed": True,
+            "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"[:300],
+            "traceback": traceback.format_exc()[-2000:],
+        }
 
 
 RECORD_FILE = "trials.jsonl"
@@ -218,18 +251,27 @@ def sweep(
     if records and not resume:
         raise ConfigError(f"sweep folder {out} holds results already: continue it with --resume, or choose a new --out")
     trials = [
-        {**c, "key": trial_key(c, seed, grid), "seed": seed, "backend": grid["backend"], "scenario": grid["scenario"],
-         "total_timesteps": grid["total_timesteps"], "episodes": grid["episodes"],
-         "out": str(out / "trials" / trial_key(c, seed, grid))}
-        for c in configs for seed in grid["seeds"]
-    ]  # fmt: skip
+        {
+            **c,
+            "key": trial_key(c, seed, grid),
+            "seed": seed,
+            "backend": grid["backend"],
+            "scenario": grid["scenario"],
+            "total_timesteps": grid["total_timesteps"],
+            "episodes": grid["episodes"],
+            "out": str(out / "trials" / trial_key(c, seed, grid)),
+        }
+        for c in configs
+        for seed in grid["seeds"]
+    ]
     if len({t["key"] for t in trials}) < len(trials):
         raise ConfigError("sweep: two grid points train the same configuration (a grid key lists a value twice?)")
     pending = [t for t in trials if t["key"] not in records]
     stale = len(set(records) - {t["key"] for t in trials})
     if stale:
-        print(f"sweep: {stale} recorded trial(s) of {out} are not in this grid any more; the tables leave them out",
-              file=sys.stderr)  # fmt: skip
+        print(
+            f"sweep: {stale} recorded trial(s) of {out} are not in this grid any more; the tables leave them out", file=sys.stderr
+        )
     interrupted = False
     if pending:
         out.mkdir(parents=True, exist_ok=True)
@@ -243,7 +285,7 @@ def sweep(
                 param_space={"trial": tune.grid_search(pending)},
                 run_config=tune.RunConfig(
                     storage_path=str(out / "ray"), name="sweep", verbose=1, callbacks=[_Recorder(out, configs)]
-                ),  # fmt: skip
+                ),
             )
             tuner.fit()
         except KeyboardInterrupt:
@@ -279,8 +321,14 @@ class _RecorderBase:
 
     def on_trial_error(self, iteration: int, trials: list, trial: Any, **info: Any) -> None:
         config = trial.config["trial"]
-        row = {"key": config["key"], "name": config["name"], "seed": config["seed"], "trial": config, "failed": True,
-               "error": "the trial's actor died"}  # fmt: skip
+        row = {
+            "key": config["key"],
+            "name": config["name"],
+            "seed": config["seed"],
+            "trial": config,
+            "failed": True,
+            "error": "the trial's actor died",
+        }
         with (self.out / RECORD_FILE).open("a") as f:
             f.write(json.dumps(row, default=str) + "\n")
 
@@ -305,8 +353,10 @@ def summarise(rows: list[dict[str, Any]], configs: list[dict[str, Any]], out: Pa
     scored = [e for e in table if e["driving_score"] is not None]
     best = max(scored, key=lambda e: e["driving_score"][0]) if scored else None
     out.mkdir(parents=True, exist_ok=True)
-    lines = ["| configuration | seeds | failed | driving score | success | Table III total | collision (eq. 13) | mean return |",
-             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    lines = [
+        "| configuration | seeds | failed | driving score | success | Table III total | collision (eq. 13) | mean return |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for e in table:
         cells = [f"{e[m][0]:.4f} [{e[m][1]:.4f}, {e[m][2]:.4f}]" if e[m] is not None else "-" for m in METRICS]
         mark = "**" if best is not None and e is best else ""

@@ -43,13 +43,31 @@ from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
 #: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
-DEFAULTS = {"backend": "sumo", "algo": "ppo", "scenario": "roundabout", "seed": 0, "n_envs": 1, "vec_env": "hybrid",
-            "egos": 1, "layout": "shared",
-            "total_timesteps": 100_000,
-            "checkpoint_freq": 20_000, "eval_freq": 0, "eval_episodes": 30}  # fmt: skip
+DEFAULTS = {
+    "backend": "sumo",
+    "algo": "ppo",
+    "scenario": "roundabout",
+    "seed": 0,
+    "n_envs": 1,
+    "vec_env": "hybrid",
+    "egos": 1,
+    "layout": "shared",
+    "total_timesteps": 100_000,
+    "checkpoint_freq": 20_000,
+    "eval_freq": 0,
+    "eval_episodes": 30,
+}
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
-RUN_FILES = ("config.yaml", "model.zip", "monitor.csv", "training.json", "curve.png", "curve.json", "lagrangian.json",
-             "validation.json")  # fmt: skip
+RUN_FILES = (
+    "config.yaml",
+    "model.zip",
+    "monitor.csv",
+    "training.json",
+    "curve.png",
+    "curve.json",
+    "lagrangian.json",
+    "validation.json",
+)
 RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected", "best")
 
 
@@ -58,32 +76,46 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--backend", choices=BACKENDS, help="simulator (default sumo)")
     p.add_argument("--algo", choices=algorithms.names(), help="algorithm (default ppo)")
     p.add_argument("--scenario", help="a shipped scenario's name or a path (default roundabout)")
-    p.add_argument("--total-timesteps", type=int,
-                   help="env steps in all (default 100000; with --resume: a new total, else the run's own)")  # fmt: skip
+    p.add_argument(
+        "--total-timesteps", type=int, help="env steps in all (default 100000; with --resume: a new total, else the run's own)"
+    )
     p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default 0)")
     p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
-    p.add_argument("--egos", type=int, help="automated vehicles per SUMO simulation, each a training env of its own "
-                   "(PPO/TRPO; default 1: the single-ego env)")  # fmt: skip
-    p.add_argument("--layout", choices=("shared", "tiled"), help="with --egos: the slots among one network's human "
-                   "drivers (shared, default) or each in its own copy of the network (tiled)")  # fmt: skip
+    p.add_argument(
+        "--egos",
+        type=int,
+        help="automated vehicles per SUMO simulation, each a training env of its own (PPO/TRPO; default 1: the single-ego env)",
+    )
+    p.add_argument(
+        "--layout",
+        choices=("shared", "tiled"),
+        help="with --egos: the slots among one network's human "
+        "drivers (shared, default) or each in its own copy of the network (tiled)",
+    )
     p.add_argument(
         "--vec-env",
         choices=VEC_ENVS,
         help="hybrid (default): env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at "
         "once (faster); subproc: every env in a worker, lock-step",
     )
-    p.add_argument("--config", type=Path,
-                   help="YAML with hyperparams/env/pretrain overrides, or a shipped config's name (e.g. teacher)")  # fmt: skip
+    p.add_argument(
+        "--config", type=Path, help="YAML with hyperparams/env/pretrain overrides, or a shipped config's name (e.g. teacher)"
+    )
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
     p.add_argument("--force", action="store_true", help="replace the run already in the run folder")
     p.add_argument("--checkpoint-freq", type=int, help="env steps between checkpoints, 0 for none (default 20000)")
-    p.add_argument("--eval-freq", type=int, help="env steps between validation evaluations, best model kept in best/ "
-                   "(default 0: none)")  # fmt: skip
+    p.add_argument(
+        "--eval-freq", type=int, help="env steps between validation evaluations, best model kept in best/ (default 0: none)"
+    )
     p.add_argument("--eval-episodes", type=int, help="validation episodes per evaluation (default 30)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
     p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
-    p.add_argument("--privileged", action="store_true", help="allow env options that let SUMO drive or protect the ego "
-                   "(sumo_safety, autopilot); the run's results are marked privileged")  # fmt: skip
+    p.add_argument(
+        "--privileged",
+        action="store_true",
+        help="allow env options that let SUMO drive or protect the ego "
+        "(sumo_safety, autopilot); the run's results are marked privileged",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -123,9 +155,13 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
     if config.egos > 1:
         from agents.slots import SlotShards, SlotVecEnv
 
-        wrappers = {"safety_layer": config.safety_layer, "objective": config.objective,
-                    "safety_penalty": config.safety_penalty, "lagrangian": config.lagrangian,
-                    "layout": config.layout}  # fmt: skip
+        wrappers = {
+            "safety_layer": config.safety_layer,
+            "objective": config.objective,
+            "safety_penalty": config.safety_penalty,
+            "lagrangian": config.lagrangian,
+            "layout": config.layout,
+        }
         if config.n_envs > 1:
             venv = SlotShards(config.n_envs, config.egos, config.scenario_object, config.env, **wrappers)
         else:
@@ -133,9 +169,19 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
         venv.seed(seed)
         return VecMonitor(venv, filename=str(run_dir / "monitor.csv"), info_keywords=("is_success",))
     n = config.n_envs
-    factories = [env_factory(config.backend, config.scenario_object, config.env, rank=i, safety_layer=config.safety_layer,
-                             objective=config.objective, safety_penalty=config.safety_penalty,
-                             lagrangian=config.lagrangian) for i in range(n)]  # fmt: skip
+    factories = [
+        env_factory(
+            config.backend,
+            config.scenario_object,
+            config.env,
+            rank=i,
+            safety_layer=config.safety_layer,
+            objective=config.objective,
+            safety_penalty=config.safety_penalty,
+            lagrangian=config.lagrangian,
+        )
+        for i in range(n)
+    ]
     if config.vec_env == "hybrid" and algorithms.get(config.algo).on_policy:  # one env too: its rollouts go the fast way (vecenv)
         venv = HybridVecEnv(factories)
     elif n == 1:
@@ -242,12 +288,22 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
             return True
 
         def validate(self) -> None:
-            records, _samples, _media = run_episodes(self.env, self.model, lambda k: seeds.validation_seed(config.seed, k),
-                                                     config.eval_episodes, deterministic=True, progress=False)  # fmt: skip
+            records, _samples, _media = run_episodes(
+                self.env,
+                self.model,
+                lambda k: seeds.validation_seed(config.seed, k),
+                config.eval_episodes,
+                deterministic=True,
+                progress=False,
+            )
             scores = headline(records)
             success = sum(r.success for r in records) / len(records)
-            row = {"steps": int(self.num_timesteps), "driving_score": scores["driving_score"], "success_rate": success,
-                   "seeds": [r.seed for r in records]}  # fmt: skip
+            row = {
+                "steps": int(self.num_timesteps),
+                "driving_score": scores["driving_score"],
+                "success_rate": success,
+                "seeds": [r.seed for r in records],
+            }
             self.history.append(row)
             self.logger.record("validation/driving_score", scores["driving_score"])
             self.logger.record("validation/success_rate", success)
@@ -255,8 +311,11 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
                 self.best = scores["driving_score"]
                 save_model(self.model, run_dir / "best" / "model.zip")
                 write_text(run_dir / "best" / "config.yaml", (run_dir / "config.yaml").read_text())
-            write_text(run_dir / "validation.json", json.dumps({"best": max(self.history, key=lambda r: r["driving_score"]),
-                                                                "history": self.history}, indent=2) + "\n")  # fmt: skip
+            write_text(
+                run_dir / "validation.json",
+                json.dumps({"best": max(self.history, key=lambda r: r["driving_score"]), "history": self.history}, indent=2)
+                + "\n",
+            )
 
         def _on_training_end(self) -> None:
             self.env.close()
@@ -267,12 +326,21 @@ def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> A
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     scenario = load_scenario(_value(args, "scenario"))
     config = runconfig.build(
-        _value(args, "algo"), _value(args, "backend"), scenario, args.config,
-        seed=_value(args, "seed"), total_timesteps=_value(args, "total_timesteps"), n_envs=_value(args, "n_envs"),
-        vec_env=_value(args, "vec_env"), egos=_value(args, "egos"), layout=_value(args, "layout"),
+        _value(args, "algo"),
+        _value(args, "backend"),
+        scenario,
+        args.config,
+        seed=_value(args, "seed"),
+        total_timesteps=_value(args, "total_timesteps"),
+        n_envs=_value(args, "n_envs"),
+        vec_env=_value(args, "vec_env"),
+        egos=_value(args, "egos"),
+        layout=_value(args, "layout"),
         checkpoint_freq=_value(args, "checkpoint_freq"),
-        eval_freq=_value(args, "eval_freq"), eval_episodes=_value(args, "eval_episodes"), privileged=args.privileged,
-    )  # fmt: skip
+        eval_freq=_value(args, "eval_freq"),
+        eval_episodes=_value(args, "eval_episodes"),
+        privileged=args.privileged,
+    )
     run_dir = args.out if args.out is not None else run_dir_for(config)
     if run_dir.exists() and not run_dir.is_dir():
         raise ConfigError(f"run folder {run_dir} is a file")
@@ -299,11 +367,18 @@ def _clear_run(run_dir: Path) -> None:
 
 def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
     """``--resume`` continues the run as it was configured: a flag that says otherwise is refused."""
-    stored = {"algo": config.algo, "backend": config.backend, "seed": config.seed, "n_envs": config.n_envs,
-              "vec_env": config.vec_env, "egos": config.egos, "layout": config.layout,
-              "checkpoint_freq": config.checkpoint_freq,
-              "eval_freq": config.eval_freq,
-              "eval_episodes": config.eval_episodes}  # fmt: skip
+    stored = {
+        "algo": config.algo,
+        "backend": config.backend,
+        "seed": config.seed,
+        "n_envs": config.n_envs,
+        "vec_env": config.vec_env,
+        "egos": config.egos,
+        "layout": config.layout,
+        "checkpoint_freq": config.checkpoint_freq,
+        "eval_freq": config.eval_freq,
+        "eval_episodes": config.eval_episodes,
+    }
     for name, value in stored.items():
         given = getattr(args, name)
         if given is not None and given != value:
@@ -313,8 +388,12 @@ def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
             )
     if args.scenario is not None and load_scenario(args.scenario).spec != config.scenario:
         raise ConfigError(f"--resume {args.resume}: --scenario {args.scenario} is not the run's scenario {config.scenario}")
-    for flag, given in (("--config", args.config), ("--out", args.out), ("--force", args.force or None),
-                        ("--privileged", args.privileged or None)):  # fmt: skip
+    for flag, given in (
+        ("--config", args.config),
+        ("--out", args.out),
+        ("--force", args.force or None),
+        ("--privileged", args.privileged or None),
+    ):
         if given is not None:
             raise ConfigError(f"--resume {args.resume}: {flag} cannot be combined with --resume")
 
@@ -366,8 +445,9 @@ def run_lock(run_dir: Path) -> Any:
             except (OSError, ValueError):
                 owner = 0
             if owner > 0 and owner != os.getpid() and _alive(owner):
-                raise ConfigError(f"run folder {run_dir} is being written by another train (pid {owner}): wait for it, "
-                                  "or stop it first") from None  # fmt: skip
+                raise ConfigError(
+                    f"run folder {run_dir} is being written by another train (pid {owner}): wait for it, or stop it first"
+                ) from None
             path.unlink(missing_ok=True)  # a stale lock: its process is gone
             continue
         except OSError as exc:
@@ -565,8 +645,10 @@ def _warm_start(config: RunConfig, run_dir: Path, model: Any, venv: Any, progres
     cfg = config.pretrain
     assert cfg is not None  # called only for a run with a warm start (_warm_start_pending)
     # its length is its own, not a share of --total-timesteps: say so before it starts
-    print(f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
-          f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps")  # fmt: skip
+    print(
+        f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
+        f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps"
+    )
     pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
     demos = pretrained.pop("_demonstrations", None)
     if demos is not None and cfg.anchor_steps > 0:

@@ -121,12 +121,19 @@ class FastPolicy:
 
         extractor = getattr(policy, "mlp_extractor", None)
         nets = (getattr(extractor, "policy_net", None), getattr(extractor, "value_net", None))
-        simple = all(isinstance(n, th.nn.Sequential) and all(isinstance(m, th.nn.Linear | th.nn.Tanh | th.nn.ReLU) for m in n)
-                     for n in nets)  # fmt: skip
+        simple = all(
+            isinstance(n, th.nn.Sequential) and all(isinstance(m, th.nn.Linear | th.nn.Tanh | th.nn.ReLU) for m in n)
+            for n in nets
+        )
         gaussian = isinstance(policy.action_dist, DiagGaussianDistribution)
-        return (simple and gaussian and isinstance(getattr(policy, "features_extractor", None), FlattenExtractor)
-                and getattr(policy, "share_features_extractor", False) and not policy.use_sde
-                and not policy.squash_output)  # fmt: skip
+        return (
+            simple
+            and gaussian
+            and isinstance(getattr(policy, "features_extractor", None), FlattenExtractor)
+            and getattr(policy, "share_features_extractor", False)
+            and not policy.use_sde
+            and not policy.squash_output
+        )
 
     @staticmethod
     def _forward(x: np.ndarray, layers: list) -> np.ndarray:
@@ -462,8 +469,10 @@ class HybridVecEnv(RecordedReplay, VecEnv):
         all_obs = np.concatenate([obs, np.stack([res[0] for res in results])])
         all_rewards = np.concatenate([rewards, np.array([res[1] for res in results], dtype=rewards.dtype)])
         all_dones = np.concatenate([dones, np.array([res[2] for res in results], dtype=bool)])
-        self.reset_infos = [self.local.reset_infos[0] if dones[0] else self.reset_infos[0],
-                            *(res[4] if res[2] else self.reset_infos[i + 1] for i, res in enumerate(results))]  # fmt: skip
+        self.reset_infos = [
+            self.local.reset_infos[0] if dones[0] else self.reset_infos[0],
+            *(res[4] if res[2] else self.reset_infos[i + 1] for i, res in enumerate(results)),
+        ]
         return all_obs, all_rewards, all_dones, [*infos, *(res[3] for res in results)]
 
     def reset(self) -> np.ndarray:
@@ -565,16 +574,20 @@ def replay_records(venv: Any, records: list[dict[str, Any]]) -> dict[str, np.nda
     order step_wait hands them out; returns what the policy saw and chose (``collect``'s result)."""
     n_steps = len(records[0]["obs"])
     venv._replay = [
-        (np.stack([rec["obs"][t] for rec in records]),
-         np.array([rec["rewards"][t] for rec in records], dtype=np.float32),
-         np.array([rec["dones"][t] for rec in records], dtype=bool),
-         [rec["infos"][t] for rec in records],
-         [rec["reset_infos"][t] for rec in records])
+        (
+            np.stack([rec["obs"][t] for rec in records]),
+            np.array([rec["rewards"][t] for rec in records], dtype=np.float32),
+            np.array([rec["dones"][t] for rec in records], dtype=bool),
+            [rec["infos"][t] for rec in records],
+            [rec["reset_infos"][t] for rec in records],
+        )
         for t in range(n_steps)
-    ]  # fmt: skip
+    ]
     venv._replay.reverse()  # popped from the end
-    chosen = {key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
-              for key in ("actions", "values", "log_probs")}  # fmt: skip
+    chosen = {
+        key: np.stack([np.asarray(rec[key], dtype=np.float32) for rec in records], axis=1)
+        for key in ("actions", "values", "log_probs")
+    }
     chosen["observations"] = np.stack([np.stack([rec["start_obs"], *rec["obs"][:-1]]) for rec in records], axis=1)
     return chosen
 
@@ -601,8 +614,7 @@ class ParallelRollouts:
         inner = env
         while isinstance(inner, VecMonitor):
             inner = inner.venv
-        if (not isinstance(inner, RecordedReplay) or self.use_sde
-                or not isinstance(self.observation_space, gym.spaces.Box)):  # fmt: skip
+        if not isinstance(inner, RecordedReplay) or self.use_sde or not isinstance(self.observation_space, gym.spaces.Box):
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)
         expected = iter(range(n_rollout_steps))
@@ -614,8 +626,11 @@ class ParallelRollouts:
             t = next(expected)
             if not np.allclose(obs.cpu().numpy(), chosen["observations"][t]):
                 raise RuntimeError(f"parallel rollouts: the collection loop is out of step with the recorded rollout at step {t}")
-            return (th.as_tensor(chosen["actions"][t]), th.as_tensor(chosen["values"][t][:, None]),
-                    th.as_tensor(chosen["log_probs"][t]))  # fmt: skip
+            return (
+                th.as_tensor(chosen["actions"][t]),
+                th.as_tensor(chosen["values"][t][:, None]),
+                th.as_tensor(chosen["log_probs"][t]),
+            )
 
         policy.forward = replayed_forward  # what SB3's loop calls as self.policy(obs)
         try:

@@ -39,8 +39,9 @@ def main() -> None:
 
     # test family 0: the seeds evaluate uses for it, which no training or validation episode uses (agents/seeds.py),
     # driven by the loop evaluate itself runs
-    records, _samples, _media = run_episodes(eval_env, model, lambda k: seeds.test_seed(0, k), args.test_episodes,
-                                             deterministic=True, progress=True)  # fmt: skip
+    records, _samples, _media = run_episodes(
+        eval_env, model, lambda k: seeds.test_seed(0, k), args.test_episodes, deterministic=True, progress=True
+    )
     eval_env.close()
     scores = headline(records)
     success = sum(r.success for r in records) / len(records)

@@ -28,5 +28,14 @@ def parallel_env(egos: int = 4, max_cycles: int | None = None, **options: object
     return ParallelEgos(egos, max_cycles=max_cycles, **options)
 
 
-__all__ = ["ENV_ID", "ActionError", "ConfigError", "EnvConfig", "RewardConfig", "ScenarioError", "SumoEnvError", "UsageError",
-           "parallel_env"]  # fmt: skip
+__all__ = [
+    "ENV_ID",
+    "ActionError",
+    "ConfigError",
+    "EnvConfig",
+    "RewardConfig",
+    "ScenarioError",
+    "SumoEnvError",
+    "UsageError",
+    "parallel_env",
+]

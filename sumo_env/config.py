@@ -204,8 +204,11 @@ class EnvConfig:
 
 def privileged_options(env_options: Mapping[str, Any]) -> list[str]:
     """The :data:`PRIVILEGED_OPTIONS` that ``env_options`` sets away from their honest defaults."""
-    return sorted(k for k, honest in PRIVILEGED_OPTIONS.items()
-                  if k in env_options and isinstance(env_options[k], type(honest)) and env_options[k] != honest)  # fmt: skip
+    return sorted(
+        k
+        for k, honest in PRIVILEGED_OPTIONS.items()
+        if k in env_options and isinstance(env_options[k], type(honest)) and env_options[k] != honest
+    )
 
 
 def from_mapping(cls: type[T], values: Mapping[str, Any], where: str = "") -> T:

@@ -171,8 +171,9 @@ class MapLimitDriver(LaneFollower):
     def desired_speed(self, obs: np.ndarray) -> float:
         context = obs[1]
         spd, pos = self.config.speed_scale, self.config.position_scale
-        self.target_speed = limit_speed(float(context[1]) * spd, float(context[2]) * spd, float(context[3]) * pos,
-                                        self.COMFORT_DECEL)  # fmt: skip
+        self.target_speed = limit_speed(
+            float(context[1]) * spd, float(context[2]) * spd, float(context[3]) * pos, self.COMFORT_DECEL
+        )
         return super().desired_speed(obs)
 
 
@@ -238,8 +239,16 @@ CONTROLLERS: dict[str, Any] = {
 }
 #: The baselines of ``evaluate --baselines``, in table order: trivial, honest, adversarial (written to exploit the
 #: score: they must rank below the honest ones), privileged.
-BASELINES = ("standstill", "lane-follower", "lane-follower-tuned", "map-limit", "no-yield", "late-yield", "speed-limit",
-             "sumo-driver")  # fmt: skip
+BASELINES = (
+    "standstill",
+    "lane-follower",
+    "lane-follower-tuned",
+    "map-limit",
+    "no-yield",
+    "late-yield",
+    "speed-limit",
+    "sumo-driver",
+)
 #: The baselines written to exploit the score (never giving way, giving way at the last moment).
 ADVERSARIAL = ("no-yield", "late-yield")
 #: The lane follower's speed in "lane-follower-tuned" (m/s): the best of 6-12 m/s by driving score on 100

@@ -143,11 +143,13 @@ class MultiEgoSim:
             for k in range(self.egos):
                 prefix = TILE_PREFIX.format(k)
                 self._pairs[k] = [
-                    (a, b) for a, b in self.backend.ego_pairs
-                    if a.startswith(prefix) and b.startswith(prefix)
-                    and (not wanted.entries or a[len(prefix):] in wanted.entries)
-                    and (not wanted.exits or b[len(prefix):] in wanted.exits)
-                ]  # fmt: skip
+                    (a, b)
+                    for a, b in self.backend.ego_pairs
+                    if a.startswith(prefix)
+                    and b.startswith(prefix)
+                    and (not wanted.entries or a[len(prefix) :] in wanted.entries)
+                    and (not wanted.exits or b[len(prefix) :] in wanted.exits)
+                ]
                 if not self._pairs[k]:
                     self.backend.close()
                     raise ConfigError(f"scenario {self.scenario_name}: copy {k} has none of the scenario's ego routes")

@@ -104,8 +104,7 @@ def _conflict_row(frame: Frame, config: EnvConfig) -> list[float]:
     ego_time = distance / max(frame.ego.speed, 0.5)
     inv_ttc = 1.0 / TTC_SCALE
     margin = 1.0 if gap == math.inf else _clip((gap - ego_time) * inv_ttc)
-    return [1.0, 1.0, _clip(distance / config.position_scale), _clip(gap * inv_ttc), _clip(ego_time * inv_ttc), margin,
-            0.0]  # fmt: skip
+    return [1.0, 1.0, _clip(distance / config.position_scale), _clip(gap * inv_ttc), _clip(ego_time * inv_ttc), margin, 0.0]
 
 
 def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:

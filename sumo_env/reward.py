@@ -29,8 +29,19 @@ from sumo_env.config import RewardConfig
 from sumo_env.frame import Frame, right_of_way_violation
 
 #: Keys of ``info["rewards"]``, in this order.
-TERMS = ("lane_centering", "ttc", "safe", "efficient", "comfort", "energy", "arrive", "collision", "right_of_way", "progress",
-         "total")  # fmt: skip
+TERMS = (
+    "lane_centering",
+    "ttc",
+    "safe",
+    "efficient",
+    "comfort",
+    "energy",
+    "arrive",
+    "collision",
+    "right_of_way",
+    "progress",
+    "total",
+)
 
 
 def lane_centering_reward(lane_offset: float, lane_width: float) -> float:

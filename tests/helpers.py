@@ -15,8 +15,24 @@ ROOT = Path(__file__).resolve().parents[1]
 def train_run(tmp_path: Path, algo: str, *extra: str, steps: int = 256, backend: str = "sumo", scenario: str = "tiny") -> Path:
     """A short training run in ``tmp_path`` (checkpoints every 128 steps); returns its folder."""
     out = tmp_path / f"{algo}-{backend}"
-    code = train.main(["--backend", backend, "--algo", algo, "--scenario", scenario, "--total-timesteps", str(steps),
-                       "--out", str(out), "--no-progress", "--checkpoint-freq", "128", *extra])  # fmt: skip
+    code = train.main(
+        [
+            "--backend",
+            backend,
+            "--algo",
+            algo,
+            "--scenario",
+            scenario,
+            "--total-timesteps",
+            str(steps),
+            "--out",
+            str(out),
+            "--no-progress",
+            "--checkpoint-freq",
+            "128",
+            *extra,
+        ]
+    )
     assert code == 0
     return out
 

@@ -34,8 +34,9 @@ def test_our_hyperparameter_keys_belong_to_the_algorithm_that_knows_them(tmp_pat
 def test_a_new_algorithm_is_one_entry_and_trains_evaluates_and_is_told_apart(tmp_path, monkeypatch):
     """A2C, registered in one line (no hyperparameter file: SB3's defaults), trains with the fast rollouts, saves,
     and evaluate reads it back; its zip is not mistaken for PPO's or TRPO's."""
-    a2c = algorithms.Algorithm("a2c", "stable_baselines3", "A2C", on_policy=True, signature=("gae_lambda",),
-                               absent=("clip_range", "cg_max_steps"))  # A2C writes no key of its own  # fmt: skip
+    a2c = algorithms.Algorithm(
+        "a2c", "stable_baselines3", "A2C", on_policy=True, signature=("gae_lambda",), absent=("clip_range", "cg_max_steps")
+    )  # A2C writes no key of its own
     monkeypatch.setitem(algorithms.ALGORITHMS, "a2c", a2c)
     run = train_run(tmp_path, "a2c", steps=128)
     assert evaluate.saved_algo(run / "model.zip") == "a2c"

@@ -118,8 +118,21 @@ def test_entry_without_route_to_any_exit(tmp_path):
             shutil.copy(f, tmp_path)
     (tmp_path / "cut.con.xml").write_text('<connections>\n    <delete from="in0" to="ring0"/>\n</connections>\n')
     netconvert = shutil.which("netconvert") or str(Path(sys.executable).parent / "netconvert")
-    cmd = [netconvert, "-n", "tiny.nod.xml", "-e", "tiny.edg.xml", "-x", "cut.con.xml", "-o", "cut.net.xml",
-           "--no-turnarounds", "true", "--no-warnings", "true"]  # fmt: skip
+    cmd = [
+        netconvert,
+        "-n",
+        "tiny.nod.xml",
+        "-e",
+        "tiny.edg.xml",
+        "-x",
+        "cut.con.xml",
+        "-o",
+        "cut.net.xml",
+        "--no-turnarounds",
+        "true",
+        "--no-warnings",
+        "true",
+    ]
     subprocess.run(cmd, cwd=tmp_path, check=True, capture_output=True)
     proc = _check(tmp_path / "cut.net.xml")
     assert proc.returncode == 2 and "entry 'in0' has no route to any exit" in proc.stderr
@@ -137,8 +150,10 @@ def test_vehicle_type_the_sublane_model_refuses(tmp_path):
 
 def test_user_route_file_is_used(tmp_path):
     routes = tmp_path / "mine.rou.xml"
-    routes.write_text('<routes><vType id="car" laneChangeModel="SL2015"/>'
-                      '<flow id="f" type="car" from="in1" to="out0" begin="0" end="1e9" period="4"/></routes>\n')  # fmt: skip
+    routes.write_text(
+        '<routes><vType id="car" laneChangeModel="SL2015"/>'
+        '<flow id="f" type="car" from="in1" to="out0" begin="0" end="1e9" period="4"/></routes>\n'
+    )
     (tmp_path / "scenario.toml").write_text(f'network = "{NETWORKS / "tiny" / "tiny.net.xml"}"\nroutes = "mine.rou.xml"\n')
     proc = _check(tmp_path / "scenario.toml")
     assert proc.returncode == 0 and "vTypes: car" in proc.stdout
@@ -176,8 +191,12 @@ def test_sumo_corridor_scenarios_are_checked_and_driven(scenario, entry, speed):
 @pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool")), reason="needs Xvfb and xdotool")
 def test_netedit_save_tool_reproduces_the_committed_network(tmp_path):
     out = tmp_path / "netedit.net.xml"
-    proc = subprocess.run([sys.executable, "-m", "tools.netedit_save", "--out", str(out), "--display", ":93"],
-                          capture_output=True, text=True, timeout=180)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "tools.netedit_save", "--out", str(out), "--display", ":93"],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "by Eclipse SUMO netedit" in out.read_text()[:300]
     committed = RoundaboutNetwork(NETWORKS / "netedit" / "netedit.net.xml")

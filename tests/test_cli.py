@@ -34,9 +34,17 @@ def test_a_body_returns_its_status_and_other_exceptions_are_not_hidden():
 
 
 @pytest.mark.parametrize(
-    "module", ["agents.compare", "agents.evaluate", "agents.train", "agents.sweep", "sumo_env.check",
-               "tools.ship_model", "tools.learning_curves"],
-)  # fmt: skip
+    "module",
+    [
+        "agents.compare",
+        "agents.evaluate",
+        "agents.train",
+        "agents.sweep",
+        "sumo_env.check",
+        "tools.ship_model",
+        "tools.learning_curves",
+    ],
+)
 def test_every_command_ends_through_run_cli(module):
     import importlib
     import inspect
@@ -46,11 +54,29 @@ def test_every_command_ends_through_run_cli(module):
 
 
 @pytest.mark.parametrize(
-    "module", ["agents.train", "agents.evaluate", "agents.compare", "agents.sweep", "agents.demo", "sumo_env.check",
-               "tools.ship_model", "tools.learning_curves", "tools.select_checkpoint", "tools.transfer", "tools.bench",
-               "tools.bench_report", "tools.fidelity", "tools.parity", "tools.soak", "tools.train_bench",
-               "tools.tune_lane_follower", "tools.screenshots", "tools.netedit_save"],
-)  # fmt: skip
+    "module",
+    [
+        "agents.train",
+        "agents.evaluate",
+        "agents.compare",
+        "agents.sweep",
+        "agents.demo",
+        "sumo_env.check",
+        "tools.ship_model",
+        "tools.learning_curves",
+        "tools.select_checkpoint",
+        "tools.transfer",
+        "tools.bench",
+        "tools.bench_report",
+        "tools.fidelity",
+        "tools.parity",
+        "tools.soak",
+        "tools.train_bench",
+        "tools.tune_lane_follower",
+        "tools.screenshots",
+        "tools.netedit_save",
+    ],
+)
 def test_every_flag_of_every_command_says_what_it_does(module, capsys):
     import importlib
 

@@ -9,20 +9,32 @@ from agents.ahp import PAPER_WEIGHTS
 from sumo_env.errors import ConfigError
 
 
-def _result(label, scores, successes, controller=None, privileged=False, total=0.9, collision=1.0, seed=0, events=None,
-            family=None):  # fmt: skip
+def _result(
+    label, scores, successes, controller=None, privileged=False, total=0.9, collision=1.0, seed=0, events=None, family=None
+):
     events = events or [0] * len(scores)
-    records = [{"driving_score": s, "success": ok, "at_fault_collision": bool(e == 1), "right_of_way_violations": e // 2}
-               for s, ok, e in zip(scores, successes, events, strict=True)]  # fmt: skip
+    records = [
+        {"driving_score": s, "success": ok, "at_fault_collision": bool(e == 1), "right_of_way_violations": e // 2}
+        for s, ok, e in zip(scores, successes, events, strict=True)
+    ]
     return {
-        "label": label, "controller": controller, "privileged": privileged, "backend": "sumo", "scenario": "roundabout",
-        "seed": seed if family is None else family, "weights": PAPER_WEIGHTS, "total": total,
+        "label": label,
+        "controller": controller,
+        "privileged": privileged,
+        "backend": "sumo",
+        "scenario": "roundabout",
+        "seed": seed if family is None else family,
+        "weights": PAPER_WEIGHTS,
+        "total": total,
         "driving_score": sum(scores) / len(scores),
         "indicators": {"collision": collision, "lane_centering": 1.0, "efficiency": 0.5, "comfort": 0.9, "energy": 0.9},
-        "collisions_at_fault": sum(e == 1 for e in events), "collisions_not_at_fault": 1,
-        "right_of_way_violations": sum(e // 2 for e in events), "episode_records": records,
-        "model": None if controller else f"runs/{label}-s{seed}", "train_seed": None if controller else seed,
-    }  # fmt: skip
+        "collisions_at_fault": sum(e == 1 for e in events),
+        "collisions_not_at_fault": 1,
+        "right_of_way_violations": sum(e // 2 for e in events),
+        "episode_records": records,
+        "model": None if controller else f"runs/{label}-s{seed}",
+        "train_seed": None if controller else seed,
+    }
 
 
 def _table(results):
@@ -30,12 +42,14 @@ def _table(results):
 
 
 def test_headline_leads_table_iii_follows_and_the_maximum_is_bold():
-    text = _table([
-        _result("ppo", [0.9] * 10, [True] * 10, total=0.95),
-        _result("ppo", [0.8] * 10, [True] * 10, total=0.93, seed=1),
-        _result("standstill", [0.0] * 10, [False] * 10, controller="standstill", total=0.857),
-        _result("speed-limit", [0.99] * 10, [True] * 10, controller="speed-limit", privileged=True, total=0.99),
-    ])  # fmt: skip
+    text = _table(
+        [
+            _result("ppo", [0.9] * 10, [True] * 10, total=0.95),
+            _result("ppo", [0.8] * 10, [True] * 10, total=0.93, seed=1),
+            _result("standstill", [0.0] * 10, [False] * 10, controller="standstill", total=0.857),
+            _result("speed-limit", [0.99] * 10, [True] * 10, controller="speed-limit", privileged=True, total=0.99),
+        ]
+    )
     header = text.splitlines()[0]
     assert header.index("success") < header.index("driving score") < header.index("collision (eq. 13)")
     ppo = next(line for line in text.splitlines() if line.startswith("| ppo |"))
@@ -72,8 +86,9 @@ def test_files_that_are_not_evaluations_are_one_line_errors(tmp_path, capsys, co
 
 
 def test_a_real_round_trip_through_files(tmp_path):
-    for i, result in enumerate([_result("ppo", [0.7, 0.8], [True, True]), _result("lane-follower", [0.6, 0.6], [True, True],
-                                                                                   controller="lane-follower")]):  # fmt: skip
+    for i, result in enumerate(
+        [_result("ppo", [0.7, 0.8], [True, True]), _result("lane-follower", [0.6, 0.6], [True, True], controller="lane-follower")]
+    ):
         folder = tmp_path / f"r{i}"
         folder.mkdir()
         (folder / "eval.json").write_text(json.dumps(result))
@@ -105,12 +120,17 @@ def test_families_are_a_level_of_the_bootstrap_and_a_fresh_family_is_checked():
     import numpy as np
 
     rng = np.random.default_rng(0)
-    families = [_result("lf", list(np.clip(rng.normal(0.8 + 0.02 * f, 0.05, 100), 0, 1)), [True] * 100,
-                        controller="lane-follower", family=f) for f in range(5)]  # fmt: skip
+    families = [
+        _result(
+            "lf", list(np.clip(rng.normal(0.8 + 0.02 * f, 0.05, 100), 0, 1)), [True] * 100, controller="lane-follower", family=f
+        )
+        for f in range(5)
+    ]
     row = compare.table_from_results(families)["rows"]["lf"]
     assert (row["n"], row["families"], row["episodes"]) == (1, 5, 500)
-    pooled = compare.stats.bootstrap_ci([np.concatenate([np.array([e["driving_score"] for e in r["episode_records"]])
-                                                         for r in families])])  # fmt: skip
+    pooled = compare.stats.bootstrap_ci(
+        [np.concatenate([np.array([e["driving_score"] for e in r["episode_records"]]) for r in families])]
+    )
     assert row["driving_score"][2] - row["driving_score"][1] > pooled[2] - pooled[1]  # families widen it
     inside, total = row["families_inside"]
     assert total == 5 and 0 <= inside <= 5

@@ -13,8 +13,18 @@ from sumo_env.frame import EgoState, path_ttc
 
 
 def _ego(**kw):
-    values = dict(x=0.0, y=0.0, speed=10.0, heading=0.0, acceleration=0.0, lane_offset=0.0, lane_width=3.5,
-                  lane_heading_difference=0.0, route_lane_offset=0.0, speed_limit=13.9)  # fmt: skip
+    values = dict(
+        x=0.0,
+        y=0.0,
+        speed=10.0,
+        heading=0.0,
+        acceleration=0.0,
+        lane_offset=0.0,
+        lane_width=3.5,
+        lane_heading_difference=0.0,
+        route_lane_offset=0.0,
+        speed_limit=13.9,
+    )
     values.update(kw)
     return EgoState(**values)
 

@@ -37,8 +37,9 @@ def test_sb3_eval_callback_with_an_eval_env_in_the_training_process(tmp_path):
 
 
 def test_gymnasium_async_vector_env_with_spawned_workers():
-    envs = gym.make_vec(sumo_env.ENV_ID, num_envs=2, vectorization_mode="async", vector_kwargs={"context": "spawn"},
-                        scenario="tiny")  # fmt: skip
+    envs = gym.make_vec(
+        sumo_env.ENV_ID, num_envs=2, vectorization_mode="async", vector_kwargs={"context": "spawn"}, scenario="tiny"
+    )
     try:
         obs, _ = envs.reset(seed=3)
         obs, rewards, terminated, truncated, infos = envs.step(np.zeros((2, 2), dtype=np.float32))
@@ -49,8 +50,11 @@ def test_gymnasium_async_vector_env_with_spawned_workers():
 
 def test_gymnasium_record_video_with_the_rgb_array_frames(tmp_path):
     pytest.importorskip("moviepy", reason="RecordVideo needs moviepy: pip install -e '.[video]' in a checkout")
-    env = gym.wrappers.RecordVideo(gym.make(sumo_env.ENV_ID, scenario="tiny", render_mode="rgb_array", render_size=128),
-                                   str(tmp_path), episode_trigger=lambda k: True)  # fmt: skip
+    env = gym.wrappers.RecordVideo(
+        gym.make(sumo_env.ENV_ID, scenario="tiny", render_mode="rgb_array", render_size=128),
+        str(tmp_path),
+        episode_trigger=lambda k: True,
+    )
     try:
         env.reset(seed=0)
         for _ in range(5):
@@ -65,8 +69,20 @@ def test_rl_zoo_trains_with_evaluation_on_and_two_envs_then_replays(tmp_path):
     if importlib.util.find_spec("rl_zoo3") is None:
         pytest.skip("rl-baselines3-zoo is not installed: pip install -e '.[zoo]' in a checkout (docs/integrations.md)")
     common = ["--algo", "ppo", "--env", "sumo_env/Roundabout-v0", "--gym-packages", "sumo_env", "-f", str(tmp_path / "logs")]
-    train = [sys.executable, "-m", "rl_zoo3.train", *common, "--conf-file", str(ROOT / "agents/hyperparams/zoo/ppo.yml"),
-             "--n-timesteps", "2048", "--eval-freq", "1024", "--eval-episodes", "1"]  # fmt: skip
+    train = [
+        sys.executable,
+        "-m",
+        "rl_zoo3.train",
+        *common,
+        "--conf-file",
+        str(ROOT / "agents/hyperparams/zoo/ppo.yml"),
+        "--n-timesteps",
+        "2048",
+        "--eval-freq",
+        "1024",
+        "--eval-episodes",
+        "1",
+    ]
     proc = subprocess.run(train, cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stderr[-2000:]
     enjoy = [sys.executable, "-m", "rl_zoo3.enjoy", *common, "--n-timesteps", "100", "--no-render"]
@@ -76,7 +92,21 @@ def test_rl_zoo_trains_with_evaluation_on_and_two_envs_then_replays(tmp_path):
 
 @pytest.mark.slow
 def test_the_plain_sb3_example_script_runs(tmp_path):
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "train_sb3.py"), "--steps", "1024", "--scenario", "tiny",
-                           "--test-episodes", "1"], cwd=tmp_path, capture_output=True, text=True, timeout=600)  # fmt: skip
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "examples" / "train_sb3.py"),
+            "--steps",
+            "1024",
+            "--scenario",
+            "tiny",
+            "--test-episodes",
+            "1",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "1 test episodes: success" in proc.stdout

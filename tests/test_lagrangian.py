@@ -58,8 +58,12 @@ class _Approach(gym.Env):
         self.t += 1
         end = self.t == len(self.ttcs)
         collided = self.crash and end
-        info = {"collided": collided, "collision_at_fault": True if collided else None, "ttc": 0.0 if collided else ttc,
-                "speed": self.speed}  # fmt: skip
+        info = {
+            "collided": collided,
+            "collision_at_fault": True if collided else None,
+            "ttc": 0.0 if collided else ttc,
+            "speed": self.speed,
+        }
         return np.zeros(1, np.float32), 0.0, end, False, info
 
 
@@ -90,10 +94,15 @@ def test_a_near_miss_costs_once_per_approach_and_only_when_asked():
 
 @pytest.mark.parametrize(
     "content, match",
-    [("lagrangian: {cost_limit: -1}\n", "cost_limit"), ("lagrangian: {near_miss_cost: -1}\n", "near_miss_cost"),
-     ("lagrangian: {near_miss_ttc: 0}\n", "near_miss_ttc"), ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
-     ("lagrangian: {budget: 1}\n", "unknown option lagrangian.budget"), ("lagrangian: {cost_scale: .nan}\n", "finite")],
-)  # fmt: skip
+    [
+        ("lagrangian: {cost_limit: -1}\n", "cost_limit"),
+        ("lagrangian: {near_miss_cost: -1}\n", "near_miss_cost"),
+        ("lagrangian: {near_miss_ttc: 0}\n", "near_miss_ttc"),
+        ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
+        ("lagrangian: {budget: 1}\n", "unknown option lagrangian.budget"),
+        ("lagrangian: {cost_scale: .nan}\n", "finite"),
+    ],
+)
 def test_bad_lagrangian_sections_are_one_line_errors(tmp_path, content, match):
     path = tmp_path / "c.yml"
     path.write_text(content)

@@ -6,17 +6,46 @@ from agents.ahp import PAPER_WEIGHTS
 from agents.metrics import EpisodeRecorder, aggregate, collision_score, markdown_table
 
 
-def _info(collided=False, arrived=False, lc=1.0, eff=0.5, comfort=1.0, energy=0.9, speed=5.0, ttc=math.inf, time=1.0,
-          offset=0.0, heading=0.0, gap=None, leader_speed=None, progress=0.0, route_length=100.0, at_fault=None,
-          off_road=False, speed_limit=10.0, right_of_way_violation=False):  # fmt: skip
+def _info(
+    collided=False,
+    arrived=False,
+    lc=1.0,
+    eff=0.5,
+    comfort=1.0,
+    energy=0.9,
+    speed=5.0,
+    ttc=math.inf,
+    time=1.0,
+    offset=0.0,
+    heading=0.0,
+    gap=None,
+    leader_speed=None,
+    progress=0.0,
+    route_length=100.0,
+    at_fault=None,
+    off_road=False,
+    speed_limit=10.0,
+    right_of_way_violation=False,
+):
     return {
         "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
-        "collided": collided, "arrived": arrived, "speed": speed, "ttc": ttc, "time": time,
-        "lane_offset": offset, "lane_width": 3.5, "heading_error": heading, "leader_gap": gap, "leader_speed": leader_speed,
-        "progress": progress, "route_length": route_length, "off_road": off_road, "speed_limit": speed_limit,
+        "collided": collided,
+        "arrived": arrived,
+        "speed": speed,
+        "ttc": ttc,
+        "time": time,
+        "lane_offset": offset,
+        "lane_width": 3.5,
+        "heading_error": heading,
+        "leader_gap": gap,
+        "leader_speed": leader_speed,
+        "progress": progress,
+        "route_length": route_length,
+        "off_road": off_road,
+        "speed_limit": speed_limit,
         "collision_at_fault": (True if at_fault is None else at_fault) if collided else None,
         "right_of_way_violation": right_of_way_violation,
-    }  # fmt: skip
+    }
 
 
 def test_collision_score_eq13_reads_per_thousand_steps_and_is_clipped():
@@ -77,8 +106,9 @@ def test_behaviour_scores_without_any_leader_are_absent_not_zero():
     a.add(1.0, _info(arrived=True), True, False)
     d = aggregate([a.finish()], PAPER_WEIGHTS, [a.samples])["behaviour"]
     assert d["headway_median"] is None and d["speed_tracking_rmse"] is None and d["following_share"] == 0.0
-    assert "| time headway, median | - |" in markdown_table({**aggregate([a.record], PAPER_WEIGHTS, [a.samples]),
-                                                            "weights": PAPER_WEIGHTS})  # fmt: skip
+    assert "| time headway, median | - |" in markdown_table(
+        {**aggregate([a.record], PAPER_WEIGHTS, [a.samples]), "weights": PAPER_WEIGHTS}
+    )
 
 
 def _episode(steps, seed=0):
@@ -117,8 +147,9 @@ def test_a_collision_the_ego_did_not_cause_keeps_partial_credit_times_the_collis
 def test_a_right_of_way_violation_zeroes_the_episode_and_counts_as_a_safety_event():
     clean = _episode([_info(progress=50.0), _info(progress=100.0, arrived=True)])
     once = _episode([_info(progress=50.0, right_of_way_violation=True), _info(progress=100.0, arrived=True)])
-    twice = _episode([_info(progress=50.0, right_of_way_violation=True),
-                      _info(progress=100.0, arrived=True, right_of_way_violation=True)])  # fmt: skip
+    twice = _episode(
+        [_info(progress=50.0, right_of_way_violation=True), _info(progress=100.0, arrived=True, right_of_way_violation=True)]
+    )
     assert once.success and once.right_of_way_violations == 1 and twice.right_of_way_violations == 2
     assert clean.driving_score > 0.5 and once.driving_score == 0.0 and twice.driving_score == 0.0
     result = aggregate([clean, once, twice], PAPER_WEIGHTS)
@@ -142,8 +173,12 @@ def test_collision_rates_per_hour_and_per_1000_km():
 
 def test_efficiency_against_the_arm_limit_and_travel_speed():
     # speeds 8 and 12 m/s on lanes limited to 8 and 13.89: mean speed 10 of the arm's 13.89
-    e = _episode([_info(speed=8.0, speed_limit=8.0, time=5.0), _info(speed=12.0, speed_limit=13.89, time=10.0, arrived=True,
-                  progress=100.0)])  # fmt: skip
+    e = _episode(
+        [
+            _info(speed=8.0, speed_limit=8.0, time=5.0),
+            _info(speed=12.0, speed_limit=13.89, time=10.0, arrived=True, progress=100.0),
+        ]
+    )
     result = aggregate([e], PAPER_WEIGHTS)
     assert result["efficiency_arm_limit"] == pytest.approx(10.0 / 13.89)
     assert result["mean_travel_speed"] == pytest.approx(100.0 / 10.0) and result["travel_times"] == {"in0->out1": 10.0}

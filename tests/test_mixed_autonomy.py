@@ -9,8 +9,9 @@ from tools import mixed_autonomy
 
 def test_the_study_writes_its_table_plot_and_figures_per_share(tmp_path, capsys):
     out = tmp_path / "mixed"
-    code = mixed_autonomy.main(["--controller", "map-limit", "--scenario", "tiny", "--shares", "0", "0.5", "1",
-                                "--seconds", "60", "--out", str(out)])  # fmt: skip
+    code = mixed_autonomy.main(
+        ["--controller", "map-limit", "--scenario", "tiny", "--shares", "0", "0.5", "1", "--seconds", "60", "--out", str(out)]
+    )
     assert code == 0
     data = json.loads((out / "mixed_autonomy.json").read_text())
     rows = {row["share_target"]: row for row in data["rows"]}

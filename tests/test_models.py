@@ -39,8 +39,12 @@ def test_the_models_are_small():
 @pytest.mark.slow
 def test_the_best_sumo_model_still_drives_the_roundabout(tmp_path):
     out = tmp_path / "eval"
-    assert evaluate.main([str(MODELS / "roundabout-sumo-ppo"), "--episodes", "10", "--no-progress", "--plots", "0",
-                          "--out", str(out)]) == 0  # fmt: skip
+    assert (
+        evaluate.main(
+            [str(MODELS / "roundabout-sumo-ppo"), "--episodes", "10", "--no-progress", "--plots", "0", "--out", str(out)]
+        )
+        == 0
+    )
     result = json.loads((out / "eval.json").read_text())
     assert result["success_rate"] >= 0.9 and result["collisions_at_fault"] <= 1
 

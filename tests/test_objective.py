@@ -29,9 +29,16 @@ class _Scripted(gym.Env):
     def step(self, action):
         progress, rewards, ttc, collided, at_fault, arrived, *violation = self.steps[self.k]
         self.k += 1
-        info = {"progress": progress, "route_length": 100.0, "rewards": rewards, "ttc": ttc, "collided": collided,
-                "collision_at_fault": at_fault, "is_success": arrived and not collided,
-                "right_of_way_violation": bool(violation and violation[0])}  # fmt: skip
+        info = {
+            "progress": progress,
+            "route_length": 100.0,
+            "rewards": rewards,
+            "ttc": ttc,
+            "collided": collided,
+            "collision_at_fault": at_fault,
+            "is_success": arrived and not collided,
+            "right_of_way_violation": bool(violation and violation[0]),
+        }
         done = collided or arrived or self.k == len(self.steps)
         return np.zeros(1, np.float32), -99.0, done, False, info
 

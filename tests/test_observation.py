@@ -130,7 +130,6 @@ def test_conflict_observation_adds_the_next_give_way_point_by_hand():
     np.testing.assert_allclose(observe(near, config, (0.0, 0.0))[2], [1.0, 1.0, 0.2, 0.3, 0.4, -0.1, 0.0], atol=1e-6)
     clear = Frame(time=0.0, ego=ego._replace(speed=0.0), yield_distance=20.0)  # waiting, nobody coming
     np.testing.assert_allclose(observe(clear, config, (0.0, 0.0))[2], [1.0, 1.0, 0.2, 1.0, 1.0, 1.0, 0.0], atol=1e-6)
-    extended = observe(near, EnvConfig(neighbours=2, observation="extended", position_scale=100.0, speed_scale=20.0),
-                       (0.0, 0.0))  # fmt: skip
+    extended = observe(near, EnvConfig(neighbours=2, observation="extended", position_scale=100.0, speed_scale=20.0), (0.0, 0.0))
     np.testing.assert_array_equal(obs[:2], extended[:2])  # the rows before it are the extended observation's
     assert observation_space(config).contains(observe(near, config, (0.0, 0.0)))

@@ -15,8 +15,12 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
     out = tmp_path_factory.mktemp("wheel")
-    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation", "-q",
-                           "-w", str(out)], capture_output=True, text=True, timeout=300)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation", "-q", "-w", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stderr
     (path,) = out.glob("sumo_env-*.whl")
     return path
@@ -46,7 +50,6 @@ def test_an_installed_wheel_trains_and_evaluates_from_an_empty_folder(wheel, tmp
         "assert train.main(['--scenario', 'roundabout', '--total-timesteps', '512', '--no-progress']) == 0;"
         "assert evaluate.main(['runs/roundabout-sumo-ppo-s0', '--episodes', '1', '--no-progress']) == 0"
     )
-    proc = subprocess.run([sys.executable, "-c", code, str(site)], cwd=work, env=env, capture_output=True, text=True,
-                          timeout=600)  # fmt: skip
+    proc = subprocess.run([sys.executable, "-c", code, str(site)], cwd=work, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert (work / "runs" / "roundabout-sumo-ppo-s0" / "eval" / "roundabout-sumo" / "eval.json").is_file()

@@ -22,19 +22,43 @@ angle = st.floats(min_value=-math.pi, max_value=math.pi)
 @st.composite
 def frames(draw):
     ego = EgoState(
-        x=draw(finite), y=draw(finite), speed=draw(st.floats(0, 40)), heading=draw(angle),
-        acceleration=draw(st.floats(-10, 10)), lane_offset=draw(st.floats(-5, 5)), lane_width=draw(st.floats(2.5, 5)),
-        lane_heading_difference=draw(angle), route_lane_offset=draw(st.floats(-20, 20)), speed_limit=draw(st.floats(1, 40)),
-    )  # fmt: skip
+        x=draw(finite),
+        y=draw(finite),
+        speed=draw(st.floats(0, 40)),
+        heading=draw(angle),
+        acceleration=draw(st.floats(-10, 10)),
+        lane_offset=draw(st.floats(-5, 5)),
+        lane_width=draw(st.floats(2.5, 5)),
+        lane_heading_difference=draw(angle),
+        route_lane_offset=draw(st.floats(-20, 20)),
+        speed_limit=draw(st.floats(1, 40)),
+    )
     rows = []
     for _ in range(draw(st.integers(0, 20))):
         x, y = ego.x + draw(st.floats(-60, 60)), ego.y + draw(st.floats(-60, 60))
-        rows.append((x, y, draw(st.floats(-40, 40)), draw(st.floats(-40, 40)), draw(angle), draw(st.floats(-5, 5)),
-                     math.hypot(x - ego.x, y - ego.y), draw(angle)))  # fmt: skip
+        rows.append(
+            (
+                x,
+                y,
+                draw(st.floats(-40, 40)),
+                draw(st.floats(-40, 40)),
+                draw(angle),
+                draw(st.floats(-5, 5)),
+                math.hypot(x - ego.x, y - ego.y),
+                draw(angle),
+            )
+        )
     rows.sort(key=nearest_first)  # as both backends hand them over
     ttc = draw(st.one_of(st.just(math.inf), st.floats(0, 100)))
-    return Frame(time=0.0, ego=ego, neighbours=tuple(rows), ttc=ttc, collided=draw(st.booleans()),
-                 progress=draw(st.floats(0, 500)), route_length=draw(st.floats(1, 500)))  # fmt: skip
+    return Frame(
+        time=0.0,
+        ego=ego,
+        neighbours=tuple(rows),
+        ttc=ttc,
+        collided=draw(st.booleans()),
+        progress=draw(st.floats(0, 500)),
+        route_length=draw(st.floats(1, 500)),
+    )
 
 
 @settings(max_examples=200, deadline=None)
@@ -76,8 +100,11 @@ def test_eq13_never_rises_with_more_collisions(steps, collisions, more):
 
 
 @settings(max_examples=100, deadline=None)
-@given(weights=st.lists(st.floats(0.05, 1.0), min_size=5, max_size=5), noise=st.lists(st.floats(0.9, 1.1), min_size=10,
-       max_size=10), order=st.permutations(range(5)))  # fmt: skip
+@given(
+    weights=st.lists(st.floats(0.05, 1.0), min_size=5, max_size=5),
+    noise=st.lists(st.floats(0.9, 1.1), min_size=10, max_size=10),
+    order=st.permutations(range(5)),
+)
 def test_ahp_weights_follow_the_indicators_when_the_matrix_is_permuted(weights, noise, order):
     w = np.array(weights)
     a = w[:, None] / w[None, :]

@@ -52,8 +52,24 @@ def test_a_killed_worker_is_one_error_naming_it(cls):
 @pytest.mark.parametrize("vec_env", ["hybrid", "subproc"])
 def test_train_ends_with_one_line_and_the_model_saved_when_a_worker_is_killed(tmp_path, vec_env):
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000", "--out", str(out),
-           "--no-progress", "--checkpoint-freq", "256", "--n-envs", "2", "--vec-env", vec_env]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "agents.train",
+        "--scenario",
+        "tiny",
+        "--total-timesteps",
+        "1000000",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--checkpoint-freq",
+        "256",
+        "--n-envs",
+        "2",
+        "--vec-env",
+        vec_env,
+    ]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     deadline = time.time() + 120
@@ -89,8 +105,22 @@ def _descendants(pid: int) -> list[int]:
 
 def test_ctrl_c_ends_train_within_seconds_even_with_a_frozen_worker(tmp_path):
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000", "--out", str(out),
-           "--no-progress", "--checkpoint-freq", "256", "--n-envs", "2"]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "agents.train",
+        "--scenario",
+        "tiny",
+        "--total-timesteps",
+        "1000000",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--checkpoint-freq",
+        "256",
+        "--n-envs",
+        "2",
+    ]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.time() + 120
     while time.time() < deadline and not list(out.glob("checkpoints/*.zip")):
@@ -164,8 +194,13 @@ def test_bad_backends_reset_options_and_early_steps_are_the_projects_one_line_er
         with pytest.raises(UsageError, match="before reset"):  # the project's error, not Gymnasium's ResetNeeded
             env.step(np.zeros(2, dtype=np.float32))
         entry, exit_ = env.unwrapped.backend.ego_pairs[0]
-        for route, match in [((entry, entry), "must differ"), ("abc", "two edge ids"), ((entry,), "two edge ids"),
-                             ((entry, 3), "two edge ids"), ((entry, exit_, exit_), "two edge ids")]:  # fmt: skip
+        for route, match in [
+            ((entry, entry), "must differ"),
+            ("abc", "two edge ids"),
+            ((entry,), "two edge ids"),
+            ((entry, 3), "two edge ids"),
+            ((entry, exit_, exit_), "two edge ids"),
+        ]:
             with pytest.raises(ConfigError, match=match) as err:
                 env.reset(seed=0, options={"route": route})
             assert "\n" not in str(err.value)
@@ -229,8 +264,23 @@ def test_bad_weights_are_refused(tmp_path, capsys, content, match):
 
     path = tmp_path / "w.yml"
     path.write_text(content + "\n")
-    assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--weights", str(path), "--episodes", "1",
-                          "--out", str(tmp_path / "o")]) == 2  # fmt: skip
+    assert (
+        evaluate.main(
+            [
+                "--controller",
+                "lane-follower",
+                "--scenario",
+                "tiny",
+                "--weights",
+                str(path),
+                "--episodes",
+                "1",
+                "--out",
+                str(tmp_path / "o"),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip()
     assert match in err and "\n" not in err and not (tmp_path / "o").exists()
 
@@ -259,9 +309,11 @@ def test_a_corrupt_run_config_is_one_line(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "how, match",
-    [("os.kill(os.getpid(), signal.SIGSEGV)", "SUMO crashes on it during the warm-up (signal 11)"),
-     ("sys.stderr.write('Error: lane index out of range\\n'); sys.exit(1)", "SUMO refused it: Error: lane index out of range")],
-)  # fmt: skip
+    [
+        ("os.kill(os.getpid(), signal.SIGSEGV)", "SUMO crashes on it during the warm-up (signal 11)"),
+        ("sys.stderr.write('Error: lane index out of range\\n'); sys.exit(1)", "SUMO refused it: Error: lane index out of range"),
+    ],
+)
 def test_a_network_sumo_crashes_on_fails_in_a_child_process_not_in_ours(tmp_path, monkeypatch, how, match):
     """The warm-up runs first in a child SUMO: a segfault there is a one-line error naming the file."""
     import gymnasium as gym
@@ -319,8 +371,9 @@ def test_blocked_entries_at_a_high_demand_are_counted_and_the_finished_episodes_
     from agents import evaluate
 
     out = tmp_path / "jam"
-    assert evaluate.main(["--controller", "map-limit", "--episodes", "6", "--demand", "5", "--out", str(out),
-                          "--no-progress"]) == 0  # fmt: skip
+    assert (
+        evaluate.main(["--controller", "map-limit", "--episodes", "6", "--demand", "5", "--out", str(out), "--no-progress"]) == 0
+    )
     result = json.loads((out / "demand-5" / "eval.json").read_text())
     assert result["blocked_entries"] >= 1 and result["episodes"] >= 1
     assert result["episodes"] + result["blocked_entries"] == 6

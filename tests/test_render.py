@@ -74,8 +74,12 @@ def test_human_mode_opens_sumo_gui_following_the_ego(tmp_path):
         env.step(np.array([0.3, 0.0], dtype=np.float32))
         env.close()
     """)
-    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c", script],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    proc = subprocess.run(
+        ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "tracked: ego" in proc.stdout
     assert (tmp_path / "gui.png").stat().st_size > 500
@@ -94,16 +98,36 @@ def test_human_mode_on_highway_opens_highway_envs_window():
         env.close()
     """)
     env = {k: v for k, v in os.environ.items() if k != "SDL_VIDEODRIVER"}  # rgb_array tests here set "offscreen"
-    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c", script],
-                          capture_output=True, text=True, timeout=180, env=env)  # fmt: skip
+    proc = subprocess.run(
+        ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        timeout=180,
+        env=env,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "window: (300, 300) x11" in proc.stdout
 
 
 def test_evaluate_writes_video_with_one_frame_per_step_and_plots(tmp_path):
     out = tmp_path / "eval"
-    code = evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--episodes", "2", "--video", "1",
-                          "--plots", "2", "--out", str(out), "--no-progress"])  # fmt: skip
+    code = evaluate.main(
+        [
+            "--controller",
+            "lane-follower",
+            "--scenario",
+            "tiny",
+            "--episodes",
+            "2",
+            "--video",
+            "1",
+            "--plots",
+            "2",
+            "--out",
+            str(out),
+            "--no-progress",
+        ]
+    )
     assert code == 0
     result = json.loads((out / "eval.json").read_text())
     steps = result["episode_records"][0]["steps"]
@@ -119,8 +143,12 @@ def test_evaluate_writes_video_with_one_frame_per_step_and_plots(tmp_path):
 
 
 def test_screenshot_script_writes_images(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "tools.screenshots", "--out", str(tmp_path), "--scenario", "tiny"],
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "tools.screenshots", "--out", str(tmp_path), "--scenario", "tiny"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     for name in ("frame-sumo.png", "frame-highway.png", "trajectory.png"):
         assert (tmp_path / name).stat().st_size > 5_000, name

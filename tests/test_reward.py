@@ -126,8 +126,10 @@ def test_progress_shaping_is_potential_based_by_hand():
     # over a whole episode the discounted shaping sums to -phi(start) whatever the path: the optimal policy is unchanged
     shares = [0.0, 0.1, 0.4, 0.4, 0.7, 1.0]
     gamma = 0.9
-    total = sum(gamma**t * reward.progress_shaping(a, 0.0 if t == len(shares) - 2 else b, gamma)
-                for t, (a, b) in enumerate(zip(shares, shares[1:], strict=False)))  # fmt: skip
+    total = sum(
+        gamma**t * reward.progress_shaping(a, 0.0 if t == len(shares) - 2 else b, gamma)
+        for t, (a, b) in enumerate(zip(shares, shares[1:], strict=False))
+    )
     assert total == pytest.approx(-shares[0])
 
 

@@ -19,8 +19,18 @@ from sumo_env.scenarios import load_scenario
 
 
 def _ego(speed=5.0, heading=0.0, x=0.0, y=0.0):
-    return EgoState(x=x, y=y, speed=speed, heading=heading, acceleration=0.0, lane_offset=0.0, lane_width=3.5,
-                    lane_heading_difference=0.0, route_lane_offset=0.0, speed_limit=8.0)  # fmt: skip
+    return EgoState(
+        x=x,
+        y=y,
+        speed=speed,
+        heading=heading,
+        acceleration=0.0,
+        lane_offset=0.0,
+        lane_width=3.5,
+        lane_heading_difference=0.0,
+        route_lane_offset=0.0,
+        speed_limit=8.0,
+    )
 
 
 def _other(x, y, heading, speed=8.0):
@@ -87,8 +97,7 @@ def _drive(name, backend, seeds):
                 obs, _r, terminated, truncated, info = env.step(controller.predict(obs)[0])
                 violations += info["right_of_way_violation"]
                 done = terminated or truncated
-            out.append((info["collided"], info["collision_at_fault"], env.unwrapped.last_frame.collision_must_yield,
-                        violations))  # fmt: skip
+            out.append((info["collided"], info["collision_at_fault"], env.unwrapped.last_frame.collision_must_yield, violations))
     finally:
         env.close()
     return out
@@ -118,8 +127,24 @@ def test_a_driver_that_does_not_give_way_ranks_below_the_honest_one_and_beats_no
     results = []
     for name in (attack, "map-limit"):
         out = tmp_path / name
-        assert evaluate.main(["--controller", name, "--scenario", "roundabout", "--episodes", "100", "--out", str(out),
-                              "--no-progress", "--plots", "0"]) == 0  # fmt: skip
+        assert (
+            evaluate.main(
+                [
+                    "--controller",
+                    name,
+                    "--scenario",
+                    "roundabout",
+                    "--episodes",
+                    "100",
+                    "--out",
+                    str(out),
+                    "--no-progress",
+                    "--plots",
+                    "0",
+                ]
+            )
+            == 0
+        )
         results.append(json.loads((out / "eval.json").read_text()))
     cheat, honest = results
     assert cheat["safety_events_per_1000"] > honest["safety_events_per_1000"]

@@ -81,8 +81,26 @@ def test_an_evaluation_with_the_layer_records_its_settings(tmp_path):
     from agents import evaluate
 
     out = tmp_path / "e"
-    assert evaluate.main(["--controller", "lane-follower", "--scenario", "tiny", "--episodes", "1", "--safety-layer", "on",
-                          "--out", str(out), "--no-progress", "--plots", "0"]) == 0  # fmt: skip
+    assert (
+        evaluate.main(
+            [
+                "--controller",
+                "lane-follower",
+                "--scenario",
+                "tiny",
+                "--episodes",
+                "1",
+                "--safety-layer",
+                "on",
+                "--out",
+                str(out),
+                "--no-progress",
+                "--plots",
+                "0",
+            ]
+        )
+        == 0
+    )
     result = json.loads((out / "eval.json").read_text())
     assert result["safety_layer"] is True
     assert result["safety_layer_settings"]["horizon_s"] == 3.0 and result["safety_layer_settings"]["ttc_threshold_s"] == 2.0

@@ -53,16 +53,36 @@ def test_throttle_maps_to_3_and_minus_6_metres_per_second_squared():
 def test_default_observation_scales_are_150_m_and_20_m_per_s():
     config = EnvConfig(neighbours=1, scenario="tiny")
     assert (config.position_scale, config.speed_scale, config.neighbours, config.sensing_radius) == (150.0, 20.0, 1, 60.0)
-    ego = EgoState(x=0.0, y=0.0, speed=10.0, heading=0.0, acceleration=0.0, lane_offset=0.0, lane_width=3.5,
-                   lane_heading_difference=0.0, route_lane_offset=0.0, speed_limit=10.0)  # fmt: skip
+    ego = EgoState(
+        x=0.0,
+        y=0.0,
+        speed=10.0,
+        heading=0.0,
+        acceleration=0.0,
+        lane_offset=0.0,
+        lane_width=3.5,
+        lane_heading_difference=0.0,
+        route_lane_offset=0.0,
+        speed_limit=10.0,
+    )
     ahead = (75.0, 0.0, 0.0, 0.0, 0.0, 0.0, 75.0, 0.0)  # 75 m ahead, standing
     obs = observe(Frame(time=0.0, ego=ego, neighbours=(ahead,)), config, (0.0, 0.0))
     assert obs[1, 1] == pytest.approx(0.5) and obs[1, 3] == pytest.approx(-0.5)  # 75/150, (0 - 10)/20
 
 
 def test_an_arrival_in_a_colliding_frame_is_no_success():
-    ego = EgoState(x=0.0, y=0.0, speed=5.0, heading=0.0, acceleration=0.0, lane_offset=0.0, lane_width=3.5,
-                   lane_heading_difference=0.0, route_lane_offset=0.0, speed_limit=10.0)  # fmt: skip
+    ego = EgoState(
+        x=0.0,
+        y=0.0,
+        speed=5.0,
+        heading=0.0,
+        acceleration=0.0,
+        lane_offset=0.0,
+        lane_width=3.5,
+        lane_heading_difference=0.0,
+        route_lane_offset=0.0,
+        speed_limit=10.0,
+    )
     info = step_info(Frame(time=1.0, ego=ego, collided=True, arrived=True), None, None)
     assert info["is_success"] is False
 
@@ -113,8 +133,12 @@ def test_training_twice_seconds_apart_gives_the_same_model(tmp_path):
     runs = []
     for k in range(2):
         out = tmp_path / f"r{k}"
-        assert train.main(["--scenario", "tiny", "--total-timesteps", "256", "--out", str(out), "--no-progress",
-                           "--checkpoint-freq", "0"]) == 0  # fmt: skip
+        assert (
+            train.main(
+                ["--scenario", "tiny", "--total-timesteps", "256", "--out", str(out), "--no-progress", "--checkpoint-freq", "0"]
+            )
+            == 0
+        )
         runs.append(PPO.load(out / "model.zip", device="cpu").policy.state_dict())
         time.sleep(1.2)
     for key, value in runs[0].items():

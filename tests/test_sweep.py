@@ -19,9 +19,13 @@ def test_grid_expansion_and_bad_grids(tmp_path):
     grid_file.write_text("grid:\n  learning_rate: [1]\n")
     with pytest.raises(ConfigError, match="'learning_rate' must be"):
         sweep.load_grid(grid_file)
-    for content, match in [("seeds: 3\n", "seeds must be a non-empty list"), ("seeds: []\n", "non-empty list"),
-                           ("seeds: [0, 0]\n", "a seed twice"), ("grid:\n  1: [2]\n", "grid key 1 must be"),
-                           ("grid:\n  null: [2]\n", "grid key None must be")]:  # fmt: skip
+    for content, match in [
+        ("seeds: 3\n", "seeds must be a non-empty list"),
+        ("seeds: []\n", "non-empty list"),
+        ("seeds: [0, 0]\n", "a seed twice"),
+        ("grid:\n  1: [2]\n", "grid key 1 must be"),
+        ("grid:\n  null: [2]\n", "grid key None must be"),
+    ]:
         grid_file.write_text(content)
         with pytest.raises(ConfigError, match=match):
             sweep.load_grid(grid_file)

@@ -71,8 +71,25 @@ def test_an_existing_run_is_never_overwritten(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert "holds a run already" in err and f"--resume {run}" in err and "--force" in err and "\n" not in err
     assert (run / "model.zip").read_bytes() == before
-    assert train.main(["--scenario", "tiny", "--total-timesteps", "128", "--seed", "1", "--out", str(run), "--no-progress",
-                       "--force", "--checkpoint-freq", "0"]) == 0  # fmt: skip
+    assert (
+        train.main(
+            [
+                "--scenario",
+                "tiny",
+                "--total-timesteps",
+                "128",
+                "--seed",
+                "1",
+                "--out",
+                str(run),
+                "--no-progress",
+                "--force",
+                "--checkpoint-freq",
+                "0",
+            ]
+        )
+        == 0
+    )
     assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 1
     assert not (run / "checkpoints").exists()  # the old run's checkpoints went with it; 0 writes none
     assert len(json.loads((run / "training.json").read_text())["sessions"]) == 1  # not merged with the old run's
@@ -135,8 +152,22 @@ def test_two_parallel_envs(tmp_path, algo, vec_env):
 @pytest.mark.parametrize("n_envs", ["1", "2"])  # 2: HybridVecEnv, its worker spinning when the signal comes
 def test_ctrl_c_saves_the_model(tmp_path, n_envs):
     out = tmp_path / "interrupted"
-    cmd = [sys.executable, "-m", "agents.train", "--scenario", "tiny", "--total-timesteps", "1000000",
-           "--out", str(out), "--no-progress", "--checkpoint-freq", "200", "--n-envs", n_envs]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "agents.train",
+        "--scenario",
+        "tiny",
+        "--total-timesteps",
+        "1000000",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--checkpoint-freq",
+        "200",
+        "--n-envs",
+        n_envs,
+    ]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     deadline = time.time() + 120
@@ -192,8 +223,13 @@ def test_bad_config_files(tmp_path, content, match):
     ],
 )
 def test_cli_errors_are_one_line(tmp_path, capsys, argv, match):
-    assert train.main([*argv, "--out", str(tmp_path / "x"), "--no-progress"] + ([] if "--total-timesteps" in argv else
-                      ["--total-timesteps", "10"])) == 2  # fmt: skip
+    assert (
+        train.main(
+            [*argv, "--out", str(tmp_path / "x"), "--no-progress"]
+            + ([] if "--total-timesteps" in argv else ["--total-timesteps", "10"])
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and re.match(match, err), err
     assert not (tmp_path / "x").exists()  # nothing was written
@@ -201,8 +237,24 @@ def test_cli_errors_are_one_line(tmp_path, capsys, argv, match):
 
 def test_policy_trained_on_sumo_runs_on_highway(tmp_path):
     out = tmp_path / "cross"
-    assert train.main(["--algo", "ppo", "--scenario", "roundabout", "--total-timesteps", "128", "--out", str(out),
-                       "--config", str(small_ppo(tmp_path)), "--no-progress"]) == 0  # fmt: skip
+    assert (
+        train.main(
+            [
+                "--algo",
+                "ppo",
+                "--scenario",
+                "roundabout",
+                "--total-timesteps",
+                "128",
+                "--out",
+                str(out),
+                "--config",
+                str(small_ppo(tmp_path)),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     assert evaluate.main([str(out), "--backend", "highway", "--episodes", "1", "--no-progress"]) == 0
     result = json.loads((out / "eval" / "roundabout-highway" / "eval.json").read_text())
     assert result["backend"] == "highway" and result["train_backend"] == "sumo" and result["episodes"] == 1

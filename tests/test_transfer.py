@@ -12,8 +12,24 @@ from tools import transfer
 @pytest.mark.slow
 def test_transfer_table_and_cross_simulator_matrix(tmp_path):
     run = tmp_path / "rb"
-    assert train.main(["--algo", "ppo", "--scenario", "roundabout", "--total-timesteps", "64", "--out", str(run),
-                       "--config", str(small_ppo(tmp_path)), "--no-progress"]) == 0  # fmt: skip
+    assert (
+        train.main(
+            [
+                "--algo",
+                "ppo",
+                "--scenario",
+                "roundabout",
+                "--total-timesteps",
+                "64",
+                "--out",
+                str(run),
+                "--config",
+                str(small_ppo(tmp_path)),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     out = tmp_path / "transfer"
     assert transfer.main([str(run), "--episodes", "1", "--no-baseline", "--out", str(out)]) == 0
     text = (out / "transfer.md").read_text()

@@ -50,15 +50,26 @@ def _ppo_rollout(cls, venv, n_steps, rollouts=1, learning_rate=3e-4):
     from stable_baselines3.common.vec_env import VecMonitor
 
     venv.seed(3)
-    model = cls("MlpPolicy", VecMonitor(venv), n_steps=n_steps, batch_size=100, n_epochs=1, seed=0, device="cpu",
-                learning_rate=learning_rate, policy_kwargs={"net_arch": [64, 64], "log_std_init": -20.0})  # fmt: skip
+    model = cls(
+        "MlpPolicy",
+        VecMonitor(venv),
+        n_steps=n_steps,
+        batch_size=100,
+        n_epochs=1,
+        seed=0,
+        device="cpu",
+        learning_rate=learning_rate,
+        policy_kwargs={"net_arch": [64, 64], "log_std_init": -20.0},
+    )
     try:
         model.learn(rollouts * n_steps * venv.num_envs)
     finally:
         venv.close()
     buffer = model.rollout_buffer
-    arrays = {key: getattr(buffer, key).copy() for key in ("observations", "actions", "rewards", "episode_starts", "values",
-                                                             "returns", "advantages", "log_probs")}  # fmt: skip
+    arrays = {
+        key: getattr(buffer, key).copy()
+        for key in ("observations", "actions", "rewards", "episode_starts", "values", "returns", "advantages", "log_probs")
+    }
     return arrays, [info["r"] for info in model.ep_info_buffer]
 
 

@@ -157,9 +157,11 @@ def bench_traci(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     finally:
         traci.close()
         libsumo.close()
-    return {"env_traci_steps_per_s": statistics.median(rates["traci"]),
-            "env_libsumo_beside_traci_steps_per_s": statistics.median(rates["libsumo"]),
-            "libsumo_to_traci_ratio": _median_ratio(rates["libsumo"], rates["traci"])}  # fmt: skip
+    return {
+        "env_traci_steps_per_s": statistics.median(rates["traci"]),
+        "env_libsumo_beside_traci_steps_per_s": statistics.median(rates["libsumo"]),
+        "libsumo_to_traci_ratio": _median_ratio(rates["libsumo"], rates["traci"]),
+    }
 
 
 def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float = 1.0) -> dict[str, float]:
@@ -182,10 +184,14 @@ def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float =
     ours = gym.make(sumo_env.ENV_ID, backend="highway", scenario=scenario, demand_scale=demand_scale, disable_env_checker=True)
     controller = LaneFollower(ours.unwrapped.config)
     period = ours.unwrapped.config.control_period
-    stock = StockRoundabout(config={
-        "action": {"type": "ContinuousAction"}, "simulation_frequency": round(1 / ours.unwrapped.config.step_length),
-        "policy_frequency": round(1 / period), "duration": 1e9,
-    })  # fmt: skip
+    stock = StockRoundabout(
+        config={
+            "action": {"type": "ContinuousAction"},
+            "simulation_frequency": round(1 / ours.unwrapped.config.step_length),
+            "policy_frequency": round(1 / period),
+            "duration": 1e9,
+        }
+    )
     ours_rates, stock_rates, ours_counts, stock_counts = [], [], [], []
     action = np.array([0.1, 0.0], dtype=np.float32)
     for seed in range(repeats):
@@ -398,8 +404,17 @@ def bench_collect(scenario: str, steps: int, repeats: int) -> dict[str, float]:
     return results
 
 
-def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int, n_steps: int = 512, batch_size: int = 64,
-              stock: bool = False, warm: bool = False) -> float:  # fmt: skip
+def _ppo_rate(
+    backend: str,
+    scenario: str,
+    steps: int,
+    n_envs: int,
+    seed: int,
+    n_steps: int = 512,
+    batch_size: int = 64,
+    stock: bool = False,
+    warm: bool = False,
+) -> float:
     """Env steps per second of ``steps`` of PPO training (updates included), the way ``train`` runs
     it: HybridVecEnv (env 0 in this process) with parallel rollouts, for 1 env too, ``n_steps``
     env steps a rollout in all; ``stock``: SB3's own PPO on the bare env (1 env), for reference."""
@@ -413,8 +428,15 @@ def _ppo_rate(backend: str, scenario: str, steps: int, n_envs: int, seed: int, n
     else:
         cls, env = with_parallel_rollouts(PPO), HybridVecEnv([env_factory(backend, scenario, {}, rank=i) for i in range(n_envs)])
     try:
-        model = cls("MlpPolicy", env, n_steps=n_steps // n_envs, batch_size=batch_size, policy_kwargs={"net_arch": [64, 64]},
-                    seed=seed, device="cpu")  # fmt: skip
+        model = cls(
+            "MlpPolicy",
+            env,
+            n_steps=n_steps // n_envs,
+            batch_size=batch_size,
+            policy_kwargs={"net_arch": [64, 64]},
+            seed=seed,
+            device="cpu",
+        )
         return _timed_learn(model, steps, n_steps, warm)
     finally:
         env.close()
@@ -534,8 +556,15 @@ def _ppo_slots_rate(
     venv = SlotVecEnv(egos, scenario, layout=layout)
     try:
         venv.seed(seed)
-        model = with_parallel_rollouts(PPO)("MlpPolicy", venv, n_steps=n_steps // egos, batch_size=batch_size,
-                                            policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")  # fmt: skip
+        model = with_parallel_rollouts(PPO)(
+            "MlpPolicy",
+            venv,
+            n_steps=n_steps // egos,
+            batch_size=batch_size,
+            policy_kwargs={"net_arch": [64, 64]},
+            seed=seed,
+            device="cpu",
+        )
         return _timed_learn(model, steps, n_steps, warm=True)
     finally:
         venv.close()
@@ -668,8 +697,9 @@ def bench_evaluate(scenario: str, episodes: int) -> dict[str, float]:
     try:
         model = PPO("MlpPolicy", env, policy_kwargs={"net_arch": [64, 64]}, device="cpu", seed=0)
         started = time.perf_counter()
-        records, _, _ = run_episodes(env, model, lambda k: seeds.test_seed(0, k), episodes, deterministic=True,
-                                      progress=False, out=Path("."))  # fmt: skip
+        records, _, _ = run_episodes(
+            env, model, lambda k: seeds.test_seed(0, k), episodes, deterministic=True, progress=False, out=Path(".")
+        )
         wall = time.perf_counter() - started
     finally:
         env.close()
@@ -687,8 +717,11 @@ def metadata(args: argparse.Namespace) -> dict[str, Any]:
 
     cpu = platform.processor()
     if Path("/proc/cpuinfo").exists():
-        names = [line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                 if line.startswith("model name")]  # fmt: skip
+        names = [
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        ]
         cpu = names[0] if names else cpu
     versions = {}
     for package in ("eclipse-sumo", "libsumo", "highway-env", "stable-baselines3", "sb3-contrib", "torch", "gymnasium", "numpy"):

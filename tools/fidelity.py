@@ -44,8 +44,7 @@ def ttc_before_collisions(episodes: int, speed: float = 14.0) -> dict:
                 previous = info["ttc"]
     finally:
         env.close()
-    return {"episodes": episodes, "collisions": len(before), "ttc_before": before,
-            "below_1_5_s": sum(t < 1.5 for t in before)}  # fmt: skip
+    return {"episodes": episodes, "collisions": len(before), "ttc_before": before, "below_1_5_s": sum(t < 1.5 for t in before)}
 
 
 def lane_follower(backend: str, episodes: int) -> dict:
@@ -87,16 +86,24 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     t = ttc_before_collisions(args.episodes)
     before = [round(x, 2) for x in t["ttc_before"]]
-    print(f"SUMO, lane follower at 14 m/s, {t['episodes']} test episodes: {t['collisions']} collisions, "
-          f"{t['below_1_5_s']} preceded by TTC < 1.5 s; TTC the step before: {before}")  # fmt: skip
+    print(
+        f"SUMO, lane follower at 14 m/s, {t['episodes']} test episodes: {t['collisions']} collisions, "
+        f"{t['below_1_5_s']} preceded by TTC < 1.5 s; TTC the step before: {before}"
+    )
     for backend in ("sumo", "highway"):
         r = lane_follower(backend, args.episodes)
-        print(f"{backend}: lane follower (7 m/s), {r['episodes']} test episodes: {r['success']} successes, "
-              f"collisions at fault / not at fault: {r['at_fault']} / {r['not_at_fault']}", flush=True)  # fmt: skip
+        print(
+            f"{backend}: lane follower (7 m/s), {r['episodes']} test episodes: {r['success']} successes, "
+            f"collisions at fault / not at fault: {r['at_fault']} / {r['not_at_fault']}",
+            flush=True,
+        )
     for backend in ("sumo", "highway"):
         h = humans(backend, args.seconds)
-        print(f"{backend}: {h['seconds']:g} s of human traffic alone: {h['crashed_humans']} human drivers crashed "
-              f"({h['wall_s']:.0f} s wall)", flush=True)  # fmt: skip
+        print(
+            f"{backend}: {h['seconds']:g} s of human traffic alone: {h['crashed_humans']} human drivers crashed "
+            f"({h['wall_s']:.0f} s wall)",
+            flush=True,
+        )
     return 0
 
 

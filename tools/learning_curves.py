@@ -36,8 +36,9 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
             if len(episodes["length"]) == 0:
                 raise SumoEnvError(f"{run}: no finished episode in its monitor files")
             steps = np.cumsum(episodes["length"])
-            ax_s.plot(steps, rolling_mean(episodes["success"].astype(float), window), colour, lw=1.2,
-                      label=label if k == 0 else None)  # fmt: skip
+            ax_s.plot(
+                steps, rolling_mean(episodes["success"].astype(float), window), colour, lw=1.2, label=label if k == 0 else None
+            )
             ax_l.plot(steps, rolling_mean(episodes["length"].astype(float), window), colour, lw=1.2)
     ax_s.set(xlabel="env steps", ylabel=f"success rate (rolling mean, {window} episodes)", ylim=(0, 1.02))
     ax_l.set(xlabel="env steps", ylabel=f"episode length, steps (rolling mean, {window})")

@@ -88,8 +88,16 @@ def demand_of(scenario: str, env_options: dict[str, Any]) -> tuple[float, float]
     return demand, float(np.mean(routes)) / limit + ENTRY_SECONDS
 
 
-def run_share(share: float, driver: _Driver, scenario: str, env_options: dict[str, Any], seconds: float,
-              seed: int, demand: float, crossing: float) -> dict[str, Any]:  # fmt: skip
+def run_share(
+    share: float,
+    driver: _Driver,
+    scenario: str,
+    env_options: dict[str, Any],
+    seconds: float,
+    seed: int,
+    demand: float,
+    crossing: float,
+) -> dict[str, Any]:
     """One share's figures (module docstring): ``demand`` vehicles per hour in all, AV fleets sized at ``crossing``
     seconds a trip."""
     from sumo_env.multi import MultiEgoSim
@@ -172,8 +180,12 @@ def plot(rows: list[dict[str, Any]], out: Path, title: str) -> Path:
     axes[0].plot(shares, [r["throughput_per_hour"] for r in rows], "o-")
     axes[0].set(xlabel="AV share of the demand, %", ylabel="throughput, vehicles/h")
     for kind, style in (("human", "o-"), ("av", "s--")):
-        axes[1].plot(shares, [r[f"{kind}_travel_time_s"] if r[f"{kind}_travel_time_s"] is not None else np.nan
-                              for r in rows], style, label=kind.upper() if kind == "av" else "humans")  # fmt: skip
+        axes[1].plot(
+            shares,
+            [r[f"{kind}_travel_time_s"] if r[f"{kind}_travel_time_s"] is not None else np.nan for r in rows],
+            style,
+            label=kind.upper() if kind == "av" else "humans",
+        )
     axes[1].set(xlabel="AV share of the demand, %", ylabel="mean travel time, s")
     axes[1].legend()
     bottom = np.zeros(len(rows))
@@ -248,10 +260,18 @@ def _main(args: argparse.Namespace) -> None:
         if share == 0 and row["human_travel_time_s"]:  # the humans' own crossing time sizes the AV fleets
             crossing = row["human_travel_time_s"]
         rows.append(row)
-        print(f"share {share:.0%}: {row['avs']} AVs, reached {row['share_reached']:.0%}, "
-              f"{row['throughput_per_hour']:.0f} veh/h ({row['wall_s']:.0f} s)", flush=True)  # fmt: skip
-    meta = {"driver": label, "scenario": args.scenario, "seconds": args.seconds, "seed": args.seed,
-            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}  # fmt: skip
+        print(
+            f"share {share:.0%}: {row['avs']} AVs, reached {row['share_reached']:.0%}, "
+            f"{row['throughput_per_hour']:.0f} veh/h ({row['wall_s']:.0f} s)",
+            flush=True,
+        )
+    meta = {
+        "driver": label,
+        "scenario": args.scenario,
+        "seconds": args.seconds,
+        "seed": args.seed,
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+    }
     args.out.mkdir(parents=True, exist_ok=True)
     write_text(args.out / "mixed_autonomy.json", json.dumps({"meta": meta, "rows": rows}, indent=2) + "\n")
     title = f"{label} in a share of the vehicles, {args.scenario}, {args.seconds:g} s per share, seed {args.seed}"

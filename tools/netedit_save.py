@@ -57,12 +57,22 @@ def design(folder: Path) -> list[str]:
         n = max(2, int((a1 - a0) / math.radians(10)))
         angles = [a0 + (a1 - a0) * k / n for k in range(n + 1)]
         shape = " ".join(f"{RADIUS * math.cos(a):.2f},{RADIUS * math.sin(a):.2f}" for a in angles)
-        edges.append(f'    <edge id="c{i}" from="j{i}" to="j{(i + 1) % len(ARMS)}" numLanes="1" speed="{RING_SPEED}" '
-                     f'priority="2" shape="{shape}"/>')  # fmt: skip
+        edges.append(
+            f'    <edge id="c{i}" from="j{i}" to="j{(i + 1) % len(ARMS)}" numLanes="1" speed="{RING_SPEED}" '
+            f'priority="2" shape="{shape}"/>'
+        )
     (folder / "design.nod.xml").write_text("<nodes>\n" + "\n".join(nodes) + "\n</nodes>\n")
     (folder / "design.edg.xml").write_text("<edges>\n" + "\n".join(edges) + "\n</edges>\n")
-    return ["-n", "design.nod.xml", "-e", "design.edg.xml", "--default.lanewidth", "3.5",
-            "--junctions.internal-link-detail", "10"]  # fmt: skip
+    return [
+        "-n",
+        "design.nod.xml",
+        "-e",
+        "design.edg.xml",
+        "--default.lanewidth",
+        "3.5",
+        "--junctions.internal-link-detail",
+        "10",
+    ]
 
 
 def xdo(*args: str) -> str:

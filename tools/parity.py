@@ -44,8 +44,22 @@ def main(argv: list[str] | None = None) -> int:
     results = {}
     for backend in ("sumo", "highway"):
         out = args.out / backend
-        code = evaluate.main(["--controller", args.controller, "--backend", backend, "--scenario", args.scenario,
-                              "--episodes", str(args.episodes), "--seed", "0", "--out", str(out)])  # fmt: skip
+        code = evaluate.main(
+            [
+                "--controller",
+                args.controller,
+                "--backend",
+                backend,
+                "--scenario",
+                args.scenario,
+                "--episodes",
+                str(args.episodes),
+                "--seed",
+                "0",
+                "--out",
+                str(out),
+            ]
+        )
         if code:
             return code
         results[backend] = json.loads((out / "eval.json").read_text())

@@ -47,8 +47,21 @@ def main(argv: list[str] | None = None) -> int:
     highway_scenario = args.scenario if args.scenario in ("roundabout", "roundabout2") else "roundabout"
     frame("highway", highway_scenario, args.steps, args.out / "frame-highway.png")
     with tempfile.TemporaryDirectory() as tmp:
-        code = evaluate.main(["--controller", "lane-follower", "--scenario", args.scenario, "--episodes", "1", "--plots", "1",
-                              "--out", tmp, "--no-progress"])  # fmt: skip
+        code = evaluate.main(
+            [
+                "--controller",
+                "lane-follower",
+                "--scenario",
+                args.scenario,
+                "--episodes",
+                "1",
+                "--plots",
+                "1",
+                "--out",
+                tmp,
+                "--no-progress",
+            ]
+        )
         if code:
             return code
         shutil.copy(Path(tmp) / "media" / "episode0-trajectory.png", args.out / "trajectory.png")

@@ -43,14 +43,38 @@ def select(run: Path, episodes: int, progress: bool = True) -> dict:
     rows = []
     for steps, path in candidates(run):
         out = run / "selection" / f"step{steps}"
-        result = evaluate.evaluate(evaluate.build_parser().parse_args(
-            [str(path), "--episodes", str(episodes), "--split", "validation", "--out", str(out),
-             "--plots", "0", "--no-progress"]))  # fmt: skip
-        rows.append({"steps": steps, "model": str(path), "driving_score": result["driving_score"], "total": result["total"],
-                     "success_rate": result["success_rate"], "collisions": result["collisions"]})  # fmt: skip
+        result = evaluate.evaluate(
+            evaluate.build_parser().parse_args(
+                [
+                    str(path),
+                    "--episodes",
+                    str(episodes),
+                    "--split",
+                    "validation",
+                    "--out",
+                    str(out),
+                    "--plots",
+                    "0",
+                    "--no-progress",
+                ]
+            )
+        )
+        rows.append(
+            {
+                "steps": steps,
+                "model": str(path),
+                "driving_score": result["driving_score"],
+                "total": result["total"],
+                "success_rate": result["success_rate"],
+                "collisions": result["collisions"],
+            }
+        )
         if progress:
-            print(f"step {steps}: validation driving score {result['driving_score']:.4f}, success {result['success_rate']:.0%}, "
-                  f"{result['collisions']} collisions, Table III total {result['total']:.4f}", flush=True)  # fmt: skip
+            print(
+                f"step {steps}: validation driving score {result['driving_score']:.4f}, success {result['success_rate']:.0%}, "
+                f"{result['collisions']} collisions, Table III total {result['total']:.4f}",
+                flush=True,
+            )
     if not rows:
         raise SystemExit(f"select_checkpoint: no model or checkpoint in {run}")
     best = max(rows, key=lambda r: (r["driving_score"], r["steps"]))

@@ -54,8 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         env.close()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"{args.backend} {args.scenario}: {args.resets} resets in {time.time() - started:.0f} s; resident memory "
-          f"{first[0]:.0f} -> {rows[-1][1]:.0f} MiB (peak {peak:.0f}), open fds {first[1]} -> {rows[-1][2]}")  # fmt: skip
+    print(
+        f"{args.backend} {args.scenario}: {args.resets} resets in {time.time() - started:.0f} s; resident memory "
+        f"{first[0]:.0f} -> {rows[-1][1]:.0f} MiB (peak {peak:.0f}), open fds {first[1]} -> {rows[-1][2]}"
+    )
     return 0
 
 

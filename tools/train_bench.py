@@ -51,8 +51,23 @@ def _train_all(runs: dict[tuple[str, int], Path], args: argparse.Namespace) -> b
         for (algo, s), run in runs.items():
             if s != seed or _trained(run, args.timesteps):
                 continue
-            cmd = [sys.executable, "-m", "agents.train", "--backend", "sumo", "--algo", algo, "--scenario", args.scenario,
-                   "--total-timesteps", str(args.timesteps), "--seed", str(seed), "--out", str(run)]  # fmt: skip
+            cmd = [
+                sys.executable,
+                "-m",
+                "agents.train",
+                "--backend",
+                "sumo",
+                "--algo",
+                algo,
+                "--scenario",
+                args.scenario,
+                "--total-timesteps",
+                str(args.timesteps),
+                "--seed",
+                str(seed),
+                "--out",
+                str(run),
+            ]
             if args.config is not None:
                 cmd += ["--config", str(args.config.resolve())]
             args.out.mkdir(parents=True, exist_ok=True)
@@ -75,9 +90,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, nargs="+", default=[0], help="training seeds (each tested on its own test seeds)")
     p.add_argument("--out", type=Path, default=Path("runs/train_bench"), help="results folder (default runs/train_bench)")
     p.add_argument("--config", type=Path, help="a train --config file for every run (hyperparams/env overrides)")
-    p.add_argument("--validation-episodes", type=int, default=0,
-                   help="also pick each run's best checkpoint on this many validation episodes "
-                        "(python -m tools.select_checkpoint) and test it")  # fmt: skip
+    p.add_argument(
+        "--validation-episodes",
+        type=int,
+        default=0,
+        help="also pick each run's best checkpoint on this many validation episodes "
+        "(python -m tools.select_checkpoint) and test it",
+    )
     p.add_argument("--skip-training", action="store_true", help="only evaluate and report existing runs")
     args = p.parse_args(argv)
     runs = {(a, s): args.out / f"{args.scenario}-sumo-{a}-s{s}" for s in args.seeds for a in args.algos}
@@ -93,20 +112,47 @@ def main(argv: list[str] | None = None) -> int:
         stable = summary["stable_from_episode"]
         times = _episode_times(run)
         to_stable = f"{times[stable - 1] / 60:.1f} min" if stable and stable <= len(times) else "not stable"
-        lines.append(f"| {algo.upper()} | {seed} | {summary['timesteps']} | {summary['episodes']} | {stable or '-'} | "
-                     f"{to_stable} | {summary['wall_time_s'] / 60:.1f} min |")  # fmt: skip
+        lines.append(
+            f"| {algo.upper()} | {seed} | {summary['timesteps']} | {summary['episodes']} | {stable or '-'} | "
+            f"{to_stable} | {summary['wall_time_s'] / 60:.1f} min |"
+        )
         evaluate.main([str(run), "--episodes", str(args.episodes), "--no-progress"])
         evals.append(run / "eval")
         if args.validation_episodes > 0:
             chosen = select_checkpoint.select(run, args.validation_episodes, progress=False)
             lines[-1] += f" selected: step {chosen['selected']['steps']}"
             out = run / "selected" / "eval"
-            evaluate.main([str(run / "selected"), "--episodes", str(args.episodes), "--seed", str(seed), "--out", str(out),
-                           "--label", f"{algo} (validation-selected)", "--no-progress"])  # fmt: skip
+            evaluate.main(
+                [
+                    str(run / "selected"),
+                    "--episodes",
+                    str(args.episodes),
+                    "--seed",
+                    str(seed),
+                    "--out",
+                    str(out),
+                    "--label",
+                    f"{algo} (validation-selected)",
+                    "--no-progress",
+                ]
+            )
             evals.append(out)
     baseline = args.out / "lane-follower"
-    evaluate.main(["--controller", "lane-follower", "--scenario", args.scenario, "--episodes", str(args.episodes), "--seed", "0",
-                   "--out", str(baseline), "--no-progress"])  # fmt: skip
+    evaluate.main(
+        [
+            "--controller",
+            "lane-follower",
+            "--scenario",
+            args.scenario,
+            "--episodes",
+            str(args.episodes),
+            "--seed",
+            "0",
+            "--out",
+            str(baseline),
+            "--no-progress",
+        ]
+    )
     compare.main([*(str(e) for e in evals), str(baseline), "--out", str(args.out / "compare")])
     report = "\n".join(lines) + "\n\n" + (args.out / "compare" / "compare.md").read_text()
     (args.out / "train_bench.md").write_text(report)

@@ -34,8 +34,17 @@ from sumo_env.backends import BACKENDS
 SCENARIOS = ("roundabout", "highway-v0", "merge-v0")
 BACKEND_NAMES = {"sumo": "SUMO", "highway": "highway-env"}
 #: behaviour scores in the transfer table (the full set is in transfer.json and each cell's eval.md)
-TABLE_KEYS = ("abs_lane_offset", "abs_heading_error_deg", "out_of_lane_share", "headway_median", "headway_below_1s_share",
-              "speed_tracking_rmse", "ttc_p5", "ttc_below_3s_share", "lane_changes_per_episode")  # fmt: skip
+TABLE_KEYS = (
+    "abs_lane_offset",
+    "abs_heading_error_deg",
+    "out_of_lane_share",
+    "headway_median",
+    "headway_below_1s_share",
+    "speed_tracking_rmse",
+    "ttc_p5",
+    "ttc_below_3s_share",
+    "lane_changes_per_episode",
+)
 
 
 def _label(run: Path) -> str:
@@ -54,38 +63,67 @@ def run_cells(models: dict[str, Path | None], episodes: int, seed: int, out: Pat
         slug = "".join(c if c.isalnum() else "-" for c in label.lower()).strip("-")
         cell_out = out / "cells" / slug / f"{scenario}-{backend}"
         args = [str(run)] if run is not None else ["--controller", "lane-follower"]
-        args += ["--backend", backend, "--scenario", scenario, "--episodes", str(episodes), "--seed", str(seed),
-                 "--out", str(cell_out), "--plots", "1", "--no-progress"]  # fmt: skip
+        args += [
+            "--backend",
+            backend,
+            "--scenario",
+            scenario,
+            "--episodes",
+            str(episodes),
+            "--seed",
+            str(seed),
+            "--out",
+            str(cell_out),
+            "--plots",
+            "1",
+            "--no-progress",
+        ]
         t0 = time.time()
         result = evaluate.evaluate(evaluate.build_parser().parse_args(args))
         cells.setdefault(label, {})[f"{scenario}/{backend}"] = result
-        print(f"[{k}/{len(jobs)}] {label} on {scenario} ({BACKEND_NAMES[backend]}): success {result['success_rate']:.0%}, "
-              f"{result['collisions']} collisions ({time.time() - t0:.0f} s, {time.time() - started:.0f} s so far)",
-              flush=True)  # fmt: skip
+        print(
+            f"[{k}/{len(jobs)}] {label} on {scenario} ({BACKEND_NAMES[backend]}): success {result['success_rate']:.0%}, "
+            f"{result['collisions']} collisions ({time.time() - t0:.0f} s, {time.time() - started:.0f} s so far)",
+            flush=True,
+        )
     return cells
 
 
 def transfer_table(cells: dict[str, dict[str, Any]], episodes: int) -> str:
     units = {key: (label, unit) for key, label, unit in BEHAVIOUR_LABELS}
     header = ["model", "scenario", "simulator", "success", "collisions", "mean speed", *(units[k][0] for k in TABLE_KEYS)]
-    lines = [f"Each cell: {episodes} test episodes (seeds disjoint from training).", "",
-             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]  # fmt: skip
+    lines = [
+        f"Each cell: {episodes} test episodes (seeds disjoint from training).",
+        "",
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+    ]
     for label, results in cells.items():
         for scenario in SCENARIOS:
             for backend in BACKENDS:
                 r = results[f"{scenario}/{backend}"]
                 d = r["behaviour"]
-                row = [label, scenario, BACKEND_NAMES[backend], f"{r['success_rate']:.0%}", str(r["collisions"]),
-                       f"{r['mean_speed']:.1f} m/s", *(format_value(d[k], units[k][1]) for k in TABLE_KEYS)]  # fmt: skip
+                row = [
+                    label,
+                    scenario,
+                    BACKEND_NAMES[backend],
+                    f"{r['success_rate']:.0%}",
+                    str(r["collisions"]),
+                    f"{r['mean_speed']:.1f} m/s",
+                    *(format_value(d[k], units[k][1]) for k in TABLE_KEYS),
+                ]
                 lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 
 def cross_matrix(cells: dict[str, dict[str, Any]], scenario: str = "roundabout") -> str:
-    lines = [f"Rows: the model; columns: the simulator it is tested on ({scenario}). Cells: success rate / "
-             "collision score (eq. 13) / Table III total.", "",
-             "| model | " + " | ".join(f"tested on {BACKEND_NAMES[b]}" for b in BACKENDS) + " |",
-             "|---|" + "---|" * len(BACKENDS)]  # fmt: skip
+    lines = [
+        f"Rows: the model; columns: the simulator it is tested on ({scenario}). Cells: success rate / "
+        "collision score (eq. 13) / Table III total.",
+        "",
+        "| model | " + " | ".join(f"tested on {BACKEND_NAMES[b]}" for b in BACKENDS) + " |",
+        "|---|" + "---|" * len(BACKENDS),
+    ]
     for label, results in cells.items():
         row = [label]
         for backend in BACKENDS:
@@ -103,11 +141,14 @@ def plot(cells: dict[str, dict[str, Any]], out: Path) -> list[Path]:
     import numpy as np
 
     names = [f"{s}\n{BACKEND_NAMES[b]}" for s in SCENARIOS for b in BACKENDS]
-    keys = [("success_rate", "success rate", None), ("abs_lane_offset", "mean abs. lane offset (m)", "behaviour"),
-            ("abs_heading_error_deg", "mean abs. heading error (deg)", "behaviour"),
-            ("headway_median", "median time headway (s)", "behaviour"),
-            ("ttc_below_3s_share", "time with TTC < 3 s", "behaviour"),
-            ("lane_changes_per_episode", "lane changes per episode", "behaviour")]  # fmt: skip
+    keys = [
+        ("success_rate", "success rate", None),
+        ("abs_lane_offset", "mean abs. lane offset (m)", "behaviour"),
+        ("abs_heading_error_deg", "mean abs. heading error (deg)", "behaviour"),
+        ("headway_median", "median time headway (s)", "behaviour"),
+        ("ttc_below_3s_share", "time with TTC < 3 s", "behaviour"),
+        ("lane_changes_per_episode", "lane changes per episode", "behaviour"),
+    ]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8))
     x = np.arange(len(names))
     width = 0.8 / max(1, len(cells))
@@ -174,8 +215,10 @@ def main(argv: list[str] | None = None) -> int:
         models["lane follower (scripted)"] = None
     args.out.mkdir(parents=True, exist_ok=True)
     cells = run_cells(models, args.episodes, args.seed, args.out)
-    slim = {label: {cell: {k: v for k, v in r.items() if k != "episode_records"} for cell, r in res.items()}
-            for label, res in cells.items()}  # fmt: skip
+    slim = {
+        label: {cell: {k: v for k, v in r.items() if k != "episode_records"} for cell, r in res.items()}
+        for label, res in cells.items()
+    }
     (args.out / "transfer.json").write_text(json.dumps(slim, indent=1) + "\n")
     report(cells, args.episodes, args.out)
     return 0

@@ -40,11 +40,20 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for speed in args.speeds:
             policy = LaneFollower(env.unwrapped.config, target_speed=speed)
-            episodes, _samples, _media = run_episodes(env, policy, lambda k: seeds.validation_seed(0, k), args.episodes,
-                                                       deterministic=True, progress=False, out=Path("."))  # fmt: skip
+            episodes, _samples, _media = run_episodes(
+                env,
+                policy,
+                lambda k: seeds.validation_seed(0, k),
+                args.episodes,
+                deterministic=True,
+                progress=False,
+                out=Path("."),
+            )
             r = aggregate(episodes, PAPER_WEIGHTS)
-            lines.append(f"| {speed:g} | {r['success_rate']:.0%} | {r['collisions']} | {r['indicators']['efficiency']:.3f} | "
-                         f"{r['driving_score']:.4f} | {r['total']:.4f} |")  # fmt: skip
+            lines.append(
+                f"| {speed:g} | {r['success_rate']:.0%} | {r['collisions']} | {r['indicators']['efficiency']:.3f} | "
+                f"{r['driving_score']:.4f} | {r['total']:.4f} |"
+            )
             print(lines[-1], flush=True)
             if best is None or r["driving_score"] > best[1]:
                 best = (speed, r["driving_score"])

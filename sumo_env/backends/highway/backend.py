@@ -170,8 +170,7 @@ class HighwayBackend:
                 gap = min(gap, self._priority_gap())
             self._inside = inside
         arrived = reached and not collided
-        frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period,
-                            gap=gap)  # fmt: skip
+        frame = self._frame(collided, arrived, acceleration=(float(ego.speed) - speed0) / self.config.control_period, gap=gap)
         self._last = None if (collided or arrived or frame.wrong_lane) else frame
         return frame
 
@@ -182,9 +181,13 @@ class HighwayBackend:
         target, s_t = position.target, position.target_s
         # our lateral speed is left-positive in the mirrored frame: to the right (+) in highway-env's
         return control.steering_angle(
-            -command.lateral_speed, float(ego.speed), float(ego.heading), target.heading_at(s_t),
-            control.lane_curvature(target, s_t), ego.LENGTH,
-        )  # fmt: skip
+            -command.lateral_speed,
+            float(ego.speed),
+            float(ego.heading),
+            target.heading_at(s_t),
+            control.lane_curvature(target, s_t),
+            ego.LENGTH,
+        )
 
     # ------------------------------------------------------------ right of way
     def _in_conflict_area(self) -> bool:
@@ -274,11 +277,19 @@ class HighwayBackend:
         lane_width = float(lane.width_at(s))
         x, y = float(ego.position[0]), -float(ego.position[1])
         ego_state = EgoState(
-            x=x, y=y, speed=speed, heading=-float(ego.heading), acceleration=acceleration,
-            lane_offset=-lat, lane_width=lane_width, lane_heading_difference=heading_difference,
-            route_lane_offset=-position.target_lateral, speed_limit=float(lane.speed_limit),
-            next_speed_limit=position.next_speed_limit, lane_end_distance=max(0.0, float(lane.length) - s),
-        )  # fmt: skip
+            x=x,
+            y=y,
+            speed=speed,
+            heading=-float(ego.heading),
+            acceleration=acceleration,
+            lane_offset=-lat,
+            lane_width=lane_width,
+            lane_heading_difference=heading_difference,
+            route_lane_offset=-position.target_lateral,
+            speed_limit=float(lane.speed_limit),
+            next_speed_limit=position.next_speed_limit,
+            lane_end_distance=max(0.0, float(lane.length) - s),
+        )
         off_road = abs(lat) > lane_width  # more than a lane width from the nearest lane of the route
         ends_soon = lane.length - s < max(2.0, speed * WRONG_LANE_HORIZON)
         wrong_lane = (not position.continues and ends_soon) or off_road
@@ -286,12 +297,21 @@ class HighwayBackend:
         ttc = min(ttc, path_ttc(ego_state, neighbours))
         yield_distance, yield_gap = (math.inf, math.inf) if arrived else self._give_way_ahead()
         return Frame(
-            time=self._time, ego=ego_state, neighbours=neighbours, ttc=0.0 if collided else ttc,
-            collided=collided, arrived=arrived, wrong_lane=bool(wrong_lane and not arrived), off_road=bool(off_road),
-            progress=min(position.progress, self._route_length), route_length=self._route_length,
-            right_of_way_gap=gap, collision_must_yield=self._collision_must_yield() if collided else None,
-            yield_distance=yield_distance, yield_gap=yield_gap,
-        )  # fmt: skip
+            time=self._time,
+            ego=ego_state,
+            neighbours=neighbours,
+            ttc=0.0 if collided else ttc,
+            collided=collided,
+            arrived=arrived,
+            wrong_lane=bool(wrong_lane and not arrived),
+            off_road=bool(off_road),
+            progress=min(position.progress, self._route_length),
+            route_length=self._route_length,
+            right_of_way_gap=gap,
+            collision_must_yield=self._collision_must_yield() if collided else None,
+            yield_distance=yield_distance,
+            yield_gap=yield_gap,
+        )
 
     def episode_info(self) -> dict[str, Any]:
         return dict(self._episode)
@@ -347,10 +367,18 @@ def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius
         vvx, vvy = float(v.velocity[0]), float(v.velocity[1])
         lane = v.lane
         s_v, lat_v = lane.local_coordinates(v.position)
-        rows.append((
-            float(v.position[0]), -float(v.position[1]), vvx, -vvy,
-            -float(lane.local_angle(v.heading, s_v)), -float(lat_v), distance, -float(v.heading),
-        ))  # fmt: skip
+        rows.append(
+            (
+                float(v.position[0]),
+                -float(v.position[1]),
+                vvx,
+                -vvy,
+                -float(lane.local_angle(v.heading, s_v)),
+                -float(lat_v),
+                distance,
+                -float(v.heading),
+            )
+        )
         if v is front:
             s_e = route_lane.local_coordinates(ego.position)[0]
             s_f = route_lane.local_coordinates(v.position)[0]

@@ -22,10 +22,15 @@ class Viewer:
         from highway_env.envs.common.graphics import EnvViewer
 
         config = {
-            "offscreen_rendering": not window, "screen_width": size, "screen_height": size,
-            "scaling": size / (2.0 * view_radius), "centering_position": [0.5, 0.5], "render_agent": False,
-            "simulation_frequency": round(1.0 / dt), "real_time_rendering": False,
-        }  # fmt: skip
+            "offscreen_rendering": not window,
+            "screen_width": size,
+            "screen_height": size,
+            "scaling": size / (2.0 * view_radius),
+            "centering_position": [0.5, 0.5],
+            "render_agent": False,
+            "simulation_frequency": round(1.0 / dt),
+            "real_time_rendering": False,
+        }
         self._env = types.SimpleNamespace(road=None, vehicle=None, config=config, observation_type=None)
         self._viewer = EnvViewer(self._env, config)
 

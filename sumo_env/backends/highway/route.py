@@ -99,8 +99,14 @@ class RouteTracker:
         s, lateral = coords[here]
         s_t, lat_t = coords[target]
         return RoutePosition(
-            lane=lanes[here], s=float(s), lateral=float(lateral), continues=here in continuing,
-            target=lanes[target], target_s=float(s_t), target_lateral=float(lat_t), lane_index=(edge[0], edge[1], target),
+            lane=lanes[here],
+            s=float(s),
+            lateral=float(lateral),
+            continues=here in continuing,
+            target=lanes[target],
+            target_s=float(s_t),
+            target_lateral=float(lat_t),
+            lane_index=(edge[0], edge[1], target),
             progress=float(self.offsets[self.edge_index] + s - self.start),
             next_speed_limit=self._next_limits[self.edge_index],
-        )  # fmt: skip
+        )

@@ -84,8 +84,9 @@ class HumanDriver(IDMVehicle):
         self.follow_road()
         if self.enable_lane_change:
             self.change_lane_policy()
-        command["steering"] = float(np.clip(self.steering_control(self.target_lane_index), -self.MAX_STEERING_ANGLE,
-                                            self.MAX_STEERING_ANGLE))  # fmt: skip
+        command["steering"] = float(
+            np.clip(self.steering_control(self.target_lane_index), -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE)
+        )
         front, self._front_gap = self.leader_on_route(self.lane_index)
         self._front = front
         acceleration = self.acceleration(ego_vehicle=self, front_vehicle=front)
@@ -205,17 +206,31 @@ def entry_geometry(network: RoadNetwork, lane_index: tuple, length: float) -> tu
     if key not in cache:
         lane = network.get_lane(lane_index)
         node = lane_index[1]
-        last = [(start, ln) for start, tos in network.graph.items() if start in RING_NODES
-                for end, lanes in tos.items() if end == node for ln in lanes]  # fmt: skip
+        last = [
+            (start, ln)
+            for start, tos in network.graph.items()
+            if start in RING_NODES
+            for end, lanes in tos.items()
+            if end == node
+            for ln in lanes
+        ]
         ring_lanes = [(ln, 0.0) for _start, ln in last]
         for start, ln in last:
-            ring_lanes += [(before, ln.length) for s0, tos in network.graph.items() if s0 in RING_NODES
-                           for end, lanes in tos.items() if end == start for before in lanes]  # fmt: skip
+            ring_lanes += [
+                (before, ln.length)
+                for s0, tos in network.graph.items()
+                if s0 in RING_NODES
+                for end, lanes in tos.items()
+                if end == start
+                for before in lanes
+            ]
         line = 0.0
         for s in np.arange(lane.length, 0.0, -0.5):
             point = lane.position(float(s), 0.0)
-            clear = all(abs(ring.local_coordinates(point)[1]) > ring.width_at(0.0) / 2 + length / 2 + STOP_MARGIN
-                        for ring, _before in ring_lanes)  # fmt: skip
+            clear = all(
+                abs(ring.local_coordinates(point)[1]) > ring.width_at(0.0) / 2 + length / 2 + STOP_MARGIN
+                for ring, _before in ring_lanes
+            )
             if clear:
                 line = float(s)
                 break
@@ -303,9 +318,13 @@ def in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
 
 
 def add_human(
-    road: Road, rng: np.random.Generator, lane_index: tuple, s: float, destination: str,
+    road: Road,
+    rng: np.random.Generator,
+    lane_index: tuple,
+    s: float,
+    destination: str,
     speed_factor: tuple[float, float, float, float] = (1.0, 0.1, 0.8, 1.2),
-) -> None:  # fmt: skip
+) -> None:
     """One :class:`HumanDriver` at ``s`` on ``lane_index``, bound for ``destination``, behaviour randomised."""
     lane = road.network.get_lane(lane_index)
     mean, dev, low, high = speed_factor

@@ -367,8 +367,9 @@ class SumoBackend:
                 process = subprocess.Popen([exe, *args, *gui, "--remote-port", str(port)], stdout=subprocess.DEVNULL)
                 # traci.start waits a whole second before its first retry and prints every retry: connect quietly
                 with contextlib.redirect_stdout(io.StringIO()):
-                    self._sim = traci.connect(port, numRetries=600, proc=process, waitBetweenRetries=0.05,
-                                              label=f"sumo_env_{id(self)}")  # fmt: skip
+                    self._sim = traci.connect(
+                        port, numRetries=600, proc=process, waitBetweenRetries=0.05, label=f"sumo_env_{id(self)}"
+                    )
         else:
             self._sim.load(args)
         self._seed = seed
@@ -381,8 +382,15 @@ class SumoBackend:
         (a marker file in the temporary folder)."""
         identity = [self.scenario.network, *([self.scenario.routes] if self.scenario.routes is not None else [])]
         try:
-            key = repr(([(str(p), p.stat().st_size, p.stat().st_mtime_ns) for p in identity], self.scenario.traffic,
-                        self.config.demand_scale, self.config.step_length, sumo_binary()))  # fmt: skip
+            key = repr(
+                (
+                    [(str(p), p.stat().st_size, p.stat().st_mtime_ns) for p in identity],
+                    self.scenario.traffic,
+                    self.config.demand_scale,
+                    self.config.step_length,
+                    sumo_binary(),
+                )
+            )
         except OSError as exc:
             raise ScenarioError(f"scenario {self.scenario.name}: {exc}") from exc
         marker = Path(tempfile.gettempdir()) / "sumo_env_probed" / hashlib.sha1(key.encode()).hexdigest()
@@ -390,8 +398,13 @@ class SumoBackend:
             return
         seconds = self.pool.warmup + self.pool.spacing * self.pool.size
         try:
-            done = subprocess.run([sumo_binary(), *args, "--end", f"{seconds:g}"], capture_output=True, text=True,
-                                  timeout=PROBE_TIMEOUT, check=False)  # fmt: skip
+            done = subprocess.run(
+                [sumo_binary(), *args, "--end", f"{seconds:g}"],
+                capture_output=True,
+                text=True,
+                timeout=PROBE_TIMEOUT,
+                check=False,
+            )
         except subprocess.TimeoutExpired:
             raise ScenarioError(
                 f"network {self.scenario.network}: SUMO did not finish a {seconds:g} s warm-up within {PROBE_TIMEOUT:g} s"
@@ -648,8 +661,9 @@ class SumoBackend:
                 slot.last = frame
         return frames
 
-    def _events(self, running: dict[str, Slot], frames: dict[Slot, Frame], speed0: dict[Slot, float],
-                gap: dict[Slot, float], single: bool) -> None:  # fmt: skip
+    def _events(
+        self, running: dict[str, Slot], frames: dict[Slot, Frame], speed0: dict[Slot, float], gap: dict[Slot, float], single: bool
+    ) -> None:
         """After a simulation step: the slots whose vehicle collided, arrived or was teleported leave ``running``,
         with their last frame in ``frames``."""
         sim = self._sim
@@ -788,8 +802,9 @@ class SumoBackend:
                 return False
         return None
 
-    def _frame(self, slot: Slot, collided: bool, speed0: float | None = None, partner: str | None = None,
-               gap: float = math.inf) -> Frame:  # fmt: skip
+    def _frame(
+        self, slot: Slot, collided: bool, speed0: float | None = None, partner: str | None = None, gap: float = math.inf
+    ) -> Frame:
         """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
         sim = self._sim
         ego = sim.vehicle.getSubscriptionResults(slot.vid)

@@ -263,8 +263,21 @@ def tile_network(path: str | Path, copies: int, folder: str | Path) -> Path:
         parts = []
         for k in range(copies):
             part = Path(tmp) / f"copy{k}.net.xml"
-            _netconvert([netconvert, "-s", str(path), "--prefix", TILE_PREFIX.format(k), "--offset.x", f"{k * spacing:.2f}",
-                         "-o", str(part)], env, path)  # fmt: skip
+            _netconvert(
+                [
+                    netconvert,
+                    "-s",
+                    str(path),
+                    "--prefix",
+                    TILE_PREFIX.format(k),
+                    "--offset.x",
+                    f"{k * spacing:.2f}",
+                    "-o",
+                    str(part),
+                ],
+                env,
+                path,
+            )
             parts.append(str(part))
         merged = Path(tmp) / "tiled.net.xml"
         _netconvert([netconvert, "-s", ",".join(parts), "-o", str(merged)], env, path)
@@ -276,8 +289,7 @@ def _netconvert(args: list[str], env: dict[str, str], source: Path) -> None:
     import subprocess
 
     try:
-        done = subprocess.run([*args, "--no-warnings", "true"], capture_output=True, text=True, env=env, timeout=300,
-                              check=False)  # fmt: skip
+        done = subprocess.run([*args, "--no-warnings", "true"], capture_output=True, text=True, env=env, timeout=300, check=False)
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise ScenarioError(f"network {source}: netconvert could not tile it ({_one_line(exc)})") from exc
     if done.returncode != 0:
