@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import json
 import os
 import platform
@@ -42,20 +43,19 @@ from sumo_env.cli import one_line, run_cli
 from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
-#: Run options and their defaults; ``None`` in the parser tells "not given" (``--resume`` refuses contradictions).
+#: Run options and their defaults: the run's identity here, every other default from :class:`RunConfig`'s own fields
+#: (one source; the help texts below read this table). ``None`` in the parser tells "not given" (``--resume`` refuses
+#: contradictions).
 DEFAULTS = {
     "backend": "sumo",
     "algo": "ppo",
     "scenario": "roundabout",
-    "seed": 0,
-    "n_envs": 1,
-    "vec_env": "hybrid",
-    "egos": 1,
-    "layout": "shared",
-    "total_timesteps": 100_000,
-    "checkpoint_freq": 20_000,
-    "eval_freq": 0,
-    "eval_episodes": 30,
+    **{
+        f.name: f.default
+        for f in dataclasses.fields(RunConfig)
+        if f.name
+        in ("seed", "n_envs", "vec_env", "egos", "layout", "total_timesteps", "checkpoint_freq", "eval_freq", "eval_episodes")
+    },
 }
 #: What a run folder holds; ``--force`` removes these (and only these) before training anew.
 RUN_FILES = (
@@ -73,41 +73,50 @@ RUN_FOLDERS = ("checkpoints", "tb", "eval", "selection", "selected", "best")
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="train", description="Train an agent on the roundabout driving task.")
-    p.add_argument("--backend", choices=BACKENDS, help="simulator (default sumo)")
-    p.add_argument("--algo", choices=algorithms.names(), help="algorithm (default ppo)")
-    p.add_argument("--scenario", help="a shipped scenario's name or a path (default roundabout)")
+    p.add_argument("--backend", choices=BACKENDS, help=f"simulator (default {DEFAULTS['backend']})")
+    p.add_argument("--algo", choices=algorithms.names(), help=f"algorithm (default {DEFAULTS['algo']})")
+    p.add_argument("--scenario", help=f"a shipped scenario's name or a path (default {DEFAULTS['scenario']})")
     p.add_argument(
-        "--total-timesteps", type=int, help="env steps in all (default 100000; with --resume: a new total, else the run's own)"
+        "--total-timesteps",
+        type=int,
+        help=f"env steps in all (default {DEFAULTS['total_timesteps']}; with --resume: a new total, else the run's own)",
     )
-    p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default 0)")
-    p.add_argument("--n-envs", type=int, help="parallel envs; >1 runs worker processes (see --vec-env; default 1)")
+    p.add_argument("--seed", type=int, help=f"run seed in [0, {seeds.MAX_RUN_SEED}) (default {DEFAULTS['seed']})")
+    p.add_argument(
+        "--n-envs", type=int, help=f"parallel envs; >1 runs worker processes (see --vec-env; default {DEFAULTS['n_envs']})"
+    )
     p.add_argument(
         "--egos",
         type=int,
-        help="automated vehicles per SUMO simulation, each a training env of its own (PPO/TRPO; default 1: the single-ego env)",
+        help="automated vehicles per SUMO simulation, each a training env of its own "
+        f"(PPO/TRPO; default {DEFAULTS['egos']}: the single-ego env)",
     )
     p.add_argument(
         "--layout",
         choices=("shared", "tiled"),
-        help="with --egos: the slots among one network's human "
-        "drivers (shared, default) or each in its own copy of the network (tiled)",
+        help="with --egos: the slots among one network's human drivers (shared) or each in its own copy of the network "
+        f"(tiled; default {DEFAULTS['layout']})",
     )
     p.add_argument(
         "--vec-env",
         choices=VEC_ENVS,
-        help="hybrid (default): env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at "
-        "once (faster); subproc: every env in a worker, lock-step",
+        help=f"hybrid: env 0 in this process, the rest in workers, PPO/TRPO rollouts collected in all envs at "
+        f"once (faster); subproc: every env in a worker, lock-step (default {DEFAULTS['vec_env']})",
     )
     p.add_argument(
         "--config", type=Path, help="YAML with hyperparams/env/pretrain overrides, or a shipped config's name (e.g. teacher)"
     )
     p.add_argument("--out", type=Path, help="run folder (default runs/<scenario>-<backend>-<algo>-s<seed>)")
     p.add_argument("--force", action="store_true", help="replace the run already in the run folder")
-    p.add_argument("--checkpoint-freq", type=int, help="env steps between checkpoints, 0 for none (default 20000)")
     p.add_argument(
-        "--eval-freq", type=int, help="env steps between validation evaluations, best model kept in best/ (default 0: none)"
+        "--checkpoint-freq", type=int, help=f"env steps between checkpoints, 0 for none (default {DEFAULTS['checkpoint_freq']})"
     )
-    p.add_argument("--eval-episodes", type=int, help="validation episodes per evaluation (default 30)")
+    p.add_argument(
+        "--eval-freq",
+        type=int,
+        help=f"env steps between validation evaluations, best model kept in best/ (default {DEFAULTS['eval_freq']}: none)",
+    )
+    p.add_argument("--eval-episodes", type=int, help=f"validation episodes per evaluation (default {DEFAULTS['eval_episodes']})")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
     p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
     p.add_argument(

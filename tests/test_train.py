@@ -355,3 +355,17 @@ def test_shipped_configs_are_selectable_by_name_from_any_folder(tmp_path, monkey
     assert train.main(["--scenario", "tiny", "--config", "no-such-recipe", "--out", str(tmp_path / "r"), "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert "no shipped config of that name" in err and "teacher" in err and "\n" not in err
+
+
+def test_every_run_option_default_has_one_source_and_the_help_says_it():
+    """train.DEFAULTS takes RunConfig's field defaults, and each flag's help text gives the default the run will use."""
+    import dataclasses
+
+    from agents.runconfig import RunConfig
+
+    fields = {f.name: f.default for f in dataclasses.fields(RunConfig)}
+    helps = {a.dest: a.help for a in train.build_parser()._actions}
+    for name, value in train.DEFAULTS.items():
+        if name in fields and fields[name] is not dataclasses.MISSING:
+            assert value == fields[name], name
+        assert f"default {value}" in helps[name], (name, helps[name])
