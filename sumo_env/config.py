@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
-OBSERVATIONS = ("table1", "extended", "conflict")
+OBSERVATIONS = ("table1", "extended", "conflict", "following")
 #: Upper bounds of options whose larger values only exhaust memory or never return (a demand of 1e5 never reset).
 MAX_DEMAND_SCALE = 10.0
 MAX_EPISODE_TIME = 3600.0
@@ -99,7 +99,9 @@ class EnvConfig:
     to drive at the limit and yield: the lane's and the next lane's speed limits, the distance to the lane's end,
     the TTC of the car in the ego's path (from observed cars only) and the route's completed share; "conflict":
     "extended" plus a row on the ego's next give-way point (its distance, the nearest priority vehicle's time to
-    it, the ego's own, the margin: :mod:`sumo_env.observation`)."""
+    it, the ego's own, the margin: :mod:`sumo_env.observation`); "following": "conflict" plus a row with the
+    frame's TTC (the backend's leader along the ego's lanes and junction foes, in sensing range) and its
+    urgency, which a straight-corridor TTC misses on a ring."""
     neighbours: int = 8
     """Number of nearest vehicles observed (rows after the ego row)."""
     control_period: float = 0.5

@@ -164,7 +164,7 @@ class MapLimitDriver(LaneFollower):
         if not has_context_row(config):
             raise ConfigError(
                 f"{type(self).__name__} reads the extended observation's context row: make the env with "
-                "observation='extended' (or 'conflict')"
+                "observation='extended' (or 'conflict', 'following')"
             )
         super().__init__(config, yield_time=yield_time)
 

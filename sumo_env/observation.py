@@ -59,10 +59,11 @@ from sumo_env.frame import Frame, path_ttc
 FEATURES = ("presence", "x", "y", "vx", "vy", "lane_heading_difference", "lane_distance")
 CONTEXT_FEATURES = ("presence", "speed_limit", "next_speed_limit", "lane_end_distance", "path_ttc", "route_progress", "unused")
 CONFLICT_FEATURES = ("presence", "give_way_ahead", "yield_distance", "yield_gap", "ego_time", "margin", "unused")
+FOLLOWING_FEATURES = ("presence", "ttc", "ttc_urgency", "unused", "unused", "unused", "unused")
 #: The context and conflict rows' times are divided by this (s) and clipped.
 TTC_SCALE = 10.0
 #: Rows between the ego row and the first neighbour row, per observation.
-CONTEXT_ROWS = {"table1": 0, "extended": 1, "conflict": 2}
+CONTEXT_ROWS = {"table1": 0, "extended": 1, "conflict": 2, "following": 3}
 
 
 def first_neighbour_row(config: EnvConfig) -> int:
@@ -107,6 +108,13 @@ def _conflict_row(frame: Frame, config: EnvConfig) -> list[float]:
     return [1.0, 1.0, _clip(distance / config.position_scale), _clip(gap * inv_ttc), _clip(ego_time * inv_ttc), margin, 0.0]
 
 
+def _following_row(frame: Frame) -> list[float]:
+    ttc = frame.ttc
+    if ttc == math.inf:
+        return [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    return [1.0, _clip(ttc / TTC_SCALE), 1.0 if ttc <= 1.0 else 1.0 / ttc, 0.0, 0.0, 0.0, 0.0]
+
+
 def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:
     """Table I observation of ``frame`` (see module docstring)."""
     # Plain Python on at most a few dozen numbers: several times faster than numpy here.
@@ -133,8 +141,10 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
     context = CONTEXT_ROWS[config.observation]
     if context:
         rows.append(_context_row(frame, config))
-        if context == 2:
+        if context >= 2:
             rows.append(_conflict_row(frame, config))
+        if context >= 3:
+            rows.append(_following_row(frame))
     if coordinates == "absolute":
         ox, oy, ovx, ovy = reference[0], reference[1], 0.0, 0.0
     else:

@@ -133,3 +133,29 @@ def test_conflict_observation_adds_the_next_give_way_point_by_hand():
     extended = observe(near, EnvConfig(neighbours=2, observation="extended", position_scale=100.0, speed_scale=20.0), (0.0, 0.0))
     np.testing.assert_array_equal(obs[:2], extended[:2])  # the rows before it are the extended observation's
     assert observation_space(config).contains(observe(near, config, (0.0, 0.0)))
+
+
+def test_following_observation_adds_the_frames_ttc_and_its_urgency():
+    from sumo_env.frame import path_ttc
+
+    config = EnvConfig(neighbours=2, observation="following", position_scale=100.0, speed_scale=20.0)
+    conflict = EnvConfig(neighbours=2, observation="conflict", position_scale=100.0, speed_scale=20.0)
+    # a ring of 20 m radius: the ego at angle 0 driving anticlockwise, a slower car 10 m ahead along the curve
+    radius, arc = 20.0, 10.0
+    ego = _ego(x=radius, y=0.0, heading=math.pi / 2, speed=10.0)
+    phi = arc / radius
+    ahead = (radius * math.cos(phi), radius * math.sin(phi), -6.0 * math.sin(phi), 6.0 * math.cos(phi), 0.0, 0.0, arc)
+    ahead = (*ahead, math.pi / 2 + phi)
+    assert path_ttc(ego, (ahead,)) == math.inf  # the straight corridor misses it: 2.4 m off the tangent
+    frame = Frame(time=0.0, ego=ego, neighbours=(ahead,), ttc=(arc - 5.0) / 4.0)  # the backend's, along the lane
+    obs = observe(frame, config, (0.0, 0.0))
+    assert obs.shape == (6, 7) and observation_space(config).shape == (6, 7)
+    np.testing.assert_allclose(obs[3], [1.0, 0.125, 0.8, 0.0, 0.0, 0.0, 0.0], atol=1e-6)  # TTC 1.25 s
+    assert obs[1][4] == 1.0  # the extended row's path TTC: none
+    np.testing.assert_array_equal(obs[:3], observe(frame, conflict, (0.0, 0.0))[:3])  # the rows before are conflict's
+    np.testing.assert_array_equal(obs[4:], observe(frame, conflict, (0.0, 0.0))[3:])  # and so are the neighbours
+    close = observe(Frame(time=0.0, ego=ego, neighbours=(ahead,), ttc=0.4), config, (0.0, 0.0))
+    np.testing.assert_allclose(close[3][:3], [1.0, 0.04, 1.0], atol=1e-6)  # urgency saturates at a second or less
+    clear = observe(Frame(time=0.0, ego=ego), config, (0.0, 0.0))
+    np.testing.assert_allclose(clear[3], [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    assert observation_space(config).contains(obs)
