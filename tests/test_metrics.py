@@ -233,3 +233,24 @@ def test_step_quality_weighs_each_term_and_bounds_ttc_and_lane_centering():
     below = scores.step_quality(rewards, scores.TTC_BOUND - 1e-6)
     assert below == pytest.approx((5 * 0.6 + 2 * 0.5 + 0.25) / total)
     assert scores.step_quality({**rewards, "lane_centering": 0.8}, 10.0) == pytest.approx(at_bound + 0.8 / total)
+
+
+def test_route_completion_is_the_share_driven_clamped_to_0_1_and_0_for_no_route():
+    from agents import scores
+
+    assert scores.route_completion(50.0, 200.0) == 0.25
+    assert scores.route_completion(250.0, 200.0) == 1.0  # a rounding past the exit counts as the whole route
+    assert scores.route_completion(-3.0, 200.0) == 0.0
+    assert scores.route_completion(0.3, 0.5) == pytest.approx(0.6)  # a route under a metre is still a route
+    assert scores.route_completion(5.0, 0.0) == 0.0 and scores.route_completion(0.0, 0.0) == 0.0  # no route: nothing done
+    assert scores.route_completion(5.0, -1.0) == 0.0
+
+
+def test_the_infraction_penalty_multiplies_per_infraction_and_is_1_without_any():
+    from agents import scores
+
+    assert scores.infraction_penalty() == 1.0
+    assert scores.infraction_penalty(1) == pytest.approx(0.60) and scores.infraction_penalty(2) == pytest.approx(0.36)
+    assert scores.infraction_penalty(right_of_way_violations=1) == 0.0
+    perfect = dict.fromkeys(scores.WEIGHTS, 1.0)
+    assert scores.driving_score(1.0, False, False, perfect) == 1.0  # the default: no infraction
