@@ -77,6 +77,7 @@ def replay(run: Path, eval_dir: Path, which: str = "collisions", last: int = 6, 
 def _episode(env: Any, model: Any, record: dict[str, Any], context: bool, centre: tuple[float, float], last: int) -> list[str]:
     obs, info = env.reset(seed=record["seed"])
     rows: list[str] = []
+    violated_at: int | None = None
     while True:
         seen = float(obs[1][4]) * TTC_SCALE if context else None
         action, _ = model.predict(obs, deterministic=True)
@@ -87,10 +88,15 @@ def _episode(env: Any, model: Any, record: dict[str, Any], context: bool, centre
         rows.append(
             f"| {info['time']:.1f} | {info['speed']:.2f} | {float(action[0]):+.2f} | {float(action[1]):+.2f} | "
             f"{_number(info['ttc'])} | {seen_text} | {_number(info['leader_gap'], 1)} | {_number(info['leader_speed'], 1)} | "
-            f"{radius:.1f} | {share:.0%} |"
+            f"{radius:.1f} | {share:.0%} | |"
         )
+        if info.get("right_of_way_violation") and violated_at is None:
+            violated_at = len(rows) - 1
+            rows[-1] = rows[-1][:-2] + f" **violation: a priority car {info['right_of_way_gap']:.1f} s away** |"
         if terminated or truncated:
             break
+    if violated_at is not None and not info["collided"]:  # the steps up to the entry ahead of a priority car
+        rows = rows[: violated_at + 2]
     outcome = "collision" if info["collided"] else "arrived" if info["arrived"] else "time-out" if truncated else "ended"
     fault = {True: " (at fault)", False: " (not at fault)"}.get(info.get("collision_at_fault"), "")
     same = info["collided"] == record["collided"] and abs(info["time"] - record["time"]) < 1e-6
@@ -100,8 +106,8 @@ def _episode(env: Any, model: Any, record: dict[str, Any], context: bool, centre
     )
     table = [
         "| t (s) | speed (m/s) | throttle | steering | frame TTC (s) | TTC it saw (s) | gap ahead (m) | its speed |"
-        " from centre (m) | route |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        " from centre (m) | route | |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     return [head, "", *table, *rows[-last:], ""]
 
