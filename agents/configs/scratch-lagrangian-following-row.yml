@@ -1,3 +1,5 @@
+# Tried 2026-12-17 and kept as an ablation: it stands still (0% training success over 217k steps, seed 0; a price of
+# -100 per violation from the first step makes not entering the best early policy). docs/lab-notes.md, section 18.
 # scratch-lagrangian-following.yml with a right-of-way violation costing what an at-fault collision costs (-100):
 # the driving score zeroes an episode for either. On the following observation the multiplier stayed near 1 (the
 # rollouts' cost close to the budget), so a violation cost about half what a collision did, and violations were most
