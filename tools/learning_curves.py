@@ -42,8 +42,11 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
             ax_l.plot(steps, rolling_mean(episodes["length"].astype(float), window), colour, lw=1.2)
     ax_s.set(xlabel="env steps", ylabel=f"success rate (rolling mean, {window} episodes)", ylim=(0, 1.02))
     ax_l.set(xlabel="env steps", ylabel=f"episode length, steps (rolling mean, {window})")
+    from matplotlib.ticker import EngFormatter
+
     for ax in (ax_s, ax_l):
         ax.grid(alpha=0.3)
+        ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 400k, not 400000 running into its neighbours
     ax_s.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     write_with(out, lambda tmp: fig.savefig(tmp, format="png", dpi=110))
