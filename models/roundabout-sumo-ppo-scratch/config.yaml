@@ -2,9 +2,11 @@ algo: ppo
 backend: sumo
 scenario: roundabout
 seed: 0
-total_timesteps: 1000000
+total_timesteps: 400000
 n_envs: 1
 vec_env: hybrid
+layout: tiled
+egos: 8
 checkpoint_freq: 20000
 eval_freq: 0
 eval_episodes: 30
@@ -29,7 +31,7 @@ env:
     collision: -100.0
     arrive: 20.0
     progress: 20.0
-  observation: conflict
+  observation: following
 safety_layer: false
 safety_penalty: 0.0
 objective: env
@@ -39,6 +41,8 @@ lagrangian:
   multiplier_lr: 0.1
   cost_scale: 100.0
   max_multiplier: 3.0
+  near_miss_cost: 0.0
+  near_miss_ttc: 1.5
 privileged: false
 versions:
   python: 3.11.7
