@@ -49,6 +49,21 @@ def test_the_best_sumo_model_still_drives_the_roundabout(tmp_path):
     assert result["success_rate"] >= 0.9 and result["collisions_at_fault"] <= 1
 
 
+@pytest.mark.slow
+def test_the_from_scratch_model_reproduces_its_report(tmp_path):
+    """evaluate models/roundabout-sumo-ppo-scratch on its report's episodes gives the report's figures (seeded SUMO,
+    deterministic actions: the same episodes, not just similar ones)."""
+    folder = MODELS / "roundabout-sumo-ppo-scratch"
+    report = json.loads((folder / "report.json").read_text())
+    out = tmp_path / "eval"
+    args = [str(folder), "--episodes", str(report["episodes"]), "--seed", str(report["seed"]), "--no-progress"]
+    assert evaluate.main([*args, "--plots", "0", "--out", str(out)]) == 0
+    result = json.loads((out / "eval.json").read_text())
+    for key in ("success_rate", "collisions_at_fault", "collisions_not_at_fault", "right_of_way_violations", "total_steps"):
+        assert result[key] == report[key], key
+    assert result["driving_score"] == pytest.approx(report["driving_score"], abs=1e-9)
+
+
 def test_ship_model_refuses_what_is_not_a_run_and_never_replaces_a_folder(tmp_path, capsys):
     from tools import ship_model
 
