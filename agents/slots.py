@@ -357,7 +357,7 @@ class SlotShards(RecordedReplay, VecEnv):
     def _receive(self, i: int, timeout: float | None = None) -> Any:
         import time
 
-        from agents.vecenv import WORKER_TIMEOUT, WorkerError
+        from agents.workers import WORKER_TIMEOUT, WorkerError
 
         conn, process = self.conns[i], self.processes[i]
         deadline = time.monotonic() + (timeout or WORKER_TIMEOUT)
@@ -421,7 +421,8 @@ class SlotShards(RecordedReplay, VecEnv):
 
         import torch as th
 
-        from agents.vecenv import WORKER_TIMEOUT, replay_records
+        from agents.vecenv import replay_records
+        from agents.workers import WORKER_TIMEOUT
 
         seeds = th.randint(0, 2**31 - 1, (len(self.conns) + 1,)).tolist()
         blob = pickle.dumps(policy, protocol=pickle.HIGHEST_PROTOCOL)

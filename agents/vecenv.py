@@ -48,7 +48,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
 from agents.fast_policy import FastPolicy, rollout
-from agents.workers import WORKER_TIMEOUT, TimedSubprocVecEnv, WorkerError, _Remote, _unwrap
+from agents.workers import TimedSubprocVecEnv, WorkerError, _Remote, _unwrap
 
 __all__ = [
     "FastPolicy",
@@ -56,7 +56,6 @@ __all__ = [
     "ParallelRollouts",
     "RecordedReplay",
     "TimedSubprocVecEnv",
-    "WORKER_TIMEOUT",
     "WorkerError",
     "replay_records",
     "rollout",

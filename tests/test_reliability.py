@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 from helpers import ROOT, pendulum
 
-from agents import vecenv
+from agents import workers
 from agents.vecenv import HybridVecEnv, TimedSubprocVecEnv, WorkerError
 
 
 @pytest.mark.parametrize("cls", [HybridVecEnv, TimedSubprocVecEnv])
 def test_a_frozen_worker_is_reported_and_close_returns(monkeypatch, cls):
-    monkeypatch.setattr(vecenv, "WORKER_TIMEOUT", 2.0)
+    monkeypatch.setattr(workers, "WORKER_TIMEOUT", 2.0)
     venv = cls([pendulum, pendulum], **({"pin": False} if cls is HybridVecEnv else {}))
     try:
         venv.reset()
