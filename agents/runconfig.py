@@ -431,8 +431,14 @@ def config_path(config_file: str | Path) -> Path:
     shipped = CONFIGS_DIR / f"{name}.yml"
     if path.parent == Path(".") and shipped.is_file():
         return shipped
+    import difflib
+
+    names = shipped_configs()
+    close = difflib.get_close_matches(name, names, n=3, cutoff=0.5)
+    hint = f"closest: {', '.join(close)}; " if close else ""
     raise ConfigError(
-        f"config file {config_file}: no such file, and no shipped config of that name; shipped: {', '.join(shipped_configs())}"
+        f"config file {config_file}: no such file, and no shipped config of that name; {hint}{len(names)} shipped "
+        f"(the recipes: teacher, scratch-lagrangian-following; all: ls {CONFIGS_DIR})"
     )
 
 

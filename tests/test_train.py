@@ -355,6 +355,8 @@ def test_shipped_configs_are_selectable_by_name_from_any_folder(tmp_path, monkey
     assert train.main(["--scenario", "tiny", "--config", "no-such-recipe", "--out", str(tmp_path / "r"), "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert "no shipped config of that name" in err and "teacher" in err and "\n" not in err
+    assert train.main(["--scenario", "tiny", "--config", "scratch-lagrangian-folowing", "--no-progress"]) == 2
+    assert "closest: scratch-lagrangian-following" in capsys.readouterr().err
 
 
 def test_every_run_option_default_has_one_source_and_the_help_says_it():
