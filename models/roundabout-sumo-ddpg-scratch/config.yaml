@@ -5,7 +5,9 @@ seed: 2
 total_timesteps: 150000
 n_envs: 1
 vec_env: hybrid
-checkpoint_freq: 10000
+layout: shared
+egos: 1
+checkpoint_freq: 20000
 eval_freq: 0
 eval_episodes: 30
 hyperparams:
@@ -30,7 +32,7 @@ env:
     collision: -100.0
     arrive: 20.0
     progress: 20.0
-  observation: extended
+  observation: following
 safety_layer: false
 safety_penalty: 0.0
 objective: env
@@ -40,6 +42,8 @@ lagrangian:
   multiplier_lr: 0.1
   cost_scale: 100.0
   max_multiplier: 3.0
+  near_miss_cost: 0.0
+  near_miss_ttc: 1.5
 privileged: false
 versions:
   python: 3.11.7
