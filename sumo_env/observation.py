@@ -32,6 +32,16 @@ later); distance and times read 1 when nothing is near or coming. The priority v
 are cars in sensing range on the ring behind the ego's merge, and not turning off before
 it (what their indicators show); the space is ``(3 + neighbours, 7)``.
 
+``observation="following"`` adds a third row to the conflict one (:data:`FOLLOWING_FEATURES`), for
+keeping a safe distance on a curved road: presence 1, the frame's TTC (/ 10 s, 1 when nothing
+closes in) and its urgency ``min(1, 1 s / TTC)`` (0 when nothing closes in, 1 at a second or
+less). The frame's TTC is the one the reward and the score read: the backend's leader along the
+ego's lanes and its junction foes, looking 60 m ahead (the map and the cars on it), and the
+straight-corridor path TTC of the extended row. That row alone is blind on a ring: the car ahead
+along a 20 m radius curve is more than a lane's half width off the ego's tangent 10 m ahead, so
+the corridor test misses it until the bodies nearly touch (docs/lab-notes.md, section 18). The
+space is ``(4 + neighbours, 7)``.
+
 Coordinates (``coordinates`` option):
 
 * **ego row**: x, y are the ego's position relative to the scenario's reference point
