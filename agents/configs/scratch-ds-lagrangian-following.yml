@@ -1,3 +1,5 @@
+# Tried 2026-12-17 with TRPO (seeds 0, 1) and kept as an ablation: 45.0 safety events per 1,000 crossings against the
+# shaped recipe's 15.0 on the same seeds, no faster (docs/lab-notes.md, section 18).
 # scratch-ds-lagrangian-conflict.yml on the following observation: the driving-score objective (the reward values
 # speed, headway, comfort and the infractions with the evaluation's own weights) under the Lagrangian, for the gap
 # the following recipes leave to map-limit's driving score (slower driving, late give-way at the entry;
