@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from sumo_env.errors import ConfigError
@@ -54,7 +54,6 @@ class Algorithm:
     """Rewrites a copy of the hyperparameters in place (extra keys -> SB3 objects), given the action dimension."""
     check: Callable[[Mapping[str, Any]], None] | None = None
     """Checks of its own on the hyperparameters (raise :class:`ConfigError`)."""
-    citation: str = field(default="", compare=False)
 
     def sb3_class(self) -> type:
         """The SB3 class; on-policy ones with the fast parallel rollouts (:func:`agents.vecenv.with_parallel_rollouts`)."""
@@ -108,27 +107,7 @@ register(
         signature=("tau", "replay_buffer_class"),
         extra_keys=("action_noise_sigma",),
         to_sb3=_action_noise,
-        citation="Lillicrap et al., Continuous control with deep reinforcement learning, 2016",
     )
 )
-register(
-    Algorithm(
-        "ppo",
-        "stable_baselines3",
-        "PPO",
-        on_policy=True,
-        signature=("clip_range", "n_epochs"),
-        check=_ppo_checks,
-        citation="Schulman et al., Proximal Policy Optimization Algorithms, 2017",
-    )
-)
-register(
-    Algorithm(
-        "trpo",
-        "sb3_contrib",
-        "TRPO",
-        on_policy=True,
-        signature=("cg_max_steps",),
-        citation="Schulman et al., Trust Region Policy Optimization, 2015",
-    )
-)
+register(Algorithm("ppo", "stable_baselines3", "PPO", on_policy=True, signature=("clip_range", "n_epochs"), check=_ppo_checks))
+register(Algorithm("trpo", "sb3_contrib", "TRPO", on_policy=True, signature=("cg_max_steps",)))

@@ -537,13 +537,15 @@ def run_episodes(
     plots: int = 0,
     title: str = "",
     blocked: list[int] | None = None,
+    on_step: Any = None,
 ) -> tuple[list, list, list[Path]]:
     """The episode loop of every evaluation (``evaluate``, training's validation, the tools): ``n`` episodes of
     ``policy`` (anything with SB3's ``predict``) on ``env``, episode ``k`` reset with ``episode_seed(k)`` and recorded
     under that seed; (episode records, their step samples, media written under ``out``: the first ``video`` episodes
     as GIFs, the first ``plots`` as trajectory plots). With a ``blocked`` list, an episode whose entry stays blocked by
     traffic (:class:`~sumo_env.errors.EntryBlocked`, before the policy acts) is no episode: its seed is appended
-    there and the loop goes on; without one it is raised."""
+    there and the loop goes on; without one it is raised. ``on_step(k, obs, action, info)``, when given, sees every
+    step of episode ``k``: the observation the action was chosen on, the action, the step's info."""
     from tqdm.auto import tqdm
 
     from agents import plots as plotting
@@ -569,7 +571,10 @@ def run_episodes(
             done = False
             while not done:
                 action, _ = policy.predict(obs, deterministic=deterministic)
+                seen = obs
                 obs, reward, terminated, truncated, info = env.step(action)
+                if on_step is not None:
+                    on_step(k, seen, action, info)
                 recorder.add(reward, info, terminated, truncated)
                 if images is not None:
                     images.append(env.render())

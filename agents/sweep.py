@@ -259,11 +259,12 @@ def sweep(
             "scenario": grid["scenario"],
             "total_timesteps": grid["total_timesteps"],
             "episodes": grid["episodes"],
-            "out": str(out / "trials" / trial_key(c, seed, grid)),
         }
         for c in configs
         for seed in grid["seeds"]
     ]
+    for trial in trials:  # its folder is named by its key
+        trial["out"] = str(out / "trials" / trial["key"])
     if len({t["key"] for t in trials}) < len(trials):
         raise ConfigError("sweep: two grid points train the same configuration (a grid key lists a value twice?)")
     pending = [t for t in trials if t["key"] not in records]

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from agents.envs import make_env
-from agents.evaluate import _load_run, load_model
+from agents.evaluate import _load_run, load_model, run_episodes
 from sumo_env.cli import run_cli
 from sumo_env.errors import ConfigError
 from sumo_env.observation import TTC_SCALE, has_context_row
@@ -67,21 +67,35 @@ def replay(run: Path, eval_dir: Path, which: str = "collisions", last: int = 6, 
         model = load_model(model_path, config["algo"], env)
         context = has_context_row(env.unwrapped.config)
         centre = env.unwrapped.backend.reference_point
-        for record in chosen:
-            lines += _episode(env, model, record, context, centre, last)
+        steps: dict[int, list[tuple]] = {}
+        episodes, _samples, _media = run_episodes(
+            env,
+            model,
+            lambda k: chosen[k]["seed"],
+            len(chosen),
+            deterministic=True,
+            progress=False,
+            blocked=[],
+            on_step=lambda k, obs, action, info: steps.setdefault(k, []).append((obs, action, info)),
+        )
     finally:
         env.close()
+    truncated = {e.seed: e.truncated for e in episodes}
+    for k, record in enumerate(chosen):
+        if k in steps:
+            lines += _episode(steps[k], truncated[record["seed"]], record, context, centre, last)
+        else:
+            lines += [f"## seed {record['seed']}: its entry stayed blocked in the replay (**not the recorded episode**)", ""]
     return "\n".join(lines) + "\n"
 
 
-def _episode(env: Any, model: Any, record: dict[str, Any], context: bool, centre: tuple[float, float], last: int) -> list[str]:
-    obs, info = env.reset(seed=record["seed"])
+def _episode(
+    steps: list[tuple], truncated: bool, record: dict[str, Any], context: bool, centre: tuple[float, float], last: int
+) -> list[str]:
     rows: list[str] = []
     violated_at: int | None = None
-    while True:
+    for obs, action, info in steps:
         seen = float(obs[1][4]) * TTC_SCALE if context else None
-        action, _ = model.predict(obs, deterministic=True)
-        obs, _reward, terminated, truncated, info = env.step(action)
         share = info["progress"] / info["route_length"] if info["route_length"] else 0.0
         radius = math.hypot(info["x"] - centre[0], info["y"] - centre[1])
         seen_text = "inf" if seen is not None and seen >= TTC_SCALE else _number(seen)
@@ -93,8 +107,6 @@ def _episode(env: Any, model: Any, record: dict[str, Any], context: bool, centre
         if info.get("right_of_way_violation") and violated_at is None:
             violated_at = len(rows) - 1
             rows[-1] = rows[-1][:-2] + f" **violation: a priority car {info['right_of_way_gap']:.1f} s away** |"
-        if terminated or truncated:
-            break
     if violated_at is not None and not info["collided"]:  # the steps up to the entry ahead of a priority car
         rows = rows[: violated_at + 2]
     outcome = "collision" if info["collided"] else "arrived" if info["arrived"] else "time-out" if truncated else "ended"
