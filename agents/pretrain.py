@@ -25,6 +25,7 @@ demonstrated (observation, action) pairs.
 
 from __future__ import annotations
 
+import json
 import time
 from typing import Any
 
@@ -186,38 +187,157 @@ def pretrain(model: Any, config: RunConfig, progress: bool = True, env: Any = No
     return summary
 
 
+def _rollout_size(model: Any) -> int:
+    """Env steps of one rollout of ``model`` (PPO/TRPO: n_steps in every env; DDPG: its train frequency)."""
+    per_env = getattr(model, "n_steps", None) or getattr(getattr(model, "train_freq", None), "frequency", 1)
+    return max(1, int(per_env) * int(model.n_envs))
+
+
 def anchor_callback(demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int) -> Any:
     """After every rollout, ``cfg.anchor_steps`` minibatches of behaviour cloning on the demonstrations at
-    ``cfg.anchor_weight`` times the RL learning rate: the actor's mean is pulled towards the demonstrator's actions
-    where RL does not push it elsewhere."""
-    import torch
+    ``cfg.anchor_weight`` times the RL learning rate, that weight multiplied by ``cfg.anchor_decay`` after each rollout
+    (counted from the run's start, so a resumed run goes on where it stopped): the actor's mean is pulled towards the
+    demonstrator's actions where RL does not push it elsewhere."""
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.policies import ActorCriticPolicy
-
-    obs_all = torch.as_tensor(demos["obs"])
-    act_all = torch.as_tensor(demos["actions"])
 
     class Anchor(BaseCallback):
         def _init_callback(self) -> None:
+            import torch
+
+            self.obs = torch.as_tensor(demos["obs"])
+            self.act = torch.as_tensor(demos["actions"])
             self.gen = torch.Generator().manual_seed(seed)
-            self.optimizer = torch.optim.Adam(self.model.policy.parameters(), lr=cfg.anchor_weight * self.model.lr_schedule(1.0))
+            self.base_lr = cfg.anchor_weight * self.model.lr_schedule(1.0)
+            self.optimizer = torch.optim.Adam(self.model.policy.parameters(), lr=self.base_lr)
+            self.rollouts = self.model.num_timesteps // _rollout_size(self.model)
 
         def _on_step(self) -> bool:
             return True
 
         def _on_rollout_end(self) -> None:
+            import torch
+            from stable_baselines3.common.policies import ActorCriticPolicy
+
+            lr = self.base_lr * cfg.anchor_decay**self.rollouts
+            self.rollouts += 1
+            self.logger.record("pretrain/anchor_lr", lr)
+            if lr < 1e-3 * self.base_lr:  # decayed to nothing: spare the gradient steps
+                return
+            for group in self.optimizer.param_groups:
+                group["lr"] = lr
             policy = self.model.policy
             policy.set_training_mode(True)
             for _ in range(cfg.anchor_steps):
-                idx = torch.randint(len(obs_all), (cfg.batch_size,), generator=self.gen)
+                idx = torch.randint(len(self.obs), (cfg.batch_size,), generator=self.gen)
                 if isinstance(policy, ActorCriticPolicy):
-                    mean = policy.get_distribution(obs_all[idx]).distribution.mean
+                    mean = policy.get_distribution(self.obs[idx]).distribution.mean
                 else:
-                    mean = policy.actor(obs_all[idx])
-                loss = torch.nn.functional.mse_loss(mean, act_all[idx])
+                    mean = policy.actor(self.obs[idx])
+                loss = torch.nn.functional.mse_loss(mean, self.act[idx])
                 self.optimizer.zero_grad()
                 loss.backward()
                 self.optimizer.step()
             policy.set_training_mode(False)
 
     return Anchor()
+
+
+def actor_parameters(policy: Any) -> dict[str, Any]:
+    """The actor's parameters of an SB3 ActorCriticPolicy, by name: everything but the value branch
+    (``mlp_extractor.value_net``, ``value_net``, a separate ``vf_features_extractor``)."""
+    critic = ("mlp_extractor.value_net.", "value_net.", "vf_features_extractor.")
+    return {name: p for name, p in policy.named_parameters() if not name.startswith(critic)}
+
+
+def actor_freeze_callback(rollouts: int) -> Any:
+    """PIRLNav's critic warm-up: for the first ``rollouts`` RL rollouts of the run, the actor's parameters are put back
+    after each update (only the critic learns), so the policy's first steps follow a critic fitted to the RL return.
+    A shared feature extractor counts as the actor's (put back); the default MLP policy has none with parameters."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class ActorFreeze(BaseCallback):
+        def _init_callback(self) -> None:
+            self.done = self.model.num_timesteps // _rollout_size(self.model)
+            self.saved: dict[str, Any] | None = None
+
+        def _on_step(self) -> bool:
+            return True
+
+        def _on_rollout_end(self) -> None:  # the update comes next: keep the actor as it is now
+            self.saved = None
+            if self.done < rollouts:
+                self.saved = {k: p.detach().clone() for k, p in actor_parameters(self.model.policy).items()}
+            self.done += 1
+            self.logger.record("pretrain/actor_frozen", float(self.saved is not None))
+
+        def _on_rollout_start(self) -> None:  # the update is over: put the actor back
+            import torch
+
+            if self.saved is not None:
+                with torch.no_grad():
+                    for k, p in actor_parameters(self.model.policy).items():
+                        p.copy_(self.saved[k])
+                self.saved = None
+
+        def _on_training_end(self) -> None:
+            self._on_rollout_start()
+
+    return ActorFreeze()
+
+
+def pretrain_in_child(model: Any, config: RunConfig, progress: bool = True) -> dict[str, Any]:
+    """:func:`pretrain` of ``model`` in a child process with a single-ego env of its own, for a training process
+    whose libsumo simulation is taken (libsumo runs one per process: the slot envs of ``train --egos``); the clone's
+    parameters come back into ``model``. The same seeds and demonstrations as in-process."""
+    import multiprocessing
+    import tempfile
+    from pathlib import Path
+
+    import torch
+
+    with tempfile.TemporaryDirectory(prefix="sumo-env-pretrain-") as folder:
+        tmp = Path(folder)
+        model.save(tmp / "start.zip")
+        child = multiprocessing.get_context("spawn").Process(
+            target=_pretrain_child, args=(config, str(tmp), progress, torch.get_num_threads()), daemon=True
+        )
+        child.start()
+        try:
+            child.join()
+        finally:
+            if child.is_alive():  # interrupted: the warm start does not outlive the run
+                child.terminate()
+                child.join(5)
+        if (tmp / "error.txt").is_file():
+            raise ConfigError(f"pretrain: {(tmp / 'error.txt').read_text().strip()}")
+        if child.exitcode != 0 or not (tmp / "policy.pt").is_file():
+            raise ConfigError(f"pretrain: the warm start's process ended with exit code {child.exitcode} and no clone")
+        model.policy.load_state_dict(torch.load(tmp / "policy.pt", weights_only=True))
+        summary = json.loads((tmp / "summary.json").read_text())
+        with np.load(tmp / "demos.npz") as saved:
+            summary["_demonstrations"] = {key: saved[key] for key in saved.files}
+    return summary
+
+
+def _pretrain_child(config: RunConfig, folder: str, progress: bool, threads: int) -> None:
+    from pathlib import Path
+
+    import torch
+
+    from agents import algorithms
+    from sumo_env.cli import one_line
+
+    tmp = Path(folder)
+    torch.set_num_threads(threads)
+    try:
+        model = algorithms.get(config.algo).sb3_class().load(tmp / "start.zip", device="cpu")
+        summary = pretrain(model, config, progress=progress)
+        demos = summary.pop("_demonstrations")
+        torch.save(model.policy.state_dict(), tmp / "policy.pt")
+        np.savez(tmp / "demos.npz", **demos)
+        (tmp / "summary.json").write_text(json.dumps(summary))
+    except KeyboardInterrupt:
+        raise SystemExit(130) from None
+    except Exception as exc:  # noqa: BLE001 - every failure goes back to the parent as one line
+        (tmp / "error.txt").write_text(one_line(exc, 300))
+        raise SystemExit(1) from None

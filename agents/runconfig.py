@@ -226,6 +226,13 @@ class PretrainConfig:
     keeps the policy near the demonstrator where the RL signal is too weak to say anything (e.g. the steering)."""
     anchor_weight: float = 1.0
     """The anchor's learning rate as a multiple of the RL learning rate."""
+    anchor_decay: float = 1.0
+    """The anchor's weight is multiplied by this after every rollout (DAPG's decaying cloning term: 0.95, after
+    Rajeswaran et al., 2018); 1 keeps it fixed."""
+    actor_frozen_rollouts: int = 0
+    """PPO/TRPO: RL rollouts after the warm start in which only the critic learns (the actor's parameters are put
+    back after each update; PIRLNav's critic warm-up, Ramrakhya et al., 2023), so that the first policy updates are
+    made with a critic fitted to the RL return rather than to the demonstrator's."""
 
     def __post_init__(self) -> None:
         check_types(self, "pretrain")
@@ -233,6 +240,10 @@ class PretrainConfig:
             raise ConfigError(
                 f"pretrain.anchor_steps and anchor_weight must be >= 0, got {self.anchor_steps}, {self.anchor_weight}"
             )
+        if not 0 < self.anchor_decay <= 1:
+            raise ConfigError(f"pretrain.anchor_decay must be in (0, 1], got {self.anchor_decay}")
+        if self.actor_frozen_rollouts < 0:
+            raise ConfigError(f"pretrain.actor_frozen_rollouts must be >= 0, got {self.actor_frozen_rollouts}")
         if min(self.steps, self.epochs, self.batch_size) < 1 or self.dagger_rounds < 0:
             raise ConfigError(
                 f"pretrain: steps, epochs, batch_size must be >= 1 and dagger_rounds >= 0, got "
@@ -329,6 +340,10 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
+        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithms.get(self.algo).on_policy:
+            raise ConfigError(
+                f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
+            )
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
         if fixed:
             raise ConfigError(f"env option(s) {', '.join(fixed)} are set by --backend/--scenario, not in 'env'")
@@ -350,7 +365,10 @@ class RunConfig:
                 not algorithms.get(self.algo).on_policy,
                 f"--algo {self.algo} (an off-policy learner would store the idle slots' placeholder steps: use ppo or trpo)",
             ),
-            (self.pretrain is not None, "a warm start (pretrain: its demonstrations come from the single-ego env)"),
+            (
+                self.pretrain is not None and self.layout != "tiled",
+                "a warm start on shared slots (its demonstrations come from the single-ego env, the task of tiled slots)",
+            ),
         ]
         for bad, what in refused:
             if bad:

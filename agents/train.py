@@ -626,7 +626,8 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
 
 
 def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | None, progress: bool) -> list[Any]:
-    """The run's callbacks, in order: the cloning anchor, the multiplier, validation, checkpoints, progress."""
+    """The run's callbacks, in order: the actor freeze, the cloning anchor, the multiplier, validation, checkpoints,
+    progress."""
     callbacks = [_progress_callback(config.total_timesteps, enabled=progress)]
     envs = config.n_envs * config.egos  # callbacks count vector steps, each one step of every env
     if config.checkpoint_freq > 0:
@@ -643,6 +644,11 @@ def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | No
         from agents.pretrain import anchor_callback
 
         callbacks.insert(0, anchor_callback(demos, config.pretrain, config.seed))
+    if config.pretrain is not None and config.pretrain.actor_frozen_rollouts > 0:
+        from agents.pretrain import actor_freeze_callback
+
+        # first: it keeps the actor as the rollout left it, before the anchor's steps and the update
+        callbacks.insert(0, actor_freeze_callback(config.pretrain.actor_frozen_rollouts))
     return callbacks
 
 
@@ -658,7 +664,12 @@ def _warm_start(config: RunConfig, run_dir: Path, model: Any, venv: Any, progres
         f"train: imitation warm start first ({cfg.dagger_rounds + 1} rounds of {cfg.steps} demonstration steps of "
         f"{cfg.controller}, not counted in --total-timesteps), then {config.total_timesteps} RL steps"
     )
-    pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
+    if config.egos > 1:  # the slots hold this process's libsumo simulation: the single-ego demonstrations elsewhere
+        from agents.pretrain import pretrain_in_child
+
+        pretrained = pretrain_in_child(model, config, progress=progress)
+    else:
+        pretrained = pretrain(model, config, progress=progress, env=_in_process_env(venv))
     demos = pretrained.pop("_demonstrations", None)
     if demos is not None and cfg.anchor_steps > 0:
         write_with(run_dir / DEMOS_FILE, lambda tmp: _save_demos(tmp, demos))

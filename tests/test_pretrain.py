@@ -98,3 +98,116 @@ def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe
     assert calls == [1] and len(anchors) == 2 and anchors[1] == anchors[0]  # no second warm start, the same anchor
     (out / train.DEMOS_FILE).unlink()  # a run that did not keep them cannot resume with its anchor: refused
     assert train.main(["--resume", str(out), "--total-timesteps", "256", "--no-progress"]) == 2
+
+
+def test_a_warm_start_in_a_child_process_gives_the_clone_of_the_in_process_one(tmp_path):
+    """train --egos holds this process's libsumo simulation, so its warm start runs in a child with a single-ego env
+    of its own: the same seeds, demonstrations and clone as in-process."""
+    from agents import train
+    from agents.pretrain import pretrain, pretrain_in_child
+    from agents.runconfig import RunConfig
+    from sumo_env.errors import ConfigError
+
+    warm = PretrainConfig(steps=150, epochs=3, dagger_rounds=1)
+    config = RunConfig(algo="ppo", backend="sumo", scenario="tiny", seed=3, pretrain=warm)
+    models = [train._new_model(config, _spaces_only(), tmp_path) for _ in range(2)]
+    child = pretrain_in_child(models[0], config, progress=False)
+    here = pretrain(models[1], config, progress=False)
+    assert [r["steps"] for r in child["rounds"]] == [r["steps"] for r in here["rounds"]]
+    np.testing.assert_array_equal(child["_demonstrations"]["actions"], here["_demonstrations"]["actions"])
+    for (name, a), b in zip(models[0].policy.state_dict().items(), models[1].policy.state_dict().values(), strict=True):
+        assert torch.equal(a, b), name
+    map_limit = PretrainConfig(controller="map-limit")
+    bad = RunConfig(algo="ppo", backend="sumo", scenario="tiny", env={"observation": "table1"}, pretrain=map_limit)
+    with pytest.raises(ConfigError, match="pretrain: .*context row"):  # the child's failure comes back as one line
+        pretrain_in_child(models[0], bad, progress=False)
+
+
+def _spaces_only() -> gym.Env:
+    """A stand-in env with the tiny scenario's spaces (SB3 builds the model from them)."""
+    import sumo_env
+
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny")
+    spaces = env.observation_space, env.action_space
+    env.close()
+    stub = gym.make("Pendulum-v1")
+    stub.observation_space, stub.action_space = spaces
+    return stub
+
+
+def test_train_with_egos_clones_in_a_child_and_freezes_the_actor_then_the_anchor_decays(tmp_path):
+    config = tmp_path / "ft.yml"
+    config.write_text(
+        "pretrain: {steps: 150, epochs: 3, dagger_rounds: 0, anchor_steps: 2, anchor_decay: 0.5, actor_frozen_rollouts: 2}\n"
+        "hyperparams: {n_steps: 128}\n"
+    )
+    run = train_run(tmp_path, "ppo", "--egos", "2", "--layout", "tiled", "--config", str(config), steps=512)
+    summary = json.loads((run / "training.json").read_text())["pretrain"]
+    assert [r["driver"] for r in summary["rounds"]] == ["lane-follower"]
+    from stable_baselines3 import PPO
+
+    from agents.pretrain import actor_parameters
+
+    clone = PPO.load(run / "checkpoints" / "pretrained.zip", device="cpu").policy
+    frozen = PPO.load(run / "checkpoints" / "model_256_steps.zip", device="cpu").policy  # after 2 rollouts
+    final = PPO.load(run / "model.zip", device="cpu").policy
+    critic = [k for k in clone.state_dict() if k not in actor_parameters(clone)]
+    assert critic and all(k.startswith(("mlp_extractor.value_net.", "value_net.")) for k in critic)
+    for name in actor_parameters(clone):
+        assert torch.equal(clone.state_dict()[name], frozen.state_dict()[name]), name  # only the critic learned
+    assert any(not torch.equal(clone.state_dict()[k], frozen.state_dict()[k]) for k in critic)
+    assert any(not torch.equal(frozen.state_dict()[k], final.state_dict()[k]) for k in actor_parameters(clone))
+
+
+def test_the_anchor_decays_by_rollout_from_the_runs_start():
+    from agents.pretrain import anchor_callback
+
+    recorded = []
+
+    class Model:  # what the callback reads of an SB3 model
+        n_steps, n_envs, num_timesteps = 64, 2, 0
+
+        def lr_schedule(self, _):
+            return 1e-3
+
+    model = Model()
+    model.logger = type("Logger", (), {"record": lambda _self, key, value: recorded.append(value)})()
+    model.policy = small = torch.nn.Linear(1, 1)
+    small.set_training_mode = lambda _mode: None
+    small.actor = small
+    demos = {"obs": np.zeros((8, 1), np.float32), "actions": np.zeros((8, 1), np.float32)}
+    for start in (0, 3 * 128):  # a fresh run, and one resumed after 3 rollouts
+        model.num_timesteps = start
+        callback = anchor_callback(demos, PretrainConfig(anchor_steps=1, anchor_weight=2.0, anchor_decay=0.5), seed=0)
+        callback.init_callback(model)
+        callback.on_rollout_end()
+        callback.on_rollout_end()
+    assert recorded == pytest.approx([2e-3, 1e-3, 2.5e-4, 1.25e-4])
+
+
+@pytest.mark.parametrize(
+    "section, message",
+    [
+        ("{anchor_decay: 0}", "anchor_decay must be in"),
+        ("{anchor_decay: 1.5}", "anchor_decay must be in"),
+        ("{actor_frozen_rollouts: -1}", "actor_frozen_rollouts must be >= 0"),
+    ],
+)
+def test_bad_fine_tuning_options_are_refused_in_one_line(tmp_path, capsys, section, message):
+    from agents import train
+
+    config = tmp_path / "bad.yml"
+    config.write_text(f"pretrain: {section}\n")
+    assert train.main(["--scenario", "tiny", "--config", str(config), "--out", str(tmp_path / "run"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and not (tmp_path / "run").exists()
+
+
+def test_a_frozen_actor_needs_an_actor_critic_policy(tmp_path, capsys):
+    from agents import train
+
+    config = tmp_path / "bad.yml"
+    config.write_text("pretrain: {actor_frozen_rollouts: 3}\n")
+    args = ["--algo", "ddpg", "--scenario", "tiny", "--config", str(config), "--out", str(tmp_path / "run"), "--no-progress"]
+    assert train.main(args) == 2
+    assert "actor_frozen_rollouts is for PPO/TRPO" in capsys.readouterr().err
