@@ -37,7 +37,7 @@ import yaml
 from agents import algorithms, seeds
 from agents.atomic import write_text
 from agents.lagrangian import LagrangianConfig
-from sumo_env.backends import BACKENDS
+from sumo_env import backends
 from sumo_env.config import EnvConfig, check_keys, check_types, from_mapping, privileged_options
 from sumo_env.errors import ConfigError, SumoEnvError
 from sumo_env.scenarios import Scenario, load_scenario
@@ -309,8 +309,7 @@ class RunConfig:
     def __post_init__(self) -> None:
         check_types(self)
         algorithms.get(self.algo)
-        if self.backend not in BACKENDS:
-            raise ConfigError(f"unknown backend {self.backend!r}; known: {', '.join(BACKENDS)}")
+        backends.get(self.backend)
         seeds.check_run_seed(self.seed)
         if not 0 <= self.total_timesteps <= MAX_TIMESTEPS:
             raise ConfigError(f"--total-timesteps must be in [0, {MAX_TIMESTEPS:.0e}], got {self.total_timesteps}")
@@ -360,7 +359,7 @@ class RunConfig:
 
         check_egos(self.egos)
         refused = [
-            (self.backend != "sumo", f"backend {self.backend!r} (one controlled vehicle per simulation)"),
+            (not backends.get(self.backend).slots, f"backend {self.backend!r} (one controlled vehicle per simulation)"),
             (
                 not algorithms.get(self.algo).on_policy,
                 f"--algo {self.algo} (an off-policy learner would store the idle slots' placeholder steps: use ppo or trpo)",

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from sumo_env import backends
 from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
 from sumo_env.cli import run_cli
 from sumo_env.errors import ScenarioError
@@ -87,7 +88,7 @@ def run_once(scenario: Scenario, backend: str) -> str:
         env.step(np.zeros(2, dtype=np.float32))
     finally:
         env.close()
-    return f"a seeded reset and a step on {'SUMO' if backend == 'sumo' else 'highway-env'}: ok"
+    return f"a seeded reset and a step on {backends.get(backend).title}: ok"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -148,8 +148,9 @@ class EnvConfig:
         from sumo_env.scenarios import load_scenario  # scenarios builds on this module
 
         object.__setattr__(self, "scenario", load_scenario(self.scenario))
-        if self.backend not in ("sumo", "highway"):
-            raise ConfigError(f"unknown backend {self.backend!r}: choose 'sumo' or 'highway'")
+        from sumo_env import backends  # the registry builds on this module
+
+        backends.get(self.backend)
         if self.observation not in OBSERVATIONS:
             raise ConfigError(f"observation must be one of {OBSERVATIONS}, got {self.observation!r}")
         if self.coordinates not in COORDINATES:
@@ -186,15 +187,13 @@ class EnvConfig:
         """Options that only one backend understands are refused on the other, naming both."""
         if self.steering_mode not in STEERING_MODES:
             raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
-        only = {
-            "sumo": {"sumo_interface": "auto", "sumo_gui": False, "autopilot": False},
-            "highway": {"steering_mode": "lateral"},
-        }
-        for owner, options in only.items():
-            for name, default in options.items():
-                if self.backend != owner and getattr(self, name) != default:
+        from sumo_env.backends import REGISTRY
+
+        for owner in REGISTRY.values():
+            for name, default in owner.options.items():
+                if self.backend != owner.name and getattr(self, name) != default:
                     raise ConfigError(
-                        f"option {name}={getattr(self, name)!r} is only supported by backend {owner!r}, "
+                        f"option {name}={getattr(self, name)!r} is only supported by backend {owner.name!r}, "
                         f"not by backend {self.backend!r}"
                     )
 

@@ -42,13 +42,13 @@ from typing import Any
 import numpy as np
 
 from sumo_env import action as action_map
+from sumo_env import backends
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
 from sumo_env.observation import first_neighbour_row, has_context_row
 
 #: Lane widths the scripted drivers assume to turn ``lane_distance`` (lane widths) back into metres: the
 #: observation has no lane width; SUMO's networks here are built with 3.5 m lanes, highway-env's are 4 m.
-LANE_WIDTHS = {"sumo": 3.5, "highway": 4.0}
 VEHICLE_LENGTH = 5.0
 
 
@@ -77,7 +77,7 @@ class LaneFollower:
         if config.coordinates != "ego":
             raise ConfigError(f"LaneFollower needs coordinates='ego', got {config.coordinates!r}")
         self.config = config
-        self.lane_width = lane_width if lane_width is not None else LANE_WIDTHS[config.backend]
+        self.lane_width = lane_width if lane_width is not None else backends.get(config.backend).lane_width
         self.target_speed = target_speed
         self.time_gap = time_gap
         self.centering_time = centering_time

@@ -100,3 +100,10 @@ class FakeBackend:
 
     def close(self) -> None:
         self.closed = True
+
+
+class RegisteredFake(FakeBackend):
+    """The fake backend as a registry entry would build it: ``cls(config, scenario)``."""
+
+    def __init__(self, config: Any, scenario: Any):
+        super().__init__(control_period=config.control_period, max_speed=config.max_speed)

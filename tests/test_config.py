@@ -1,5 +1,6 @@
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sumo_env.config import EnvConfig, RewardConfig, from_mapping, replace
@@ -57,3 +58,27 @@ def test_every_shipped_config_resolves_for_its_algorithm(path):
     backend = "highway" if "highway" in path.stem else "sumo"
     config = runconfig.build(algo, backend, load_scenario("roundabout"), path)
     runconfig.check_hyperparams(algo, config.hyperparams)
+
+
+def test_a_new_backend_is_one_registry_entry_and_other_backends_options_are_refused_on_it():
+    import gymnasium as gym
+
+    import sumo_env
+    from sumo_env import backends
+
+    spec = backends.BackendSpec("fake", "a fake road", "fakes", "RegisteredFake", lane_width=3.5)
+    backends.register(spec)
+    try:
+        env = gym.make(sumo_env.ENV_ID, backend="fake", scenario="tiny")
+        obs, _ = env.reset(seed=0)
+        assert env.observation_space.contains(obs)
+        assert env.step(np.zeros(2, dtype=np.float32))[0].shape == obs.shape
+        env.close()
+        with pytest.raises(ConfigError, match="autopilot=True is only supported by backend 'sumo', not by backend 'fake'"):
+            EnvConfig(backend="fake", autopilot=True)
+        with pytest.raises(ConfigError, match="registered already"):
+            backends.register(spec)
+    finally:
+        backends.REGISTRY.pop("fake")
+    with pytest.raises(ConfigError, match="unknown backend 'fake'; known: sumo, highway"):
+        EnvConfig(backend="fake")

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from sumo_env.config import replace
 from sumo_env.errors import ConfigError
@@ -14,22 +17,99 @@ if TYPE_CHECKING:
     from sumo_env.config import EnvConfig
     from sumo_env.scenarios import Scenario
 
-BACKENDS = ("sumo", "highway")
+
+@dataclass(frozen=True)
+class BackendSpec:
+    """One simulator backend: where its class lives and what the rest of the toolkit needs to know about it.
+
+    Adding a backend is one :func:`register` call and its own subpackage (a class with the
+    :class:`~sumo_env.backends.base.Backend` interface, built as ``cls(config, scenario)``); its own env options
+    are :class:`~sumo_env.config.EnvConfig` fields named in ``options``, refused on every other backend.
+    """
+
+    name: str
+    """The ``backend=`` name."""
+    title: str
+    """The simulator's name in messages and tables."""
+    module: str
+    """The subpackage that imports the simulator (imported only when the backend is chosen)."""
+    class_name: str
+    """The backend class in ``module``."""
+    lane_width: float
+    """The lane width (m) of its roads, for the scripted drivers' lane offsets."""
+    options: Mapping[str, Any] = field(default_factory=dict)
+    """EnvConfig options only this backend understands, with their defaults (the value every other backend needs)."""
+    extra: str | None = None
+    """The pip extra that installs its simulator, for the error when it is missing (None: a core dependency)."""
+    slots: bool = False
+    """Whether one simulation can hold several controlled vehicles (``train --egos``)."""
+
+    def load(self) -> type:
+        """The backend class (its simulator imported now)."""
+        try:
+            module = importlib.import_module(self.module)
+        except ImportError as exc:
+            if self.extra is None:
+                raise
+            raise ConfigError(
+                f"backend {self.name!r} needs {self.title}: pip install -e '.[{self.extra}]' in a checkout ({exc})"
+            ) from exc
+        return getattr(module, self.class_name)
+
+
+#: The backends by name (:func:`register`).
+REGISTRY: dict[str, BackendSpec] = {}
+
+
+def register(spec: BackendSpec) -> BackendSpec:
+    """Add a backend to :data:`REGISTRY` (a name means one entry: a second registration of a name is refused)."""
+    if spec.name in REGISTRY:
+        raise ConfigError(f"backend {spec.name!r} is registered already")
+    REGISTRY[spec.name] = spec
+    return spec
+
+
+def names() -> tuple[str, ...]:
+    """The registered backends' names, in registration order."""
+    return tuple(REGISTRY)
+
+
+def get(name: str) -> BackendSpec:
+    """The backend named ``name``, or a one-line error naming the known ones."""
+    if name not in REGISTRY:
+        raise ConfigError(f"unknown backend {name!r}; known: {', '.join(REGISTRY)}")
+    return REGISTRY[name]
+
+
+register(
+    BackendSpec(
+        "sumo",
+        "SUMO",
+        "sumo_env.backends.sumo",
+        "SumoBackend",
+        lane_width=3.5,
+        options={"sumo_interface": "auto", "sumo_gui": False, "autopilot": False},
+        slots=True,
+    )
+)
+register(
+    BackendSpec(
+        "highway",
+        "highway-env",
+        "sumo_env.backends.highway",
+        "HighwayBackend",
+        lane_width=4.0,
+        options={"steering_mode": "lateral"},
+        extra="highway",
+    )
+)
+#: The built-in backends' names (CLI choices).
+BACKENDS = names()
 
 
 def make_backend(config: EnvConfig, scenario: Scenario) -> Backend:
     """Build the backend named by ``config.backend`` for ``scenario``."""
-    if config.backend == "sumo":
-        from sumo_env.backends.sumo import SumoBackend
-
-        return SumoBackend(config, scenario)
-    if config.backend == "highway":
-        try:
-            from sumo_env.backends.highway import HighwayBackend
-        except ImportError as exc:  # highway-env is an optional extra
-            raise ConfigError(f"backend 'highway' needs highway-env: pip install -e '.[highway]' in a checkout ({exc})") from exc
-        return HighwayBackend(config, scenario)
-    raise ConfigError(f"unknown backend {config.backend!r}; known: {', '.join(BACKENDS)}")
+    return get(config.backend).load()(config, scenario)
 
 
 def has_display() -> bool:
