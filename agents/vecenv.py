@@ -260,9 +260,10 @@ class ParallelRollouts:
     The policy does not change during a rollout, so each env can run its ``n_steps`` on its
     own with a copy of it. Lock-step stepping waits at every step for the slowest env (SUMO
     step times vary, and a reset costs several steps), and leaves the workers idle while the
-    training process computes the actions. Collected here, the recorded steps are then fed
-    through SB3's own collect_rollouts (its policy call answered from the record), so the
-    buffer, callbacks, monitor, episode statistics and time-limit bootstrapping are SB3's.
+    training process computes the actions. Collected here, the recorded steps then fill SB3's
+    rollout buffer through SB3's own loop, written out with the policy's answers read from the
+    record (:meth:`_fill_from_record`; nothing of the live policy is patched), so the buffer,
+    callbacks, monitor, episode statistics and time-limit bootstrapping are SB3's.
     Other envs, wrappers that change observations (VecNormalize), gSDE and non-Box
     observations take SB3's path unchanged. The monitor sees a rollout's episodes when they
     are replayed, so its episode times advance in steps of one rollout.
@@ -277,27 +278,55 @@ class ParallelRollouts:
         if not isinstance(inner, RecordedReplay) or self.use_sde or not isinstance(self.observation_space, gym.spaces.Box):
             return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
         chosen = inner.collect(self.policy, n_rollout_steps)
-        expected = iter(range(n_rollout_steps))
-        policy = self.policy
-
-        def replayed_forward(obs: Any, deterministic: bool = False) -> tuple:
-            import torch as th
-
-            t = next(expected)
-            if not np.allclose(obs.cpu().numpy(), chosen["observations"][t]):
-                raise RuntimeError(f"parallel rollouts: the collection loop is out of step with the recorded rollout at step {t}")
-            return (
-                th.as_tensor(chosen["actions"][t]),
-                th.as_tensor(chosen["values"][t][:, None]),
-                th.as_tensor(chosen["log_probs"][t]),
-            )
-
-        policy.forward = replayed_forward  # what SB3's loop calls as self.policy(obs)
         try:
-            return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
+            return self._fill_from_record(env, callback, rollout_buffer, n_rollout_steps, chosen)
         finally:
-            del policy.forward
             inner.end_replay()
+
+    def _fill_from_record(
+        self, env: VecEnv, callback: Any, rollout_buffer: Any, n_rollout_steps: int, chosen: dict[str, np.ndarray]
+    ) -> bool:
+        """SB3's ``OnPolicyAlgorithm.collect_rollouts`` (stable-baselines3 2.x, Box actions, no gSDE) with the
+        policy's actions, values and log-probabilities read from the recorded rollout: the same buffer, callbacks,
+        episode statistics and time-limit bootstrapping, as sb3-contrib's MaskablePPO writes its own loop. The env
+        hands out the recorded steps (:class:`RecordedReplay`); the observations are checked against the record."""
+        import torch as th
+        from stable_baselines3.common.utils import obs_as_tensor
+
+        self.policy.set_training_mode(False)
+        rollout_buffer.reset()
+        callback.on_rollout_start()
+        low, high = self.action_space.low, self.action_space.high
+        new_obs = dones = None
+        for n_steps in range(n_rollout_steps):
+            if not np.allclose(self._last_obs, chosen["observations"][n_steps]):
+                raise RuntimeError(
+                    f"parallel rollouts: the collection loop is out of step with the recorded rollout at step {n_steps}"
+                )
+            actions = chosen["actions"][n_steps]
+            values = th.as_tensor(chosen["values"][n_steps][:, None])
+            log_probs = th.as_tensor(chosen["log_probs"][n_steps])
+            clipped_actions = self.policy.unscale_action(actions) if self.policy.squash_output else np.clip(actions, low, high)
+            new_obs, rewards, dones, infos = env.step(clipped_actions)
+            self.num_timesteps += env.num_envs
+            callback.update_locals(locals())
+            if not callback.on_step():
+                return False
+            self._update_info_buffer(infos, dones)
+            for idx, done in enumerate(dones):  # a time-out bootstraps from the value of its terminal observation
+                if done and infos[idx].get("terminal_observation") is not None and infos[idx].get("TimeLimit.truncated", False):
+                    terminal_obs = self.policy.obs_to_tensor(infos[idx]["terminal_observation"])[0]
+                    with th.no_grad():
+                        rewards[idx] += self.gamma * self.policy.predict_values(terminal_obs)[0]
+            rollout_buffer.add(self._last_obs, actions, rewards, self._last_episode_starts, values, log_probs)
+            self._last_obs = new_obs
+            self._last_episode_starts = dones
+        with th.no_grad():
+            values = self.policy.predict_values(obs_as_tensor(new_obs, self.device))
+        rollout_buffer.compute_returns_and_advantage(last_values=values, dones=dones)
+        callback.update_locals(locals())
+        callback.on_rollout_end()
+        return True
 
 
 _PARALLEL: dict[type, type] = {}
