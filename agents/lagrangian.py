@@ -20,7 +20,7 @@ Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's ``PPOLag``):
   training process and in the parallel-rollout workers);
 * after every rollout (off-policy algorithms, whose rollouts are a step or a few: once
   :data:`OFF_POLICY_UPDATE_STEPS` env steps have passed since the last update)
-  :class:`MultiplierUpdate` sets
+  :class:`agents.callbacks.MultiplierUpdate` sets
   ``lambda <- max(0, lambda + multiplier_lr * (mean episode cost of the rollout - cost_limit))``
   and hands it to every env; ``lagrangian.json`` in the run folder keeps its history, and
   ``--resume`` continues from the last value.
@@ -42,7 +42,6 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from agents.atomic import write_text
 from sumo_env.config import check_types
 from sumo_env.errors import ConfigError
 from sumo_env.frame import STANDING_SPEED
@@ -143,54 +142,3 @@ def last_multiplier(run_dir: Path) -> float | None:
         return float(json.loads(path.read_text())["multiplier"])
     except (ValueError, KeyError, TypeError) as exc:
         raise ConfigError(f"{path}: not a multiplier history written by train ({exc})") from exc
-
-
-def multiplier_callback(config: LagrangianConfig, run_dir: Path, multiplier: float) -> Any:
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class MultiplierUpdate(BaseCallback):
-        """After each rollout: the multiplier's gradient step from the rollout's episode costs, sent to every env."""
-
-        def _init_callback(self) -> None:
-            from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
-
-            self.multiplier = multiplier
-            self.every = OFF_POLICY_UPDATE_STEPS if isinstance(self.model, OffPolicyAlgorithm) else 0
-            self.last_update = self.model.num_timesteps
-            self.running = np.zeros(self.training_env.num_envs)
-            self.finished: list[float] = []
-            path = run_dir / HISTORY_FILE
-            self.history = json.loads(path.read_text()).get("history", []) if path.is_file() else []
-            self.training_env.set_attr("multiplier", self.multiplier)
-
-        def _on_step(self) -> bool:
-            for i, (info, done) in enumerate(zip(self.locals["infos"], self.locals["dones"], strict=True)):
-                self.running[i] += float(info.get("cost", 0.0))
-                if done:
-                    self.finished.append(float(self.running[i]))
-                    self.running[i] = 0.0
-            return True
-
-        def _on_rollout_end(self) -> None:
-            if not self.finished or self.num_timesteps - self.last_update < self.every:
-                return
-            self.last_update = self.num_timesteps
-            cost = float(np.mean(self.finished))
-            self.multiplier = float(
-                np.clip(self.multiplier + config.multiplier_lr * (cost - config.cost_limit), 0.0, config.max_multiplier)
-            )
-            self.training_env.set_attr("multiplier", self.multiplier)
-            self.logger.record("lagrangian/multiplier", self.multiplier)
-            self.logger.record("lagrangian/episode_cost", cost)
-            self.history.append(
-                {
-                    "steps": int(self.num_timesteps),
-                    "episode_cost": cost,
-                    "episodes": len(self.finished),
-                    "multiplier": self.multiplier,
-                }
-            )
-            self.finished = []
-            write_text(run_dir / HISTORY_FILE, json.dumps({"multiplier": self.multiplier, "history": self.history}) + "\n")
-
-    return MultiplierUpdate()

@@ -27,7 +27,6 @@ import signal
 import sys
 import threading
 import time
-from collections import deque
 from pathlib import Path
 from typing import Any
 
@@ -215,121 +214,6 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
     except (AssertionError, TypeError, ValueError) as exc:  # a combination SB3 refuses (e.g. n_steps x n_envs < 2)
         reason = " ".join(str(exc).split()) or type(exc).__name__
         raise ConfigError(f"hyperparameters refused by {cls.__name__}: {reason}") from exc
-
-
-def _progress_callback(total: int, enabled: bool) -> Any:
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class Progress(BaseCallback):
-        """tqdm bar: steps, episodes, mean reward and success rate of the last 20 episodes."""
-
-        def _on_training_start(self) -> None:
-            from tqdm.auto import tqdm
-
-            interval = 0.5 if sys.stderr.isatty() else 10.0  # a log file gets a line every 10 s, not every step
-            self.bar = tqdm(total=total, initial=self.model.num_timesteps, unit="step", disable=not enabled, mininterval=interval)
-            self.rewards: deque[float] = deque(maxlen=20)
-            self.successes: deque[bool] = deque(maxlen=20)
-            self.episodes = 0
-
-        def _on_step(self) -> bool:
-            self.bar.update(self.training_env.num_envs)
-            for info in self.locals.get("infos", []):
-                if "episode" in info:
-                    self.episodes += 1
-                    self.rewards.append(info["episode"]["r"])
-                    self.successes.append(bool(info.get("is_success", False)))
-            if self.rewards and self.n_calls % 50 == 0:
-                self.bar.set_postfix(
-                    refresh=False,
-                    episodes=self.episodes,
-                    reward=f"{sum(self.rewards) / len(self.rewards):.1f}",
-                    success=f"{sum(self.successes) / len(self.successes):.0%}",
-                )
-            return True
-
-        def _on_training_end(self) -> None:
-            self.bar.close()
-
-    return Progress()
-
-
-def _checkpoint_callback(every_steps: int, folder: Path) -> Any:
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class Checkpoint(BaseCallback):
-        """``model_<steps>_steps.zip`` every ``every_steps`` env steps, written atomically."""
-
-        def _on_step(self) -> bool:
-            if self.n_calls % every_steps == 0:
-                save_model(self.model, folder / f"model_{self.num_timesteps}_steps.zip")
-            return True
-
-    return Checkpoint()
-
-
-def validation_callback(config: RunConfig, run_dir: Path, every_calls: int) -> Any:
-    """Every ``every_calls`` steps, the policy on ``config.eval_episodes`` validation episodes (their own seeds:
-    agents.seeds), its driving score logged (TensorBoard ``validation/``, ``validation.json``) and the best model
-    kept as a run folder ``best/`` (``evaluate RUN/best``). The evaluation env lives in this process: on SUMO it
-    runs through traci beside the training env's libsumo (sumo_interface="auto")."""
-    import warnings
-
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    from agents.envs import make_env
-    from agents.evaluate import run_episodes
-    from agents.metrics import headline
-
-    class Validation(BaseCallback):
-        def _init_callback(self) -> None:
-            with warnings.catch_warnings():  # the traci beside the training env's libsumo is meant here
-                warnings.filterwarnings("ignore", message=".*runs SUMO through traci")
-                self.env = make_env(config.backend, config.scenario_object, config.env, safety_layer=config.safety_layer)
-                self.env.reset(seed=seeds.validation_seed(config.seed, 0))
-            path = run_dir / "validation.json"  # a resumed run goes on with its history and keeps its best model
-            self.history: list[dict[str, Any]] = json.loads(path.read_text())["history"] if path.is_file() else []
-            self.best = max((r["driving_score"] for r in self.history), default=-1.0)
-
-        def _on_step(self) -> bool:
-            if self.n_calls % every_calls == 0:
-                self.validate()
-            return True
-
-        def validate(self) -> None:
-            records, _samples, _media = run_episodes(
-                self.env,
-                self.model,
-                lambda k: seeds.validation_seed(config.seed, k),
-                config.eval_episodes,
-                deterministic=True,
-                progress=False,
-            )
-            scores = headline(records)
-            success = sum(r.success for r in records) / len(records)
-            row = {
-                "steps": int(self.num_timesteps),
-                "driving_score": scores["driving_score"],
-                "success_rate": success,
-                "seeds": [r.seed for r in records],
-            }
-            self.history.append(row)
-            self.logger.record("validation/driving_score", scores["driving_score"])
-            self.logger.record("validation/success_rate", success)
-            if scores["driving_score"] > self.best:
-                self.best = scores["driving_score"]
-                save_model(self.model, run_dir / "best" / "model.zip")
-                write_text(run_dir / "best" / "config.yaml", (run_dir / "config.yaml").read_text())
-            write_text(
-                run_dir / "validation.json",
-                json.dumps({"best": max(self.history, key=lambda r: r["driving_score"]), "history": self.history}, indent=2)
-                + "\n",
-            )
-
-        def _on_training_end(self) -> None:
-            self.env.close()
-
-    return Validation()
 
 
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
@@ -628,27 +512,25 @@ def _learn(config: RunConfig, run_dir: Path, venv: Any, model: Any, seed: int, a
 def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | None, progress: bool) -> list[Any]:
     """The run's callbacks, in order: the actor freeze, the cloning anchor, the multiplier, validation, checkpoints,
     progress."""
-    callbacks = [_progress_callback(config.total_timesteps, enabled=progress)]
+    from agents import callbacks as cb
+
+    callbacks: list[Any] = [cb.Progress(config.total_timesteps, enabled=progress)]
     envs = config.n_envs * config.egos  # callbacks count vector steps, each one step of every env
     if config.checkpoint_freq > 0:
-        callbacks.insert(0, _checkpoint_callback(max(1, config.checkpoint_freq // envs), run_dir / "checkpoints"))
+        callbacks.insert(0, cb.Checkpoint(max(1, config.checkpoint_freq // envs), run_dir / "checkpoints"))
     if config.eval_freq > 0:
-        callbacks.insert(0, validation_callback(config, run_dir, max(1, config.eval_freq // envs)))
+        callbacks.insert(0, cb.Validation(config, run_dir, max(1, config.eval_freq // envs)))
     if config.lagrangian is not None:
-        from agents.lagrangian import last_multiplier, multiplier_callback
+        from agents.lagrangian import last_multiplier
 
         start = last_multiplier(run_dir) if resumed else None
         start = config.lagrangian.multiplier_init if start is None else start
-        callbacks.insert(0, multiplier_callback(config.lagrangian, run_dir, start))
+        callbacks.insert(0, cb.MultiplierUpdate(config.lagrangian, run_dir, start))
     if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
-        from agents.pretrain import anchor_callback
-
-        callbacks.insert(0, anchor_callback(demos, config.pretrain, config.seed))
+        callbacks.insert(0, cb.Anchor(demos, config.pretrain, config.seed))
     if config.pretrain is not None and config.pretrain.actor_frozen_rollouts > 0:
-        from agents.pretrain import actor_freeze_callback
-
         # first: it keeps the actor as the rollout left it, before the anchor's steps and the update
-        callbacks.insert(0, actor_freeze_callback(config.pretrain.actor_frozen_rollouts))
+        callbacks.insert(0, cb.ActorFreeze(config.pretrain.actor_frozen_rollouts))
     return callbacks
 
 

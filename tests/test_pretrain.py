@@ -71,7 +71,7 @@ def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe
     """Ctrl-C during the imitation phase: no untrained model.zip for evaluate or --resume to accept; --resume then
     runs the warm start again, and a later resume keeps the cloning anchor (its demonstrations were kept)."""
     import agents.pretrain as pretrain_module
-    from agents import train
+    from agents import callbacks, train
 
     config = tmp_path / "bc.yml"
     config.write_text("pretrain: {steps: 200, epochs: 5, dagger_rounds: 0, anchor_steps: 2}\nhyperparams: {n_steps: 64}\n")
@@ -88,8 +88,8 @@ def test_a_warm_start_cut_short_leaves_no_model_and_resume_runs_the_whole_recipe
     assert not (out / "checkpoints" / "pretrained.zip").exists()
     calls, anchors = [], []
     monkeypatch.setattr(pretrain_module, "pretrain", lambda *a, **k: calls.append(1) or real(*a, **k))
-    real_anchor = pretrain_module.anchor_callback
-    monkeypatch.setattr(pretrain_module, "anchor_callback", lambda *a: anchors.append(len(a[0]["obs"])) or real_anchor(*a))
+    real_anchor = callbacks.Anchor
+    monkeypatch.setattr(callbacks, "Anchor", lambda *a: anchors.append(len(a[0]["obs"])) or real_anchor(*a))
     assert train.main(["--resume", str(out), "--no-progress"]) == 0
     assert calls == [1] and len(anchors) == 1  # the warm start ran, and RL had its anchor
     assert "imitation warm start first (1 rounds of 200 demonstration steps" in capsys.readouterr().out
@@ -146,7 +146,7 @@ def test_train_with_egos_clones_in_a_child_and_freezes_the_actor_then_the_anchor
     assert [r["driver"] for r in summary["rounds"]] == ["lane-follower"]
     from stable_baselines3 import PPO
 
-    from agents.pretrain import actor_parameters
+    from agents.callbacks import actor_parameters
 
     clone = PPO.load(run / "checkpoints" / "pretrained.zip", device="cpu").policy
     frozen = PPO.load(run / "checkpoints" / "model_256_steps.zip", device="cpu").policy  # after 2 rollouts
@@ -160,7 +160,7 @@ def test_train_with_egos_clones_in_a_child_and_freezes_the_actor_then_the_anchor
 
 
 def test_the_anchor_decays_by_rollout_from_the_runs_start():
-    from agents.pretrain import anchor_callback
+    from agents.callbacks import Anchor
 
     recorded = []
 
@@ -178,7 +178,7 @@ def test_the_anchor_decays_by_rollout_from_the_runs_start():
     demos = {"obs": np.zeros((8, 1), np.float32), "actions": np.zeros((8, 1), np.float32)}
     for start in (0, 3 * 128):  # a fresh run, and one resumed after 3 rollouts
         model.num_timesteps = start
-        callback = anchor_callback(demos, PretrainConfig(anchor_steps=1, anchor_weight=2.0, anchor_decay=0.5), seed=0)
+        callback = Anchor(demos, PretrainConfig(anchor_steps=1, anchor_weight=2.0, anchor_decay=0.5), seed=0)
         callback.init_callback(model)
         callback.on_rollout_end()
         callback.on_rollout_end()
