@@ -26,6 +26,8 @@ demonstrated (observation, action) pairs.
 from __future__ import annotations
 
 import json
+import os
+import signal
 import time
 from typing import Any
 
@@ -207,7 +209,10 @@ def pretrain_in_child(model: Any, config: RunConfig, progress: bool = True) -> d
         try:
             child.join()
         finally:
-            if child.is_alive():  # interrupted: the warm start does not outlive the run
+            if child.is_alive():  # interrupted: the warm start does not outlive the run (asked first, then ended)
+                os.kill(child.pid, signal.SIGINT)
+                child.join(10)
+            if child.is_alive():
                 child.terminate()
                 child.join(5)
         if (tmp / "error.txt").is_file():
