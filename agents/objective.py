@@ -10,8 +10,8 @@ with the quality :func:`agents.scores.step_quality`, the weighted average the dr
 The progress terms sum to the route completion; every step then costs what it loses against a
 perfect one, scaled to an episode of :data:`REFERENCE_STEPS` steps, so waiting costs (a
 standing car's quality is about 0.64) as it lowers the score's time mean, and a standstill's
-return is negative. An at-fault collision costs ``collision_cost`` (the score's multiplier
-zeroes such an episode); the score's other infractions cost what their multipliers take
+return is negative. An at-fault collision, and leaving the road, cost ``collision_cost`` (the
+score's multipliers zero such an episode); the score's other infractions cost what their multipliers take
 from a whole episode's worth: a collision the ego did not cause ``1 - 0.60``, a right-of-way
 violation ``1 - 0`` (:data:`agents.scores.INFRACTION_PENALTIES`), so training follows the
 same fault and infraction rules as the evaluation. The env's own reward stays in
@@ -57,6 +57,8 @@ class DrivingScoreReward(gym.Wrapper):
                 reward -= self.collision_cost
             else:
                 reward -= 1.0 - scores.INFRACTION_PENALTIES["collision_not_at_fault"]
+        if info.get("off_road", False):  # the score zeroes an off-road episode, as it does an at-fault collision
+            reward -= self.collision_cost
         if info.get("right_of_way_violation", False):
             reward -= 1.0 - scores.INFRACTION_PENALTIES["right_of_way_violation"]
         self._share = share

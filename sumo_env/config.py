@@ -57,6 +57,11 @@ class RewardConfig:
     """Extra reward on a step with a right-of-way violation (:func:`sumo_env.frame.right_of_way_violation`: entering a
     conflict area ahead of a priority vehicle under 2 s away; the paper has none: 0). Negative to penalise: it tells
     a learner a gap was too short on every such entry, not only on the few that end in a collision."""
+    off_road: float = 0.0
+    """Extra reward on the step the ego leaves the road (the paper has none: 0). An off-road episode ends and scores
+    0, as an at-fault collision does, yet without a price here it ends the reward's stream like an arrival short of
+    the exit. highway-env's bicycle model can leave the road; SUMO's sublane model keeps the car on its lane, so on
+    SUMO it never applies."""
     offset: float = 0.0
     """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
     paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""

@@ -39,6 +39,7 @@ TERMS = (
     "arrive",
     "collision",
     "right_of_way",
+    "off_road",
     "progress",
     "total",
 )
@@ -112,8 +113,8 @@ def rewards(
     previous_progress: float = 0.0,
     done: bool = False,
 ) -> dict[str, float]:
-    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, right-of-way, offset and progress
-    terms).
+    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, right-of-way, off-road, offset and
+    progress terms).
 
     ``action_change`` is the absolute change of (throttle, steering) since the last step and
     ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``;
@@ -130,6 +131,7 @@ def rewards(
     r_arrive = arrive_reward(frame.arrived and not frame.collided)
     r_collision = 1.0 if frame.collided else 0.0
     r_right_of_way = 1.0 if right_of_way_violation(frame) else 0.0
+    r_off_road = 1.0 if frame.off_road else 0.0
     share = frame.progress / frame.route_length if frame.route_length > 0 else 0.0
     r_progress = progress_shaping(previous_progress, 0.0 if done else share, config.gamma)
     total = (
@@ -140,6 +142,7 @@ def rewards(
         + config.arrive * r_arrive
         + config.collision * r_collision
         + config.right_of_way * r_right_of_way
+        + config.off_road * r_off_road
         + config.progress * r_progress
         + config.offset
     )
@@ -153,6 +156,7 @@ def rewards(
         "arrive": r_arrive,
         "collision": r_collision,
         "right_of_way": r_right_of_way,
+        "off_road": r_off_road,
         "progress": r_progress,
         "total": total,
     }

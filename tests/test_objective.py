@@ -13,8 +13,8 @@ PERFECT = {"efficient": 1.0, "comfort": 1.0, "energy": 1.0, "lane_centering": 1.
 
 
 class _Scripted(gym.Env):
-    """Replays a list of (progress, rewards, ttc, collided, at_fault, arrived[, right-of-way violation]) steps on a 100 m
-    route."""
+    """Replays a list of (progress, rewards, ttc, collided, at_fault, arrived[, right-of-way violation[, off road]]) steps
+    on a 100 m route."""
 
     observation_space = gym.spaces.Box(-1, 1, (1,))
     action_space = gym.spaces.Box(-1, 1, (2,))
@@ -27,7 +27,8 @@ class _Scripted(gym.Env):
         return np.zeros(1, np.float32), {"progress": 0.0, "route_length": 100.0}
 
     def step(self, action):
-        progress, rewards, ttc, collided, at_fault, arrived, *violation = self.steps[self.k]
+        progress, rewards, ttc, collided, at_fault, arrived, *extra = self.steps[self.k]
+        violation, off_road = (list(extra) + [False, False])[:2]
         self.k += 1
         info = {
             "progress": progress,
@@ -37,9 +38,10 @@ class _Scripted(gym.Env):
             "collided": collided,
             "collision_at_fault": at_fault,
             "is_success": arrived and not collided,
-            "right_of_way_violation": bool(violation and violation[0]),
+            "right_of_way_violation": bool(violation),
+            "off_road": bool(off_road),
         }
-        done = collided or arrived or self.k == len(self.steps)
+        done = collided or arrived or off_road or self.k == len(self.steps)
         return np.zeros(1, np.float32), -99.0, done, False, info
 
 
@@ -85,3 +87,8 @@ def test_a_right_of_way_violation_costs_what_its_multiplier_takes_from_an_episod
     clean = [(50.0, PERFECT, 10.0, False, False, False), (100.0, PERFECT, 10.0, False, False, True)]
     violated = [(50.0, PERFECT, 10.0, False, False, False, True), (100.0, PERFECT, 10.0, False, False, True)]
     assert _return(clean) - _return(violated) == pytest.approx(1.0 - scores.INFRACTION_PENALTIES["right_of_way_violation"])
+
+
+def test_leaving_the_road_costs_an_episode_as_an_at_fault_collision_does():
+    off = [(50.0, PERFECT, 10.0, False, False, False), (60.0, PERFECT, 10.0, False, False, False, False, True)]
+    assert _return(off) == pytest.approx(0.6 - COLLISION_COST)

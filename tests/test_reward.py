@@ -140,3 +140,14 @@ def test_a_right_of_way_violation_gets_the_optional_penalty_and_nothing_by_defau
     assert terms["right_of_way"] == 1.0 and terms["total"] == pytest.approx(plain["total"] - 50.0)
     clear = reward.rewards(_frame(ttc=10.0, right_of_way_gap=3.0), (0.0, 0.0), 0.0, RewardConfig(right_of_way=-50.0), 20.0)
     assert clear["right_of_way"] == 0.0 and clear["total"] == pytest.approx(plain["total"])
+
+
+def test_leaving_the_road_gets_the_optional_penalty_and_nothing_by_default():
+    frame = _frame(ttc=10.0, off_road=True)
+    terms = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(off_road=-100.0), max_speed=20.0)
+    plain = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), max_speed=20.0)
+    assert terms["off_road"] == 1.0 and terms["total"] == pytest.approx(plain["total"] - 100.0)
+    on_road = reward.rewards(_frame(ttc=10.0), (0.0, 0.0), 0.0, RewardConfig(off_road=-100.0), max_speed=20.0)
+    assert on_road["off_road"] == 0.0 and on_road["total"] == pytest.approx(
+        reward.rewards(_frame(ttc=10.0), (0.0, 0.0), 0.0, RewardConfig(), 20.0)["total"]
+    )
