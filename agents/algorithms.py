@@ -54,6 +54,9 @@ class Algorithm:
     """Rewrites a copy of the hyperparameters in place (extra keys -> SB3 objects), given the action dimension."""
     check: Callable[[Mapping[str, Any]], None] | None = None
     """Checks of its own on the hyperparameters (raise :class:`ConfigError`)."""
+    warm_start: bool = True
+    """Whether :mod:`agents.pretrain` can clone a demonstrator into its policy (an actor-critic policy, or a
+    deterministic actor with a target)."""
 
     def sb3_class(self) -> type:
         """The SB3 class; on-policy ones with the fast parallel rollouts (:func:`agents.vecenv.with_parallel_rollouts`)."""
@@ -105,9 +108,15 @@ register(
         "DDPG",
         on_policy=False,
         signature=("tau", "replay_buffer_class"),
+        absent=("ent_coef",),  # SAC's zips hold DDPG's keys too
         extra_keys=("action_noise_sigma",),
         to_sb3=_action_noise,
     )
 )
 register(Algorithm("ppo", "stable_baselines3", "PPO", on_policy=True, signature=("clip_range", "n_epochs"), check=_ppo_checks))
 register(Algorithm("trpo", "sb3_contrib", "TRPO", on_policy=True, signature=("cg_max_steps",)))
+# SAC (the issue's named extra row beside DDPG): a stochastic actor, so no warm start (agents.pretrain clones a
+# deterministic actor and its target)
+register(
+    Algorithm("sac", "stable_baselines3", "SAC", on_policy=False, signature=("ent_coef", "target_entropy"), warm_start=False)
+)

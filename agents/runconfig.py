@@ -90,8 +90,9 @@ _COUNTS = (
     "sub_sampling_factor",
     "stats_window_size",
     "train_freq",
+    "target_update_interval",
 )
-_FLAGS = ("normalize_advantage", "use_sde", "optimize_memory_usage")
+_FLAGS = ("normalize_advantage", "use_sde", "optimize_memory_usage", "use_sde_at_warmup")
 
 
 def check_hyperparams(algo: str, params: Mapping[str, Any]) -> None:
@@ -119,6 +120,13 @@ def _number(name: str, value: Any) -> float:
     return float(value)
 
 
+def _is_positive_number(text: str) -> bool:
+    try:
+        return math.isfinite(float(text)) and float(text) > 0
+    except ValueError:
+        return False
+
+
 def _check_hyperparam(name: str, value: Any) -> None:  # noqa: C901 - one flat table of rules
     where = f"hyperparams.{name}"
     if name in _FLAGS and not isinstance(value, bool):
@@ -137,6 +145,10 @@ def _check_hyperparam(name: str, value: Any) -> None:  # noqa: C901 - one flat t
             return
         if _number(name, value) <= 0:
             raise ConfigError(f"{where} must be > 0, got {value!r}")
+    elif name == "ent_coef" and isinstance(value, str):  # SAC: "auto" or "auto_<initial value>", learned
+        initial = value[len("auto_") :] if value.startswith("auto_") else None
+        if value != "auto" and not (initial and _is_positive_number(initial)):
+            raise ConfigError(f"{where} must be a number >= 0, 'auto' or 'auto_<initial value>' (SAC), got {value!r}")
     elif name in _NON_NEGATIVE:
         if _number(name, value) < 0:
             raise ConfigError(f"{where} must be >= 0, got {value!r}")
@@ -339,6 +351,10 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
+        if self.pretrain is not None and not algorithms.get(self.algo).warm_start:
+            raise ConfigError(
+                f"--algo {self.algo} takes no imitation warm start (pretrain:): its policy is not one pretrain clones"
+            )
         if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithms.get(self.algo).on_policy:
             raise ConfigError(
                 f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"

@@ -10,13 +10,32 @@ from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
 
-def test_the_table_names_the_papers_three_algorithms_with_their_classes():
-    assert algorithms.names() == ("ddpg", "ppo", "trpo")
-    for name, cls_name, on_policy in (("ddpg", "DDPG", False), ("ppo", "PPO", True), ("trpo", "TRPO", True)):
+def test_the_table_names_the_papers_three_algorithms_and_sac_with_their_classes():
+    assert algorithms.names() == ("ddpg", "ppo", "sac", "trpo")
+    table = (("ddpg", "DDPG", False), ("ppo", "PPO", True), ("sac", "SAC", False), ("trpo", "TRPO", True))
+    for name, cls_name, on_policy in table:
         algorithm = algorithms.get(name)
         assert algorithm.sb3_class().__name__ == cls_name and algorithm.on_policy is on_policy
-    with pytest.raises(ConfigError, match="unknown algorithm 'sac'; known: ddpg, ppo, trpo"):
-        algorithms.get("sac")
+    with pytest.raises(ConfigError, match="unknown algorithm 'td3'; known: ddpg, ppo, sac, trpo"):
+        algorithms.get("td3")
+
+
+def test_sac_trains_and_its_model_is_told_from_ddpgs(tmp_path, capsys):
+    """SAC's zip holds every key DDPG's signature names: the table tells them apart, so evaluate loads each with its
+    own class; SAC's learned entropy coefficient ("auto") is accepted, a warm start refused in one line."""
+    sac = train_run(tmp_path, "sac", steps=300)
+    ddpg = train_run(tmp_path, "ddpg", steps=300)
+    assert evaluate.main([str(sac), "--episodes", "1", "--no-progress"]) == 0
+    assert json.loads((sac / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "sac"
+    assert evaluate.main([str(ddpg), "--episodes", "1", "--no-progress"]) == 0
+    assert json.loads((ddpg / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ddpg"
+    config = tmp_path / "warm.yml"
+    config.write_text("pretrain: {steps: 100}\nhyperparams: {ent_coef: auto_0.5}\n")
+    with pytest.raises(ConfigError, match="--algo sac takes no imitation warm start"):
+        runconfig.build("sac", "sumo", load_scenario("tiny"), config)
+    config.write_text("hyperparams: {ent_coef: automatic}\n")
+    with pytest.raises(ConfigError, match="'auto' or 'auto_<initial value>'"):
+        runconfig.build("sac", "sumo", load_scenario("tiny"), config)
 
 
 def test_our_hyperparameter_keys_belong_to_the_algorithm_that_knows_them(tmp_path):
