@@ -1,3 +1,5 @@
+# Tried 2026-12-18 (seed 0) and kept as an ablation: DS 0.8532 against its warm start's 0.8624 (docs/lab-notes.md,
+# section 19).
 # finetune-lagrangian-following.yml on the driving-score objective: the clone of map-limit fine-tuned on a reward
 # whose return is the episode's driving score (agents/objective.py), an event priced on top by the Lagrangian in
 # the objective's units. On the shaped reward the fine-tune drifted away from what the score values (slower, less

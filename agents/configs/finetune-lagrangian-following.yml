@@ -1,7 +1,9 @@
+# Tried 2026-12-18 (seed 0) and kept as an ablation: DS 0.8555 against its warm start's 0.8624 (docs/lab-notes.md,
+# section 19).
 # Fine-tuning from the clone, without the safety layer: a DAgger clone of the honest map-limit driver (the
 # following observation, which holds the map's limits it reads), then RL on scratch-lagrangian-following.yml's
-# shaped reward and Lagrangian. Against the collapse of earlier fine-tunes (docs/lab-notes.md, section 19): the
-# critic learns alone for the first 5 rollouts (PIRLNav's critic warm-up) and the cloning anchor decays by 0.95 a
+# shaped reward and Lagrangian. Against the collapse of fine-tuning (the policy's first updates made with a
+# critic fitted to the demonstrator's returns): the critic learns alone for the first 5 rollouts (PIRLNav's critic warm-up) and the cloning anchor decays by 0.95 a
 # rollout (DAPG) instead of holding the policy to the demonstrator for the whole run. No safety layer in training.
 hyperparams:
   n_steps: 2048

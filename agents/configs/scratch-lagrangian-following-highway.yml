@@ -1,3 +1,4 @@
+# Tried 2026-12-18 (seed 0, TRPO, 150k steps): it learned to stand still, 0% success (docs/lab-notes.md, section 19).
 # scratch-lagrangian-following.yml for the highway-env backend, where the ego's bicycle model can leave the road
 # (SUMO's sublane model keeps the car on its lane): leaving the road is priced as a collision is (an off-road episode
 # ends and scores 0, but without a price it only ends the reward's stream), and the exploration starts narrower
