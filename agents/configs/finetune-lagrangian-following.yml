@@ -3,8 +3,9 @@
 # Fine-tuning from the clone, without the safety layer: a DAgger clone of the honest map-limit driver (the
 # following observation, which holds the map's limits it reads), then RL on scratch-lagrangian-following.yml's
 # shaped reward and Lagrangian. Against the collapse of fine-tuning (the policy's first updates made with a
-# critic fitted to the demonstrator's returns): the critic learns alone for the first 5 rollouts (PIRLNav's critic warm-up) and the cloning anchor decays by 0.95 a
-# rollout (DAPG) instead of holding the policy to the demonstrator for the whole run. No safety layer in training.
+# critic fitted to the demonstrator's returns): the critic learns alone for the first 5 rollouts (PIRLNav's
+# critic warm-up), and the cloning anchor decays by 0.95 a rollout (DAPG) instead of holding the policy to the
+# demonstrator for the whole run. No safety layer in training.
 hyperparams:
   n_steps: 2048
   batch_size: 128
