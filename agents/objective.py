@@ -52,13 +52,11 @@ class DrivingScoreReward(gym.Wrapper):
         share = 1.0 if info["is_success"] else _share(info)
         quality = scores.step_quality(info["rewards"], float(info["ttc"]))
         reward = max(0.0, share - self._share) - (1.0 - quality) / REFERENCE_STEPS
-        if info["collided"]:
-            if info.get("collision_at_fault", True):
-                reward -= self.collision_cost
-            else:
-                reward -= 1.0 - scores.INFRACTION_PENALTIES["collision_not_at_fault"]
-        if info.get("off_road", False):  # the score zeroes an off-road episode, as it does an at-fault collision
+        # the score zeroes an episode with an at-fault collision or off the road (once, whatever else happened)
+        if info.get("off_road", False) or (info["collided"] and info.get("collision_at_fault", True)):
             reward -= self.collision_cost
+        elif info["collided"]:
+            reward -= 1.0 - scores.INFRACTION_PENALTIES["collision_not_at_fault"]
         if info.get("right_of_way_violation", False):
             reward -= 1.0 - scores.INFRACTION_PENALTIES["right_of_way_violation"]
         self._share = share

@@ -320,7 +320,7 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         check_types(self)
-        algorithms.get(self.algo)
+        algorithm = algorithms.get(self.algo)
         backends.get(self.backend)
         seeds.check_run_seed(self.seed)
         if not 0 <= self.total_timesteps <= MAX_TIMESTEPS:
@@ -351,11 +351,11 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
-        if self.pretrain is not None and not algorithms.get(self.algo).warm_start:
+        if self.pretrain is not None and not algorithm.warm_start:
             raise ConfigError(
                 f"--algo {self.algo} takes no imitation warm start (pretrain:): its policy is not one pretrain clones"
             )
-        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithms.get(self.algo).on_policy:
+        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
             raise ConfigError(
                 f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
             )

@@ -47,8 +47,6 @@ from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
 from sumo_env.observation import first_neighbour_row, has_context_row
 
-#: Lane widths the scripted drivers assume to turn ``lane_distance`` (lane widths) back into metres: the
-#: observation has no lane width; SUMO's networks here are built with 3.5 m lanes, highway-env's are 4 m.
 VEHICLE_LENGTH = 5.0
 
 

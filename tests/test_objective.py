@@ -92,3 +92,6 @@ def test_a_right_of_way_violation_costs_what_its_multiplier_takes_from_an_episod
 def test_leaving_the_road_costs_an_episode_as_an_at_fault_collision_does():
     off = [(50.0, PERFECT, 10.0, False, False, False), (60.0, PERFECT, 10.0, False, False, False, False, True)]
     assert _return(off) == pytest.approx(0.6 - COLLISION_COST)
+    # run into while leaving the road: the episode is zeroed once, not charged for the collision on top
+    both = [(50.0, PERFECT, 10.0, False, False, False), (60.0, PERFECT, 10.0, True, False, False, False, True)]
+    assert _return(both) == pytest.approx(0.6 - COLLISION_COST)

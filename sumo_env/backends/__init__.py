@@ -36,7 +36,9 @@ class BackendSpec:
     class_name: str
     """The backend class in ``module``."""
     lane_width: float
-    """The lane width (m) of its roads, for the scripted drivers' lane offsets."""
+    """The lane width (m) of its roads: the scripted drivers turn the observation's ``lane_distance`` (in lane widths;
+    the observation has no lane width) back into metres with it. SUMO's networks here are built with 3.5 m lanes,
+    highway-env's are 4 m."""
     options: Mapping[str, Any] = field(default_factory=dict)
     """EnvConfig options only this backend understands, with their defaults (the value every other backend needs)."""
     extra: str | None = None
