@@ -168,6 +168,7 @@ def _check_hyperparam(name: str, value: Any) -> None:  # noqa: C901 - one flat t
 def _check_policy_kwargs(value: Any) -> None:
     if not isinstance(value, Mapping):
         raise ConfigError(f"hyperparams.policy_kwargs must be a mapping, got {value!r}")
+    _check_log_std_init(value.get("log_std_init"))
     arch = value.get("net_arch")
     if arch is None:
         return
@@ -181,6 +182,24 @@ def _check_policy_kwargs(value: Any) -> None:
                 f"hyperparams.policy_kwargs.net_arch {arch!r} is too large: at most {MAX_LAYERS} layers of at most "
                 f"{MAX_LAYER_SIZE} units and {MAX_WEIGHTS:,} weights a network (the observation is ~70 numbers)"
             )
+
+
+#: The action's dimensions (throttle, steering), the order of a per-action ``log_std_init``.
+ACTION_DIMS = ("throttle", "steering")
+
+
+def _check_log_std_init(value: Any) -> None:
+    """``log_std_init``: a number (SB3's), or one per action dimension (throttle, steering): PPO/TRPO's Gaussian
+    starts with that exploration std per dimension (e.g. a narrow steering where leaving the road ends an episode)."""
+    if value is None:
+        return
+    where = "hyperparams.policy_kwargs.log_std_init"
+    values = value if isinstance(value, list) else [value]
+    if isinstance(value, list) and len(value) != len(ACTION_DIMS):
+        raise ConfigError(f"{where} must be a number or a list of {len(ACTION_DIMS)} ({', '.join(ACTION_DIMS)}), got {value!r}")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not -20.0 <= float(v) <= 2.0:
+            raise ConfigError(f"{where} must be a number in [-20, 2] (a log std) or a list of such, got {value!r}")
 
 
 #: Bounds on a network's size (``net_arch``): a [100000, 100000] tried to allocate 40 GB. 16 x 4096 would still be

@@ -209,11 +209,28 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
     policy = params.pop("policy", "MlpPolicy")
     if config.egos > 1:  # the recipe's rollout, shared by the slots: the same update cadence at any --egos
         params["n_steps"] = config.slot_steps
+    per_action = None
+    kwargs = params.get("policy_kwargs")
+    if isinstance(kwargs, dict) and isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension
+        per_action = [float(v) for v in kwargs["log_std_init"]]
+        params["policy_kwargs"] = {**kwargs, "log_std_init": sum(per_action) / len(per_action)}
     try:
-        return cls(policy, venv, seed=config.seed, tensorboard_log=str(run_dir / "tb"), device="cpu", verbose=0, **params)
+        model = cls(policy, venv, seed=config.seed, tensorboard_log=str(run_dir / "tb"), device="cpu", verbose=0, **params)
     except (AssertionError, TypeError, ValueError) as exc:  # a combination SB3 refuses (e.g. n_steps x n_envs < 2)
         reason = " ".join(str(exc).split()) or type(exc).__name__
         raise ConfigError(f"hyperparameters refused by {cls.__name__}: {reason}") from exc
+    if per_action is not None:
+        log_std = getattr(model.policy, "log_std", None)
+        if log_std is None or tuple(log_std.shape) != (len(per_action),):
+            raise ConfigError(
+                f"hyperparams.policy_kwargs.log_std_init as a list needs a Gaussian policy with {len(per_action)} action "
+                f"dimensions (PPO, TRPO); {cls.__name__} has none"
+            )
+        import torch
+
+        with torch.no_grad():
+            log_std.copy_(torch.tensor(per_action, dtype=log_std.dtype))
+    return model
 
 
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:

@@ -371,3 +371,32 @@ def test_every_run_option_default_has_one_source_and_the_help_says_it():
         if name in fields and fields[name] is not dataclasses.MISSING:
             assert value == fields[name], name
         assert f"default {value}" in helps[name], (name, helps[name])
+
+
+def test_a_log_std_per_action_dimension_starts_the_gaussian_there(tmp_path):
+    """policy_kwargs.log_std_init as [throttle, steering]: the saved model's exploration std is that per dimension."""
+    (tmp_path / "std.yml").write_text("hyperparams: {n_steps: 64, policy_kwargs: {log_std_init: [-0.5, -3.0]}}\n")
+    run = train_run(tmp_path, "trpo", "--config", str(tmp_path / "std.yml"), steps=64)
+    from sb3_contrib import TRPO
+
+    log_std = TRPO.load(run / "model.zip", device="cpu").policy.log_std.detach().numpy()
+    assert log_std.shape == (2,) and log_std[0] > -1.0 and log_std[1] < -2.5  # one update moves them little
+
+
+@pytest.mark.parametrize(
+    "algo, value, match",
+    [
+        ("ppo", "[-0.5]", "a list of 2"),
+        ("ppo", "[-0.5, x]", r"a number in \[-20, 2\]"),
+        ("ppo", "50", r"a number in \[-20, 2\]"),
+        ("sac", "[-0.5, -3.0]", "needs a Gaussian policy with 2 action dimensions"),
+    ],
+)
+def test_a_wrong_log_std_init_is_one_line(tmp_path, capsys, algo, value, match):
+    (tmp_path / "std.yml").write_text(f"hyperparams: {{policy_kwargs: {{log_std_init: {value}}}}}\n")
+    out = tmp_path / "run"
+    args = ["--algo", algo, "--scenario", "tiny", "--config", str(tmp_path / "std.yml"), "--out", str(out)]
+    assert train.main([*args, "--total-timesteps", "64", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert re.search(match, err) and "\n" not in err
+    assert not out.exists()
