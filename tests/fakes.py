@@ -98,6 +98,9 @@ class FakeBackend:
     def episode_info(self) -> dict[str, Any]:
         return {"entry": "start", "exit": "end", "route": ("road",)}
 
+    def vehicle_count(self) -> int:
+        return 1 + (self.leader_x is not None)
+
     def close(self) -> None:
         self.closed = True
 

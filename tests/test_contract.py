@@ -138,3 +138,29 @@ def test_fixed_route_on_highway_takes_the_entry_as_info_reports_it():
             env.reset(seed=0, options={"route": ("nowhere", "nxr")})
     finally:
         env.close()
+
+
+def test_vehicle_count_counts_the_ego_and_the_traffic(env):
+    """Both backends say how many vehicles they simulate (the benchmark reports it beside its rates)."""
+    backend = env.unwrapped.backend
+    assert backend.vehicle_count() == 0  # before the first reset
+    env.reset(seed=4)
+    assert backend.vehicle_count() >= 2  # the ego and the warmed-up traffic
+
+
+def test_sumo_steps_bare_until_the_ego_leaves():
+    """step_bare is SUMO's own cost without the env: it runs until the ego has left the road, then the episode is over."""
+    from sumo_env.errors import UsageError
+
+    env = gym.make(sumo_env.ENV_ID, scenario="roundabout")
+    try:
+        with pytest.raises(UsageError, match="before reset"):
+            env.unwrapped.backend.step_bare(10)
+        env.reset(seed=4)
+        assert env.unwrapped.backend.step_bare(5) == 5
+        done = env.unwrapped.backend.step_bare(100_000)
+        assert 0 < done < 100_000  # the ego arrived (SUMO drove it on at its last speed) and the loop stopped
+        with pytest.raises(UsageError, match="after the episode ended"):
+            env.step(np.zeros(2, dtype=np.float32))
+    finally:
+        env.close()

@@ -101,11 +101,8 @@ def _episode_rates(env: gym.Env, controller: LaneFollower, seeds: list[int], ste
     raw_rates, env_rates = [], []
     for seed in seeds:
         env.reset(seed=seed)
-        sim = base.backend._sim  # the benchmark alone reaches into the backend, to time SUMO bare
-        n, t0 = 0, time.perf_counter()
-        while n < steps and "ego" in sim.vehicle.getIDList():
-            sim.simulationStep()
-            n += 1
+        t0 = time.perf_counter()
+        n = base.backend.step_bare(steps)
         raw_rates.append(n / (time.perf_counter() - t0))
         rate, _ = _timed_steps(env, seed, -(-steps // substeps), controller)
         env_rates.append(rate * substeps)
@@ -195,7 +192,7 @@ def bench_highway(scenario: str, steps: int, repeats: int, demand_scale: float =
     ours_rates, stock_rates, ours_counts, stock_counts = [], [], [], []
     action = np.array([0.1, 0.0], dtype=np.float32)
     for seed in range(repeats):
-        rate, counts = _timed_steps(ours, seed, steps, controller, probe=lambda e: len(e.unwrapped.backend._road.vehicles))
+        rate, counts = _timed_steps(ours, seed, steps, controller, probe=lambda e: e.unwrapped.backend.vehicle_count())
         ours_rates.append(rate)
         ours_counts.append(statistics.fmean(counts))
         stock.reset(seed=seed)
@@ -346,14 +343,34 @@ def bench_ceiling(scenario: str, steps: int, repeats: int) -> dict[str, float]:
 def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0, start: Any = None) -> float:
     """Env steps per second of one timed PPO rollout collection (after a warm-up one) of ``kind``:
     "1_env" (DummyVecEnv, env pinned by ``rank`` when in a worker process), "2_lockstep" or
-    "2_parallel" (HybridVecEnv). ``start``: a barrier passed after the warm-up."""
+    "2_parallel" (HybridVecEnv). ``start``: a barrier passed after the warm-up. Through ``learn`` and a callback
+    (SB3's public API): the update between the two rollouts is not timed."""
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import CallbackList
+    from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
+
+    class RolloutTimer(BaseCallback):
+        """Times each rollout collection; waits at ``start`` before the second (the timed one)."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.times: list[float] = []
+            self.t0 = 0.0
+
+        def _on_rollout_start(self) -> None:
+            if self.times and start is not None:
+                start.wait()
+            self.t0 = time.perf_counter()
+
+        def _on_rollout_end(self) -> None:
+            self.times.append(time.perf_counter() - self.t0)
+
+        def _on_step(self) -> bool:
+            return True
 
     torch.set_num_threads(1)
     if kind == "1_env":
@@ -365,15 +382,9 @@ def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0
         venv.seed(seed)
         n_steps = steps // venv.num_envs
         model = cls("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
-        model._setup_learn(10 * steps, None)
-        callback = CallbackList([])
-        callback.init_callback(model)
-        model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)  # warm-up
-        if start is not None:
-            start.wait()
-        t0 = time.perf_counter()
-        model.collect_rollouts(model.env, callback, model.rollout_buffer, n_steps)
-        return n_steps * venv.num_envs / (time.perf_counter() - t0)
+        timer = RolloutTimer()
+        model.learn(2 * n_steps * venv.num_envs, callback=timer)  # a warm-up rollout, then the timed one
+        return n_steps * venv.num_envs / timer.times[1]
     finally:
         venv.close()
 

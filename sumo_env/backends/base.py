@@ -38,6 +38,10 @@ class Backend(Protocol):
         """Backend facts about the current episode for ``info`` (route, entry, exit...)."""
         ...
 
+    def vehicle_count(self) -> int:
+        """Vehicles in the simulation now, the controlled ones included (0 before the first reset)."""
+        ...
+
     def road_geometry(self) -> RoadGeometry:
         """The network (world metres), for trajectory plots."""
         ...

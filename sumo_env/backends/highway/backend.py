@@ -316,6 +316,10 @@ class HighwayBackend:
     def episode_info(self) -> dict[str, Any]:
         return dict(self._episode)
 
+    def vehicle_count(self) -> int:
+        """Vehicles on the road now (the ego included)."""
+        return 0 if self._road is None else len(self._road.vehicles)
+
     # ---------------------------------------------------------------- rendering
     def road_geometry(self) -> RoadGeometry:
         return road_geometry(self._road if self._road is not None else self._working)

@@ -432,6 +432,24 @@ class SumoBackend:
             for collision in collisions():  # SUMO repeats a collision every step the cars overlap: count cars
                 self._crashed_humans.update((collision.collider, collision.victim))
 
+    def step_bare(self, max_steps: int) -> int:
+        """SUMO alone: up to ``max_steps`` simulation steps with no command, frame or subscription read, until the
+        ego leaves the road; returns the steps done. SUMO's own cost, for benchmarks (the ego follows its route at
+        the speed last set). Call it after :meth:`reset`; the episode cannot be stepped on afterwards."""
+        if self._sim is None:
+            raise UsageError("step_bare() before reset(): call reset() first")
+        step, ids = self._sim.simulationStep, self._sim.vehicle.getIDList
+        n = 0
+        while n < max_steps and self._ego.vid in ids():
+            step()
+            n += 1
+        self._ego.last = None
+        return n
+
+    def vehicle_count(self) -> int:
+        """Vehicles in the simulation now (the controlled ones included)."""
+        return 0 if self._sim is None else int(self._sim.vehicle.getIDCount())
+
     @property
     def crashed_humans(self) -> int:
         """Human drivers involved in a collision in :meth:`simulate` (traffic without the ego) since the last restart."""
