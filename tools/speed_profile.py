@@ -140,18 +140,22 @@ def plot(profiles: list[Profile], out: Path) -> Path:
 
     from agents.atomic import write_with
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5.0))
+    x = [(k + 0.5) / profiles[0].bins for k in range(profiles[0].bins)]
+    limits = np.array([[r["limit"] for r in p.rows()] for p in profiles])
+    with np.errstate(invalid="ignore"):
+        mean_limit = [float(np.nanmean(col)) if not np.isnan(col).all() else np.nan for col in limits.T]
+    left.plot(x, mean_limit, linestyle=":", color="grey", label="speed limit of the lanes driven (mean over drivers)")
     for p in profiles:
         rows = p.rows()
-        x = [r["share"] + 0.5 / p.bins for r in rows]
-        (line,) = left.plot(x, [r["speed"] for r in rows], marker="o", label=f"{p.label}: speed")
-        left.plot(x, [r["limit"] for r in rows], linestyle=":", color=line.get_color(), label=f"{p.label}: its lanes' limit")
+        left.plot(x, [r["speed"] for r in rows], marker="o", label=p.label)
         right.plot(x, [r["efficiency"] for r in rows], marker="o", label=f"{p.label} (all steps {p.efficiency():.3f})")
     left.set(xlabel="share of the route driven", ylabel="mean speed (m/s)", title="speed against the limit")
     right.set(xlabel="share of the route driven", ylabel="efficiency (eq. 4-5)", ylim=(0, 1.05), title="efficiency")
+    for ax in (left, right):  # below the axes: inside, a legend hides some driver's points wherever it goes
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     for ax in (left, right):
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
     fig.tight_layout()
     write_with(out, lambda tmp: fig.savefig(tmp, format="png", dpi=110))
     plt.close(fig)

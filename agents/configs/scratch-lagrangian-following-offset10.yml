@@ -2,6 +2,7 @@
 # With -0.8 the step rewards of a clear road nearly cancel the offset, so arriving 10 steps sooner pays about +1 on a
 # return of ~15 and the from-scratch drivers kept to efficiency 0.65-0.72, below SUMO's own driver's 0.77; the
 # faster multiplier holds the safety events while the price of time rises (docs/lab-notes.md, section 20).
+# Tried 2026-12-20 (seed 0): DS 0.8376.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -3,6 +3,7 @@
 # for 400k steps while the multiplier crept from 0.5 to 1.0, and the test episodes' events (12 right-of-way
 # violations and 3 at-fault collisions in 500, each zeroing its episode) were most of what kept the driving score
 # below the honest baseline's (docs/lab-notes.md, section 20).
+# Tried 2026-12-20 (seed 0): no at-fault collision in 500 test episodes, slower, DS 0.8454.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -3,6 +3,7 @@
 # hold the lane's centre; from scratch the policy learned an off-centre line (lane-centering 0.87-0.92) and a
 # steering that changes from step to step (the comfort term counts it), both of them noise the wide initial std
 # put into a dimension whose reward gradient is small (docs/lab-notes.md, section 20).
+# Tried 2026-12-20 (3 seeds): comfort 0.941, lane-centering 0.929, DS 0.8504 against the recipe's 0.8518.
 hyperparams:
   n_steps: 2048
   batch_size: 128
