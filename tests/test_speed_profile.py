@@ -45,3 +45,8 @@ def test_bad_input_is_one_line(argv, message, capsys):
 def test_parse_driver_refuses_an_empty_spec():
     with pytest.raises(ConfigError):
         speed_profile.parse_driver("label=")
+
+
+def test_a_scripted_driver_profiles_on_the_highway_backend_too():
+    result = speed_profile.profile("lf", "controller:lane-follower", 1, "validation", 0, 4, backend="highway")
+    assert result.episodes == 1 and sum(len(cell) for cell in result.steps) > 0

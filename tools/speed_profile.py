@@ -85,11 +85,21 @@ def parse_driver(text: str) -> tuple[str, str]:
     return label.strip(), spec
 
 
-def profile(label: str, spec: str, episodes: int, split: str, family: int, bins: int, scenario: str | None = None) -> Profile:
-    """Drive ``episodes`` episodes of ``split`` / ``family`` with the driver ``spec`` and bin its steps."""
+def profile(
+    label: str,
+    spec: str,
+    episodes: int,
+    split: str,
+    family: int,
+    bins: int,
+    scenario: str | None = None,
+    backend: str = "sumo",
+) -> Profile:
+    """Drive ``episodes`` episodes of ``split`` / ``family`` with the driver ``spec`` and bin its steps (``backend``:
+    a scripted driver's; a run drives on its own)."""
     if spec.startswith(CONTROLLER_PREFIX):
         name = spec[len(CONTROLLER_PREFIX) :]
-        backend, options, config = "sumo", env_options_for(name), None
+        options, config = env_options_for(name), None
         where = load_scenario(scenario or "roundabout")
     else:
         model_path, config = _load_run(Path(spec), None)
@@ -170,6 +180,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--family", type=int, default=0, help="seed family (default 0)")
     p.add_argument("--bins", type=int, default=10, help="route-share bins (default 10)")
     p.add_argument("--scenario", help="default: each run's own, roundabout for a controller")
+    p.add_argument("--backend", choices=("sumo", "highway"), default="sumo", help="a controller's simulator (default sumo)")
     p.add_argument("--out", type=Path, help="PNG of the profiles")
     p.add_argument("--md", type=Path, help="write the Markdown table here instead of stdout")
     return p
@@ -187,7 +198,10 @@ def _main(args: argparse.Namespace) -> int:
         raise ConfigError(f"--bins must be in [1, {MAX_BINS}], got {args.bins}")
     seeds.check_run_seed(args.family, "--family")
     drivers = [parse_driver(text) for text in args.drivers]
-    profiles = [profile(label, spec, args.episodes, args.split, args.family, args.bins, args.scenario) for label, spec in drivers]
+    profiles = [
+        profile(label, spec, args.episodes, args.split, args.family, args.bins, args.scenario, args.backend)
+        for label, spec in drivers
+    ]
     text = markdown(profiles)
     if args.md is None:
         sys.stdout.write(text)
