@@ -12,6 +12,12 @@ space):
   from the lane centre while the lane curves, so a policy steers relative to the road,
   the same on every backend. On SUMO this becomes a sublane move; on highway-env a small
   controller turns it into a steering angle.
+* With ``steering_mode="offset"`` (both backends) ``steering`` is instead a *target offset from
+  the centre of the ego's lane*, in lane widths (``+1`` = one lane width to the right, where the
+  next lane's centre is; ``0`` = the centre): the ego moves towards it at
+  ``(target - offset) / OFFSET_TIME`` m/s, within ``MAX_LATERAL_SPEED``
+  (:func:`offset_command`). A policy's small bias then stays a small offset instead of being
+  integrated into one, and exploration noise moves the car within its lane instead of off it.
 
 An action that is not finite is refused (:class:`~sumo_env.errors.ActionError`);
 finite values outside [-1, 1] are clipped, as SB3 policies' Gaussian samples are.
@@ -32,6 +38,9 @@ MAX_ACCEL = 3.0
 MAX_BRAKE = 6.0
 #: Lateral speed at |steering| = 1 (m/s).
 MAX_LATERAL_SPEED = 1.5
+#: Time constant (s) of the move towards a target offset (``steering_mode="offset"``): the scripted drivers'
+#: centering time.
+OFFSET_TIME = 1.0
 
 
 @dataclass(frozen=True)
@@ -71,6 +80,15 @@ def to_command(action: np.ndarray) -> Command:
     throttle, steering = float(action[0]), float(action[1])
     acceleration = throttle * (MAX_ACCEL if throttle >= 0 else MAX_BRAKE)
     return Command(acceleration=acceleration, lateral_speed=-steering * MAX_LATERAL_SPEED, steering=steering)
+
+
+def offset_command(action: np.ndarray, lane_offset: float, lane_width: float) -> Command:
+    """Map a validated action to a :class:`Command` in ``steering_mode="offset"``: steering is the target offset from
+    the lane centre in lane widths (+ = right), ``lane_offset`` (m, + = left) where the ego is now."""
+    command = to_command(action)
+    target = -float(action[1]) * lane_width
+    lateral = min(MAX_LATERAL_SPEED, max(-MAX_LATERAL_SPEED, (target - lane_offset) / OFFSET_TIME))
+    return Command(acceleration=command.acceleration, lateral_speed=lateral, steering=command.steering)
 
 
 def throttle_for(acceleration: float) -> float:

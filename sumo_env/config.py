@@ -34,7 +34,7 @@ SUMO_INTERFACES = ("auto", "libsumo", "traci")
 #: Env options that let the simulator drive or protect the ego, with their honest defaults: a result that sets one is
 #: privileged (marked in every table), and ``evaluate`` / ``train`` refuse them unless told ``--privileged``.
 PRIVILEGED_OPTIONS = {"sumo_safety": False, "autopilot": False}
-STEERING_MODES = ("lateral", "angle")
+STEERING_MODES = ("lateral", "offset", "angle")
 
 
 @dataclass(frozen=True)
@@ -140,7 +140,10 @@ class EnvConfig:
     driver's vType); the actions are ignored. The human reference baseline ("sumo-driver")."""
     steering_mode: str = "lateral"
     """"lateral": steering is a lateral speed relative to the lane (both backends, the default);
-    "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway backend only)."""
+    "offset": steering is a target offset from the centre of the ego's lane, in lane widths (+1 = one lane width
+    right), reached with a 1 s time constant (both backends; for learned drivers: the scripted ones steer with
+    lateral speeds); "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway
+    backend only)."""
     render_size: int = 600
     """Width and height (pixels) of render_mode="rgb_array" frames."""
     render_view_radius: float = 60.0
@@ -195,8 +198,10 @@ class EnvConfig:
         from sumo_env.backends import REGISTRY
 
         for owner in REGISTRY.values():
-            for name, default in owner.options.items():
-                if self.backend != owner.name and getattr(self, name) != default:
+            owned = [(name, getattr(self, name) != default) for name, default in owner.options.items()]
+            owned += [(name, getattr(self, name) in values) for name, values in owner.option_values.items()]
+            for name, foreign in owned:
+                if self.backend != owner.name and foreign:
                     raise ConfigError(
                         f"option {name}={getattr(self, name)!r} is only supported by backend {owner.name!r}, "
                         f"not by backend {self.backend!r}"

@@ -74,6 +74,10 @@ class LaneFollower:
     ):
         if config.coordinates != "ego":
             raise ConfigError(f"LaneFollower needs coordinates='ego', got {config.coordinates!r}")
+        if config.steering_mode != "lateral":
+            raise ConfigError(
+                f"the scripted drivers steer with lateral speeds (steering_mode='lateral'), got {config.steering_mode!r}"
+            )
         self.config = config
         self.lane_width = lane_width if lane_width is not None else backends.get(config.backend).lane_width
         self.target_speed = target_speed

@@ -129,7 +129,7 @@ class DrivingEnv(gym.Env[np.ndarray, np.ndarray]):
         if not self.task.running:
             raise UsageError("step() before reset() or after the episode ended: call reset()")
         applied = action_map.validate(action)
-        frame = self.backend.step(action_map.to_command(applied))
+        frame = self.backend.step(self.task.command(applied))
         reward, terminated, truncated, info = self.task.score(frame, applied)
         self._last_frame = frame
         self._show()

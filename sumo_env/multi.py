@@ -216,7 +216,7 @@ class MultiEgoSim:
         return self._advance(applied)
 
     def _advance(self, applied: dict[int, np.ndarray]) -> tuple[dict[int, SlotStep], dict[int, SlotStart]]:
-        commands = {self.slots[i]: action_map.to_command(a) for i, a in applied.items()}
+        commands = {self.slots[i]: self.tasks[i].command(a) for i, a in applied.items()}
         waiting = [slot for slot in self.slots if slot.waiting_since is not None]
         frames, began = self.backend.step_slots(commands, waiting)
         steps: dict[int, SlotStep] = {}

@@ -37,6 +37,14 @@ class EpisodeTask:
         self._previous_action = None
         return step_info(frame, None, None)
 
+    def command(self, applied: np.ndarray) -> action_map.Command:
+        """The physical command of the (validated) action ``applied`` in the episode's state: in
+        ``steering_mode="offset"`` the steering is a target offset from the lane the ego is on now."""
+        if self.config.steering_mode == "offset" and self._frame is not None:
+            ego = self._frame.ego
+            return action_map.offset_command(applied, ego.lane_offset, ego.lane_width)
+        return action_map.to_command(applied)
+
     def score(self, frame: Frame, applied: np.ndarray) -> tuple[float, bool, bool, dict[str, Any]]:
         """(reward, terminated, truncated, info) of the step that took the episode to ``frame`` with the (validated)
         action ``applied``."""

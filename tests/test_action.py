@@ -47,3 +47,13 @@ def test_speed_integration_clamps():
     assert action.integrate_speed(1.0, -6.0, 0.5, 20.0) == 0.0
     assert action.integrate_speed(19.0, 3.0, 1.0, 20.0) == 20.0
     assert action.integrate_speed(5.0, 2.0, 0.5, 20.0) == pytest.approx(6.0)
+
+
+def test_offset_steering_is_a_target_offset_in_lane_widths():
+    # +1 = one lane width right of the centre; the move towards it has a 1 s time constant, within 1.5 m/s
+    centred = action.offset_command(np.array([0.0, 0.0]), lane_offset=0.0, lane_width=3.5)
+    assert centred.lateral_speed == 0.0
+    assert action.offset_command(np.array([0.0, 0.0]), lane_offset=0.4, lane_width=3.5).lateral_speed == pytest.approx(-0.4)
+    assert action.offset_command(np.array([0.0, 0.1]), lane_offset=0.0, lane_width=3.5).lateral_speed == pytest.approx(-0.35)
+    assert action.offset_command(np.array([0.0, 1.0]), lane_offset=0.0, lane_width=3.5).lateral_speed == -1.5
+    assert action.offset_command(np.array([0.5, -1.0]), lane_offset=0.0, lane_width=3.5).acceleration == pytest.approx(1.5)

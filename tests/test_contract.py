@@ -7,7 +7,8 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import sumo_env
-from sumo_env.controllers import LaneFollower
+from sumo_env.backends import get as backend_spec
+from sumo_env.controllers import LaneFollower, make_controller
 from sumo_env.errors import ConfigError, ScenarioError
 
 BACKENDS = ["sumo", "highway"]
@@ -95,6 +96,35 @@ def test_unknown_scenario_on_highway_names_the_backend():
 def test_option_of_the_other_backend_is_refused(backend, option, match):
     with pytest.raises(ConfigError, match=match):
         gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", **option)
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_offset_steering_holds_a_small_bias_as_a_small_offset(backend):
+    # in "lateral" mode a constant steering of 0.05 is a lateral speed, integrated into an offset of most of the
+    # lane's half width; in "offset" mode it is a target 0.05 lane widths right of the centre
+    offsets = {}
+    for mode in ("lateral", "offset"):
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", steering_mode=mode)
+        try:
+            env.reset(seed=0)
+            for _ in range(15):
+                _, _, terminated, truncated, info = env.step(np.array([0.3, 0.05], dtype=np.float32))
+                assert not (terminated or truncated)
+            offsets[mode] = info["lane_offset"]
+        finally:
+            env.close()
+    width = backend_spec(backend).lane_width
+    assert offsets["offset"] == pytest.approx(-0.05 * width, abs=0.05)
+    assert offsets["lateral"] < 2 * offsets["offset"]
+
+
+def test_scripted_drivers_refuse_offset_steering():
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny", steering_mode="offset")
+    try:
+        with pytest.raises(ConfigError, match="steer with lateral speeds"):
+            make_controller("lane-follower", env)
+    finally:
+        env.close()
 
 
 def test_highway_native_steering_angle_mode():

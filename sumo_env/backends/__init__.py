@@ -41,6 +41,8 @@ class BackendSpec:
     highway-env's are 4 m."""
     options: Mapping[str, Any] = field(default_factory=dict)
     """EnvConfig options only this backend understands, with their defaults (the value every other backend needs)."""
+    option_values: Mapping[str, tuple[Any, ...]] = field(default_factory=dict)
+    """Values of a shared EnvConfig option that only this backend understands (refused on every other backend)."""
     extra: str | None = None
     """The pip extra that installs its simulator, for the error when it is missing (None: a core dependency)."""
     slots: bool = False
@@ -101,7 +103,7 @@ register(
         "sumo_env.backends.highway",
         "HighwayBackend",
         lane_width=4.0,
-        options={"steering_mode": "lateral"},
+        option_values={"steering_mode": ("angle",)},
         extra="highway",
     )
 )
