@@ -169,6 +169,7 @@ def _check_policy_kwargs(value: Any) -> None:
     if not isinstance(value, Mapping):
         raise ConfigError(f"hyperparams.policy_kwargs must be a mapping, got {value!r}")
     _check_log_std_init(value.get("log_std_init"))
+    _check_action_mean_init(value.get("action_mean_init"))
     arch = value.get("net_arch")
     if arch is None:
         return
@@ -200,6 +201,20 @@ def _check_log_std_init(value: Any) -> None:
     for v in values:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not -20.0 <= float(v) <= 2.0:
             raise ConfigError(f"{where} must be a number in [-20, 2] (a log std) or a list of such, got {value!r}")
+
+
+def _check_action_mean_init(value: Any) -> None:
+    """``action_mean_init`` (the project's key, not SB3's): one action per dimension (throttle, steering) where the
+    Gaussian's mean starts (the action layer's bias; its weights start near 0). A zero-mean throttle brakes on
+    average (braking is twice as strong as accelerating), so an untrained policy comes to a stop."""
+    if value is None:
+        return
+    where = "hyperparams.policy_kwargs.action_mean_init"
+    if not isinstance(value, list) or len(value) != len(ACTION_DIMS):
+        raise ConfigError(f"{where} must be a list of {len(ACTION_DIMS)} ({', '.join(ACTION_DIMS)}), got {value!r}")
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not -1.0 <= float(v) <= 1.0:
+            raise ConfigError(f"{where} must be actions in [-1, 1], got {value!r}")
 
 
 #: Bounds on a network's size (``net_arch``): a [100000, 100000] tried to allocate 40 GB. 16 x 4096 would still be

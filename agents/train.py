@@ -211,6 +211,11 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
         params["n_steps"] = config.slot_steps
     per_action = None
     kwargs = params.get("policy_kwargs")
+    mean_init = None
+    if isinstance(kwargs, dict) and "action_mean_init" in kwargs:  # the project's key: where the Gaussian's mean starts
+        kwargs = {k: v for k, v in kwargs.items() if k != "action_mean_init"}
+        mean_init = [float(v) for v in params["policy_kwargs"]["action_mean_init"]]
+        params["policy_kwargs"] = kwargs
     if isinstance(kwargs, dict) and isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension
         per_action = [float(v) for v in kwargs["log_std_init"]]
         params["policy_kwargs"] = {**kwargs, "log_std_init": sum(per_action) / len(per_action)}
@@ -230,6 +235,18 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
 
         with torch.no_grad():
             log_std.copy_(torch.tensor(per_action, dtype=log_std.dtype))
+    if mean_init is not None:
+        action_net = getattr(model.policy, "action_net", None)
+        bias = getattr(action_net, "bias", None)
+        if getattr(model.policy, "log_std", None) is None or bias is None or tuple(bias.shape) != (len(mean_init),):
+            raise ConfigError(
+                f"hyperparams.policy_kwargs.action_mean_init needs a Gaussian policy with {len(mean_init)} action "
+                f"dimensions (PPO, TRPO); {cls.__name__} has none"
+            )
+        import torch
+
+        with torch.no_grad():
+            bias.copy_(torch.tensor(mean_init, dtype=bias.dtype))
     return model
 
 

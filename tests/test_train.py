@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from helpers import ROOT, small_ppo, train_run
@@ -381,6 +382,43 @@ def test_a_log_std_per_action_dimension_starts_the_gaussian_there(tmp_path):
 
     log_std = TRPO.load(run / "model.zip", device="cpu").policy.log_std.detach().numpy()
     assert log_std.shape == (2,) and log_std[0] > -1.0 and log_std[1] < -2.5  # one update moves them little
+
+
+def test_an_action_mean_per_dimension_starts_the_gaussian_there(tmp_path):
+    """policy_kwargs.action_mean_init as [throttle, steering]: the untrained policy's mean action is that (the action
+    layer's bias), and SB3 never sees the project's key."""
+    import torch
+
+    (tmp_path / "mean.yml").write_text(
+        "hyperparams: {n_steps: 64, learning_rate: 1.0e-9, policy_kwargs: {action_mean_init: [0.3, -0.1]}}\n"
+    )
+    run = train_run(tmp_path, "ppo", "--config", str(tmp_path / "mean.yml"), steps=64)
+    from stable_baselines3 import PPO
+
+    model = PPO.load(run / "model.zip", device="cpu")
+    obs = torch.as_tensor(np.zeros((1, *model.observation_space.shape), dtype=np.float32))
+    mean = model.policy.get_distribution(obs).distribution.mean.detach().numpy()[0]
+    assert mean == pytest.approx([0.3, -0.1], abs=0.05)
+    assert "action_mean_init" not in model.policy_kwargs
+
+
+@pytest.mark.parametrize(
+    "algo, value, match",
+    [
+        ("ppo", "[0.3]", "a list of 2"),
+        ("ppo", "0.3", "a list of 2"),
+        ("ppo", "[2.0, 0.0]", r"actions in \[-1, 1\]"),
+        ("ddpg", "[0.3, 0.0]", "needs a Gaussian policy with 2 action dimensions"),
+    ],
+)
+def test_a_wrong_action_mean_init_is_one_line(tmp_path, capsys, algo, value, match):
+    (tmp_path / "mean.yml").write_text(f"hyperparams: {{policy_kwargs: {{action_mean_init: {value}}}}}\n")
+    out = tmp_path / "run"
+    args = ["--algo", algo, "--scenario", "tiny", "--config", str(tmp_path / "mean.yml"), "--out", str(out)]
+    assert train.main([*args, "--total-timesteps", "64", "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert re.search(match, err) and "\n" not in err
+    assert not out.exists()
 
 
 @pytest.mark.parametrize(
