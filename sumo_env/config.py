@@ -62,6 +62,10 @@ class RewardConfig:
     0, as an at-fault collision does, yet without a price here it ends the reward's stream like an arrival short of
     the exit. highway-env's bicycle model can leave the road; SUMO's sublane model keeps the car on its lane, so on
     SUMO it never applies."""
+    timeout: float = 0.0
+    """Extra reward on the step an episode runs out of time (the paper has none: 0). Negative to price the standstill
+    equilibrium: without it a driver that stops short of the entry ends its episode with little lost, which is cheaper
+    than the collisions an untrained driver meets on its way, and from scratch a policy can learn to stand still."""
     offset: float = 0.0
     """Constant added to R_total every step (the paper: 0). A negative offset makes idling cost: with the
     paper's all-positive step rewards an agent can score more by standing still than by reaching its exit."""

@@ -40,6 +40,7 @@ TERMS = (
     "collision",
     "right_of_way",
     "off_road",
+    "timeout",
     "progress",
     "total",
 )
@@ -112,14 +113,16 @@ def rewards(
     max_speed: float,
     previous_progress: float = 0.0,
     done: bool = False,
+    timed_out: bool = False,
 ) -> dict[str, float]:
-    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, right-of-way, off-road, offset and
-    progress terms).
+    """All reward terms for one step; ``total`` is eq. 12 (plus the optional collision, right-of-way, off-road,
+    time-out, offset and progress terms).
 
     ``action_change`` is the absolute change of (throttle, steering) since the last step and
     ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``;
     ``previous_progress`` the share of the route driven before the step, ``done`` whether the
-    step ends the episode (the progress potential of a final state is 0).
+    step ends the episode (the progress potential of a final state is 0), ``timed_out`` whether it ends it by running out
+    of time.
     """
     ego = frame.ego
     r_lc = lane_centering_reward(ego.lane_offset, ego.lane_width)
@@ -132,6 +135,7 @@ def rewards(
     r_collision = 1.0 if frame.collided else 0.0
     r_right_of_way = 1.0 if right_of_way_violation(frame) else 0.0
     r_off_road = 1.0 if frame.off_road else 0.0
+    r_timeout = 1.0 if timed_out else 0.0
     share = frame.progress / frame.route_length if frame.route_length > 0 else 0.0
     r_progress = progress_shaping(previous_progress, 0.0 if done else share, config.gamma)
     total = (
@@ -143,6 +147,7 @@ def rewards(
         + config.collision * r_collision
         + config.right_of_way * r_right_of_way
         + config.off_road * r_off_road
+        + config.timeout * r_timeout
         + config.progress * r_progress
         + config.offset
     )
@@ -157,6 +162,7 @@ def rewards(
         "collision": r_collision,
         "right_of_way": r_right_of_way,
         "off_road": r_off_road,
+        "timeout": r_timeout,
         "progress": r_progress,
         "total": total,
     }

@@ -55,10 +55,13 @@ class EpisodeTask:
         self._previous_action = applied
         vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
         terminated = frame.collided or frame.arrived or frame.wrong_lane or frame.off_road
-        truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
+        timed_out = not terminated and frame.time >= self.max_time - 1e-9
+        truncated = timed_out or (not terminated and frame.teleported)
         before = self._frame
         share = before.progress / before.route_length if before is not None and before.route_length > 0 else 0.0
-        terms = reward.rewards(frame, change, vsp, self.config.reward, self.config.max_speed, share, terminated or truncated)
+        terms = reward.rewards(
+            frame, change, vsp, self.config.reward, self.config.max_speed, share, terminated or truncated, timed_out
+        )
         info = step_info(frame, terms, vsp)
         info["action"] = applied
         self._frame = None if (terminated or truncated) else frame

@@ -70,6 +70,14 @@ def test_truncation_at_max_time(fake_env):
     assert results[-1] == (False, True) and all(r == (False, False) for r in results[:-1])
 
 
+def test_the_time_out_price_is_paid_on_the_last_step_only(fake_env):
+    env = fake_env(FakeBackend(route_length=1e6, leader_gap=None), max_episode_time=2.0, reward={"timeout": -100.0})
+    env.reset(seed=0)
+    steps = [env.step(np.array([0.0, 0.0])) for _ in range(4)]
+    assert [s[4]["rewards"]["timeout"] for s in steps] == [0.0, 0.0, 0.0, 1.0]
+    assert steps[-1][1] < -90.0 < min(s[1] for s in steps[:-1])
+
+
 def test_nan_action_is_refused_and_loses_nothing(fake_env):
     backend = FakeBackend()
     env = fake_env(backend)

@@ -151,3 +151,14 @@ def test_leaving_the_road_gets_the_optional_penalty_and_nothing_by_default():
     assert on_road["off_road"] == 0.0 and on_road["total"] == pytest.approx(
         reward.rewards(_frame(ttc=10.0), (0.0, 0.0), 0.0, RewardConfig(), 20.0)["total"]
     )
+
+
+def test_running_out_of_time_gets_the_optional_price_and_nothing_by_default():
+    frame = _frame(ttc=10.0)
+    priced = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(timeout=-100.0), 20.0, done=True, timed_out=True)
+    plain = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), 20.0, done=True, timed_out=True)
+    assert priced["timeout"] == 1.0 and priced["total"] == pytest.approx(plain["total"] - 100.0)
+    running = reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(timeout=-100.0), 20.0)
+    assert running["timeout"] == 0.0 and running["total"] == pytest.approx(
+        reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), 20.0)["total"]
+    )
