@@ -1,8 +1,9 @@
 # scratch-lagrangian-following-highway-prior.yml with a price on running out of time (reward.timeout, -100, as a
 # collision). With the mean throttle at 0.15 the highway run drove at first (up to 77% training success at 20k
 # steps, with at-fault events in 28-37% of the episodes) and then learned to stand still by 30k: a collision costs
-# 100 and a standing episode about 28, so at that event rate standing was the better bet. Priced as a collision,
-# standing loses to driving at any event rate below certainty (docs/lab-notes.md, section 21).
+# 100 (plus the multiplier's price) and a standing episode about 28, so at that event rate standing was the better
+# bet. Priced at 100 more, standing loses to driving while fewer than 2/3 of the episodes end in an at-fault event
+# (1/3 at the multiplier's cap of 3) (docs/lab-notes.md, section 21).
 hyperparams:
   n_steps: 2048
   batch_size: 128
