@@ -1,7 +1,7 @@
 algo: trpo
 backend: sumo
 scenario: roundabout
-seed: 0
+seed: 2
 total_timesteps: 400000
 n_envs: 1
 vec_env: hybrid
@@ -22,7 +22,9 @@ hyperparams:
     net_arch:
     - 64
     - 64
-    log_std_init: -1.0
+    log_std_init:
+    - -1.0
+    - -3.0
 env:
   reward:
     offset: -0.8
@@ -30,6 +32,7 @@ env:
     arrive: 20.0
     progress: 20.0
   observation: following
+  steering_mode: offset
 safety_layer: false
 safety_penalty: 0.0
 objective: env
