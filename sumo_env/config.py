@@ -63,7 +63,8 @@ class RewardConfig:
     the exit. highway-env's bicycle model can leave the road; SUMO's sublane model keeps the car on its lane, so on
     SUMO it never applies."""
     timeout: float = 0.0
-    """Extra reward on the step an episode runs out of time (the paper has none: 0). Negative to price the standstill
+    """Extra reward on the step an episode is cut short of the exit: it runs out of time, or the simulator removes the
+    stuck ego (SUMO teleports a car stuck for 30 s) (the paper has none: 0). Negative to price the standstill
     equilibrium: without it a driver that stops short of the entry ends its episode with little lost, which is cheaper
     than the collisions an untrained driver meets on its way, and from scratch a policy can learn to stand still."""
     offset: float = 0.0

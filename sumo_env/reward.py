@@ -121,8 +121,8 @@ def rewards(
     ``action_change`` is the absolute change of (throttle, steering) since the last step and
     ``vsp`` the ego's :func:`vehicle_specific_power`, which the env also reports in ``info``;
     ``previous_progress`` the share of the route driven before the step, ``done`` whether the
-    step ends the episode (the progress potential of a final state is 0), ``timed_out`` whether it ends it by running out
-    of time.
+    step ends the episode (the progress potential of a final state is 0), ``timed_out`` whether it cuts the episode short
+    of the exit (out of time, or the stuck ego removed by the simulator).
     """
     ego = frame.ego
     r_lc = lane_centering_reward(ego.lane_offset, ego.lane_width)

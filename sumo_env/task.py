@@ -55,12 +55,11 @@ class EpisodeTask:
         self._previous_action = applied
         vsp = reward.vehicle_specific_power(frame.ego.speed, frame.ego.acceleration)
         terminated = frame.collided or frame.arrived or frame.wrong_lane or frame.off_road
-        timed_out = not terminated and frame.time >= self.max_time - 1e-9
-        truncated = timed_out or (not terminated and frame.teleported)
+        truncated = not terminated and (frame.teleported or frame.time >= self.max_time - 1e-9)
         before = self._frame
         share = before.progress / before.route_length if before is not None and before.route_length > 0 else 0.0
         terms = reward.rewards(
-            frame, change, vsp, self.config.reward, self.config.max_speed, share, terminated or truncated, timed_out
+            frame, change, vsp, self.config.reward, self.config.max_speed, share, terminated or truncated, truncated
         )
         info = step_info(frame, terms, vsp)
         info["action"] = applied

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from sumo_env import reward
@@ -162,3 +163,18 @@ def test_running_out_of_time_gets_the_optional_price_and_nothing_by_default():
     assert running["timeout"] == 0.0 and running["total"] == pytest.approx(
         reward.rewards(frame, (0.0, 0.0), 0.0, RewardConfig(), 20.0)["total"]
     )
+
+
+def test_a_stuck_ego_removed_by_the_simulator_pays_the_time_out_price_too():
+    # on SUMO a standing ego is teleported after 30 s: that episode is cut short of the exit as a time-out is
+    from sumo_env.config import EnvConfig
+    from sumo_env.task import EpisodeTask
+
+    config = EnvConfig(scenario="tiny", reward={"timeout": -100.0})
+    task = EpisodeTask(config, max_time=90.0)
+    task.begin(_frame(ttc=10.0))
+    total, terminated, truncated, info = task.score(_frame(ttc=10.0, teleported=True), np.array([0.0, 0.0]))
+    assert truncated and not terminated and info["rewards"]["timeout"] == 1.0 and total < -90.0
+    task.begin(_frame(ttc=10.0))
+    _, _, truncated, info = task.score(_frame(ttc=10.0), np.array([0.0, 0.0]))
+    assert not truncated and info["rewards"]["timeout"] == 0.0
