@@ -4,6 +4,10 @@ it, flush it to disk, then rename it over the target (``os.replace`` is atomic o
 A crash (or a kill) during the write leaves the previous file intact and at most a
 ``.tmp-*`` file beside it, never a truncated model that ``--resume`` or ``evaluate`` would
 then trip over.
+
+A Ctrl-C that arrives during a write is held until the write is complete (:func:`defer_interrupt`, which
+``train``'s signal handler asks): raised inside ``torch.save``'s zip writer, the interrupt turned into a
+``RuntimeError`` from the half-closed archive and a traceback instead of the clean stop and save.
 """
 
 from __future__ import annotations
@@ -15,14 +19,29 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+_writes = 0  # writes under way (a write may nest another, e.g. a checkpoint's files)
+_held = False  # an interrupt arrived during one
+
+
+def defer_interrupt() -> bool:
+    """For a signal handler: True when a write is under way, in which case the interrupt is held and raised as
+    ``KeyboardInterrupt`` once the write is complete; False when the handler should raise it now."""
+    global _held
+    if _writes:
+        _held = True
+        return True
+    return False
+
 
 def write_with(path: Path, write: Callable[[Path], Any]) -> Path:
     """Call ``write(temporary path)``, then move the result onto ``path``; returns ``path``."""
+    global _writes, _held
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".tmp-{path.name}.", dir=path.parent)
     os.close(fd)
     tmp = Path(tmp_name)
+    _writes += 1
     try:
         write(tmp)
         with open(tmp, "rb+") as f:
@@ -31,6 +50,11 @@ def write_with(path: Path, write: Callable[[Path], Any]) -> Path:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    finally:
+        _writes -= 1
+    if _held and not _writes:
+        _held = False
+        raise KeyboardInterrupt
     return path
 
 

@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from agents import algorithms, runconfig, seeds
+from agents import algorithms, atomic, runconfig, seeds
 from agents.atomic import is_valid_zip, save_model, saved_steps, write_text, write_with
 from agents.envs import env_factory
 from agents.runconfig import VEC_ENVS, RunConfig, algorithm_class
@@ -620,6 +620,8 @@ def _interrupt(signum: int, frame: Any) -> None:
         print("train: saving the model and closing the workers, a moment...", file=sys.stderr, flush=True)
         return
     _INTERRUPTED.set()
+    if atomic.defer_interrupt():  # a model or checkpoint is being written: stop once it is complete
+        return
     raise KeyboardInterrupt
 
 

@@ -379,3 +379,24 @@ def test_blocked_entries_at_a_high_demand_are_counted_and_the_finished_episodes_
     assert result["episodes"] + result["blocked_entries"] == 6
     assert all(s not in result["blocked_seeds"] for s in (e["seed"] for e in result["episode_records"]))
     assert "had their entry blocked by traffic" in (out / "demand-5" / "eval.md").read_text()
+
+
+def test_an_interrupt_during_a_write_is_held_until_the_file_is_complete(tmp_path):
+    """Ctrl-C inside a model save (torch's zip writer) turned into a RuntimeError from the half-closed archive and a
+    traceback; train's handler now asks agents.atomic to hold it: the write completes, then KeyboardInterrupt."""
+    from agents import atomic
+
+    assert atomic.defer_interrupt() is False  # no write under way: the handler raises at once
+
+    def write(tmp):
+        with open(tmp, "w") as f:
+            f.write("first half ")
+            assert atomic.defer_interrupt() is True  # what the signal handler does mid-write
+            f.write("second half")
+
+    target = tmp_path / "model.zip"
+    with pytest.raises(KeyboardInterrupt):
+        atomic.write_with(target, write)
+    assert target.read_text() == "first half second half"
+    assert atomic.defer_interrupt() is False  # nothing left held
+    atomic.write_text(tmp_path / "next.txt", "ok")  # and the next write is not interrupted
