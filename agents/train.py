@@ -209,45 +209,42 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
     policy = params.pop("policy", "MlpPolicy")
     if config.egos > 1:  # the recipe's rollout, shared by the slots: the same update cadence at any --egos
         params["n_steps"] = config.slot_steps
-    per_action = None
+    per_action = mean_init = None
     kwargs = params.get("policy_kwargs")
-    mean_init = None
-    if isinstance(kwargs, dict) and "action_mean_init" in kwargs:  # the project's key: where the Gaussian's mean starts
-        kwargs = {k: v for k, v in kwargs.items() if k != "action_mean_init"}
-        mean_init = [float(v) for v in params["policy_kwargs"]["action_mean_init"]]
+    if isinstance(kwargs, dict):
+        kwargs = dict(kwargs)
+        if "action_mean_init" in kwargs:  # the project's key, not SB3's: where the Gaussian's mean starts
+            mean_init = [float(v) for v in kwargs.pop("action_mean_init")]
+        if isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension
+            per_action = [float(v) for v in kwargs["log_std_init"]]
+            kwargs["log_std_init"] = sum(per_action) / len(per_action)
         params["policy_kwargs"] = kwargs
-    if isinstance(kwargs, dict) and isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension
-        per_action = [float(v) for v in kwargs["log_std_init"]]
-        params["policy_kwargs"] = {**kwargs, "log_std_init": sum(per_action) / len(per_action)}
     try:
         model = cls(policy, venv, seed=config.seed, tensorboard_log=str(run_dir / "tb"), device="cpu", verbose=0, **params)
     except (AssertionError, TypeError, ValueError) as exc:  # a combination SB3 refuses (e.g. n_steps x n_envs < 2)
         reason = " ".join(str(exc).split()) or type(exc).__name__
         raise ConfigError(f"hyperparameters refused by {cls.__name__}: {reason}") from exc
     if per_action is not None:
-        log_std = getattr(model.policy, "log_std", None)
-        if log_std is None or tuple(log_std.shape) != (len(per_action),):
-            raise ConfigError(
-                f"hyperparams.policy_kwargs.log_std_init as a list needs a Gaussian policy with {len(per_action)} action "
-                f"dimensions (PPO, TRPO); {cls.__name__} has none"
-            )
-        import torch
-
-        with torch.no_grad():
-            log_std.copy_(torch.tensor(per_action, dtype=log_std.dtype))
+        _start_gaussian(model, cls, "log_std_init as a list", per_action, lambda policy: policy.log_std)
     if mean_init is not None:
-        action_net = getattr(model.policy, "action_net", None)
-        bias = getattr(action_net, "bias", None)
-        if getattr(model.policy, "log_std", None) is None or bias is None or tuple(bias.shape) != (len(mean_init),):
-            raise ConfigError(
-                f"hyperparams.policy_kwargs.action_mean_init needs a Gaussian policy with {len(mean_init)} action "
-                f"dimensions (PPO, TRPO); {cls.__name__} has none"
-            )
-        import torch
-
-        with torch.no_grad():
-            bias.copy_(torch.tensor(mean_init, dtype=bias.dtype))
+        _start_gaussian(model, cls, "action_mean_init", mean_init, lambda policy: policy.action_net.bias)
     return model
+
+
+def _start_gaussian(model: Any, cls: type, key: str, values: list[float], tensor_of: Any) -> None:
+    """Copy ``values`` (one per action dimension) into the tensor ``tensor_of(policy)`` of PPO/TRPO's Gaussian policy
+    (its log std, its action layer's bias), or refuse ``policy_kwargs.<key>`` in one line for a policy without one."""
+    gaussian = getattr(model.policy, "log_std", None) is not None
+    tensor = tensor_of(model.policy) if gaussian else None
+    if tensor is None or tuple(tensor.shape) != (len(values),):
+        raise ConfigError(
+            f"hyperparams.policy_kwargs.{key} needs a Gaussian policy with {len(values)} action "
+            f"dimensions (PPO, TRPO); {cls.__name__} has none"
+        )
+    import torch
+
+    with torch.no_grad():
+        tensor.copy_(torch.tensor(values, dtype=tensor.dtype))
 
 
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:

@@ -403,37 +403,22 @@ def test_an_action_mean_per_dimension_starts_the_gaussian_there(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "algo, value, match",
+    "key, algo, value, match",
     [
-        ("ppo", "[0.3]", "a list of 2"),
-        ("ppo", "0.3", "a list of 2"),
-        ("ppo", "[2.0, 0.0]", r"actions in \[-1, 1\]"),
-        ("ddpg", "[0.3, 0.0]", "needs a Gaussian policy with 2 action dimensions"),
+        ("action_mean_init", "ppo", "[0.3]", "a list of 2"),
+        ("action_mean_init", "ppo", "0.3", "a list of 2"),
+        ("action_mean_init", "ppo", "[2.0, 0.0]", r"actions in \[-1, 1\]"),
+        ("action_mean_init", "ddpg", "[0.3, 0.0]", "needs a Gaussian policy with 2 action dimensions"),
+        ("log_std_init", "ppo", "[-0.5]", "a list of 2"),
+        ("log_std_init", "ppo", "[-0.5, x]", r"a number in \[-20, 2\]"),
+        ("log_std_init", "ppo", "50", r"a number in \[-20, 2\]"),
+        ("log_std_init", "sac", "[-0.5, -3.0]", "needs a Gaussian policy with 2 action dimensions"),
     ],
 )
-def test_a_wrong_action_mean_init_is_one_line(tmp_path, capsys, algo, value, match):
-    (tmp_path / "mean.yml").write_text(f"hyperparams: {{policy_kwargs: {{action_mean_init: {value}}}}}\n")
+def test_a_wrong_per_action_policy_start_is_one_line(tmp_path, capsys, key, algo, value, match):
+    (tmp_path / "start.yml").write_text(f"hyperparams: {{policy_kwargs: {{{key}: {value}}}}}\n")
     out = tmp_path / "run"
-    args = ["--algo", algo, "--scenario", "tiny", "--config", str(tmp_path / "mean.yml"), "--out", str(out)]
-    assert train.main([*args, "--total-timesteps", "64", "--no-progress"]) == 2
-    err = capsys.readouterr().err.strip()
-    assert re.search(match, err) and "\n" not in err
-    assert not out.exists()
-
-
-@pytest.mark.parametrize(
-    "algo, value, match",
-    [
-        ("ppo", "[-0.5]", "a list of 2"),
-        ("ppo", "[-0.5, x]", r"a number in \[-20, 2\]"),
-        ("ppo", "50", r"a number in \[-20, 2\]"),
-        ("sac", "[-0.5, -3.0]", "needs a Gaussian policy with 2 action dimensions"),
-    ],
-)
-def test_a_wrong_log_std_init_is_one_line(tmp_path, capsys, algo, value, match):
-    (tmp_path / "std.yml").write_text(f"hyperparams: {{policy_kwargs: {{log_std_init: {value}}}}}\n")
-    out = tmp_path / "run"
-    args = ["--algo", algo, "--scenario", "tiny", "--config", str(tmp_path / "std.yml"), "--out", str(out)]
+    args = ["--algo", algo, "--scenario", "tiny", "--config", str(tmp_path / "start.yml"), "--out", str(out)]
     assert train.main([*args, "--total-timesteps", "64", "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert re.search(match, err) and "\n" not in err
