@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import os
 import pickle
+import select
+import struct
 import time
 import traceback
 from collections.abc import Callable
@@ -138,6 +140,44 @@ def _command(env: gym.Env, message: tuple) -> Any:
         return ("error", traceback.format_exc())
 
 
+def recv_within(conn: Any, check: Callable[[], None], on_cut: Callable[[], None] = lambda: None) -> Any:
+    """``conn.recv()`` that ends: the whole message read from ``conn`` (a :func:`multiprocessing.Pipe` end), with
+    ``check()`` called every 0.2 s while no byte arrives; ``check`` raises to give up (the worker dead or past its
+    deadline). ``conn.poll()`` is true as soon as a message's first bytes arrive, and ``conn.recv()`` then blocks
+    until its last: on a worker stopped half-way through a reply (frozen, or SIGSTOPped with Ctrl-C) it never
+    returns. This reads the same length-prefixed frame as multiprocessing's Connection (``!i`` size, or -1 and a
+    ``!Q`` size), each read waited for with ``select``. An EOF is EOFError. A message given up on (``check`` raised,
+    an EOF, Ctrl-C) after its first bytes were read leaves the pipe out of step: ``on_cut()`` is called before the
+    exception goes on, so that the caller never reads from that pipe again (``_Remote.broken``)."""
+    fd = conn.fileno()
+    got = 0
+
+    def read(n: int) -> bytes:
+        nonlocal got
+        buf = bytearray()
+        while len(buf) < n:
+            if not select.select([fd], [], [], 0.2)[0]:
+                check()
+                continue
+            chunk = os.read(fd, n - len(buf))
+            if not chunk:
+                raise EOFError("the worker's end of the pipe closed")
+            buf += chunk
+            got += len(chunk)
+        return bytes(buf)
+
+    try:
+        (size,) = struct.unpack("!i", read(4))
+        if size == -1:
+            (size,) = struct.unpack("!Q", read(8))
+        data = read(size)
+    except BaseException:
+        if got:
+            on_cut()
+        raise
+    return pickle.loads(data)
+
+
 class _Remote:
     """The training process's handle on one worker."""
 
@@ -203,12 +243,13 @@ class _Remote:
         """The worker's next reply, waiting at most ``timeout`` seconds; a dead or frozen worker is a WorkerError."""
         deadline = time.monotonic() + timeout
         try:
-            while not self.conn.poll(0.2):
-                self._check_alive(deadline)
-            return self.conn.recv()
+            return recv_within(self.conn, lambda: self._check_alive(deadline), on_cut=self._cut)
         except (EOFError, ConnectionResetError, BrokenPipeError, OSError):
             self.broken = True
             raise self.died() from None
+
+    def _cut(self) -> None:
+        self.broken = True
 
     def call(self, *message: Any) -> Any:
         self.send(message)
@@ -251,13 +292,15 @@ class TimedSubprocVecEnv(SubprocVecEnv):
     def _receive(self, index: int) -> Any:
         remote, process = self.remotes[index], self.processes[index]
         deadline = time.monotonic() + WORKER_TIMEOUT
+
+        def check() -> None:
+            if not process.is_alive():
+                raise EOFError
+            if time.monotonic() > deadline:
+                raise WorkerError(f"vector-env worker {process.pid} did not answer within {WORKER_TIMEOUT:g} s (frozen?)")
+
         try:
-            while not remote.poll(0.2):
-                if not process.is_alive():
-                    break
-                if time.monotonic() > deadline:
-                    raise WorkerError(f"vector-env worker {process.pid} did not answer within {WORKER_TIMEOUT:g} s (frozen?)")
-            return remote.recv()
+            return recv_within(remote, check)
         except (EOFError, ConnectionResetError, BrokenPipeError, OSError):
             pass
         process.join(1)

@@ -34,6 +34,64 @@ def test_a_frozen_worker_is_reported_and_close_returns(monkeypatch, cls):
     assert not worker.is_alive()
 
 
+def test_a_message_is_read_whole_and_a_half_sent_one_gives_up_at_the_deadline():
+    """recv_within reads what Connection.send writes, however long; a frame that stops coming ends at check()."""
+    import multiprocessing as mp
+    import threading
+
+    reader, writer = mp.Pipe(duplex=False)
+    try:
+        for message in (("ok", 1), ("ok", b"x" * 3_000_000, np.arange(10.0))):  # the second is > the pipe's buffer
+            sender = threading.Thread(target=writer.send, args=(message,))
+            sender.start()
+            got = workers.recv_within(reader, lambda: None)
+            sender.join()
+            assert got[0] == "ok" and repr(got) == repr(message)
+        cut = []
+        deadline = time.monotonic() + 1.0
+
+        def deadline_check():
+            if time.monotonic() > deadline:
+                raise WorkerError("did not answer")
+
+        os.write(writer.fileno(), (1000).to_bytes(4, "big") + b"y" * 10)  # a sender frozen 10 bytes into 1,000
+        started = time.monotonic()
+        with pytest.raises(WorkerError, match="did not answer"):
+            workers.recv_within(reader, deadline_check, on_cut=lambda: cut.append(True))
+        assert time.monotonic() - started < 3.0 and cut == [True]  # the pipe is out of step: the caller is told
+        writer.close()
+        with pytest.raises(EOFError):
+            workers.recv_within(reader, lambda: None)
+    finally:
+        reader.close()
+
+
+def big_pendulum() -> "object":
+    env = pendulum()
+    env.unwrapped.big = b"z" * 8_000_000
+    return env
+
+
+def test_a_worker_frozen_half_way_through_a_reply_is_reported_not_waited_for(monkeypatch):
+    """The hang once seen on Ctrl-C with frozen workers: conn.poll() saw the first bytes of a reply whose sender
+    then stopped, and conn.recv() waited for the rest for ever."""
+    venv = HybridVecEnv([pendulum, big_pendulum], pin=False)
+    try:
+        venv.reset()
+        remote = venv.remotes[0]
+        remote.send(("get_attr", "big"))  # 8 MB: the worker blocks on the full pipe after its first 64 KiB
+        time.sleep(1.0)
+        os.kill(remote.process.pid, signal.SIGSTOP)
+        started = time.monotonic()
+        with pytest.raises(WorkerError, match="did not answer"):
+            remote.receive(timeout=2.0)
+        assert time.monotonic() - started < 6.0 and remote.broken
+    finally:
+        started = time.monotonic()
+        venv.close()
+        assert time.monotonic() - started < 10.0
+
+
 @pytest.mark.parametrize("cls", [HybridVecEnv, TimedSubprocVecEnv])
 def test_a_killed_worker_is_one_error_naming_it(cls):
     venv = cls([pendulum, pendulum], **({"pin": False} if cls is HybridVecEnv else {}))
