@@ -20,13 +20,17 @@ from sumo_env.errors import ConfigError
 
 
 def _action_noise(params: dict[str, Any], action_dim: int) -> None:
-    """``action_noise_sigma`` -> SB3's ``action_noise``: Gaussian exploration noise of that std per action dimension."""
+    """``action_noise_sigma`` -> SB3's ``action_noise``: Gaussian exploration noise of that std on every action
+    dimension, or of one std per dimension (a list, checked to be as long as the action)."""
     sigma = params.pop("action_noise_sigma", None)
     if sigma is not None:
         import numpy as np
         from stable_baselines3.common.noise import NormalActionNoise
 
-        params["action_noise"] = NormalActionNoise(np.zeros(action_dim), sigma * np.ones(action_dim))
+        stds = np.asarray(sigma, dtype=float) if isinstance(sigma, list) else np.full(action_dim, float(sigma))
+        if stds.shape != (action_dim,):
+            raise ConfigError(f"hyperparams.action_noise_sigma has {stds.size} values for an action of {action_dim}")
+        params["action_noise"] = NormalActionNoise(np.zeros(action_dim), stds)
 
 
 def _ppo_checks(params: Mapping[str, Any]) -> None:

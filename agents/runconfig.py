@@ -76,7 +76,7 @@ def read_yaml(path: str | Path, what: str) -> dict[str, Any]:
 
 # ------------------------------------------------------------------ hyperparameters
 _POSITIVE = ("learning_rate", "clip_range", "clip_range_vf", "max_grad_norm", "cg_damping", "target_kl")
-_NON_NEGATIVE = ("ent_coef", "vf_coef", "action_noise_sigma")
+_NON_NEGATIVE = ("ent_coef", "vf_coef")
 _UNIT_OPEN_CLOSED = ("gamma", "tau")  # (0, 1]
 _UNIT = ("gae_lambda",)  # [0, 1]
 _COUNTS = (
@@ -149,6 +149,8 @@ def _check_hyperparam(name: str, value: Any) -> None:  # noqa: C901 - one flat t
         initial = value[len("auto_") :] if value.startswith("auto_") else None
         if value != "auto" and not (initial and _is_positive_number(initial)):
             raise ConfigError(f"{where} must be a number >= 0, 'auto' or 'auto_<initial value>' (SAC), got {value!r}")
+    elif name == "action_noise_sigma":
+        _check_action_noise_sigma(value)
     elif name in _NON_NEGATIVE:
         if _number(name, value) < 0:
             raise ConfigError(f"{where} must be >= 0, got {value!r}")
@@ -201,6 +203,18 @@ def _check_log_std_init(value: Any) -> None:
     for v in values:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not -20.0 <= float(v) <= 2.0:
             raise ConfigError(f"{where} must be a number in [-20, 2] (a log std) or a list of such, got {value!r}")
+
+
+def _check_action_noise_sigma(value: Any) -> None:
+    """``action_noise_sigma`` (DDPG/TD3, the project's key): the exploration noise's std, one number for every action
+    dimension or one per dimension (throttle, steering), as PPO/TRPO's per-action ``log_std_init``."""
+    where = "hyperparams.action_noise_sigma"
+    values = value if isinstance(value, list) else [value]
+    if isinstance(value, list) and len(value) != len(ACTION_DIMS):
+        raise ConfigError(f"{where} must be a number or a list of {len(ACTION_DIMS)} ({', '.join(ACTION_DIMS)}), got {value!r}")
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 2.0:
+            raise ConfigError(f"{where} must be a number in [0, 2] (a std, in action units) or a list of such, got {value!r}")
 
 
 def _check_action_mean_init(value: Any) -> None:

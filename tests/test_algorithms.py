@@ -49,6 +49,22 @@ def test_our_hyperparameter_keys_belong_to_the_algorithm_that_knows_them(tmp_pat
     assert kwargs["action_noise"]._sigma.tolist() == [0.3, 0.3]
 
 
+def test_ddpg_noise_is_one_std_or_one_per_action_dimension(tmp_path):
+    """As PPO/TRPO's per-action log_std_init: a narrow steering noise beside the throttle's (lab notes 21)."""
+    kwargs = algorithms.get("ddpg").sb3_kwargs({"action_noise_sigma": [0.2, 0.05]}, 2)
+    assert kwargs["action_noise"]._sigma.tolist() == [0.2, 0.05]
+    with pytest.raises(ConfigError, match="3 values for an action of 2"):
+        algorithms.get("ddpg").sb3_kwargs({"action_noise_sigma": [0.2, 0.05, 0.1]}, 2)
+    config = tmp_path / "c.yml"
+    refused = (("[0.2]", "list of 2"), ("[0.2, -0.1]", r"in \[0, 2\]"), ("[0.2, .nan]", r"in \[0, 2\]"), ("[true, 0.1]", "a std"))
+    for bad, match in refused:
+        config.write_text(f"hyperparams: {{action_noise_sigma: {bad}}}\n")
+        with pytest.raises(ConfigError, match=match):
+            runconfig.build("ddpg", "sumo", load_scenario("tiny"), config)
+    config.write_text("hyperparams: {action_noise_sigma: [0.2, 0.05]}\n")
+    assert runconfig.build("ddpg", "sumo", load_scenario("tiny"), config).hyperparams["action_noise_sigma"] == [0.2, 0.05]
+
+
 @pytest.mark.slow
 def test_a_new_algorithm_is_one_entry_and_trains_evaluates_and_is_told_apart(tmp_path, monkeypatch):
     """A2C, registered in one line (no hyperparameter file: SB3's defaults), trains with the fast rollouts, saves,
