@@ -363,6 +363,9 @@ class RunConfig:
     privileged: bool = False
     """The run may set env options that let SUMO drive or protect the ego (:data:`sumo_env.config.PRIVILEGED_OPTIONS`;
     ``train --privileged``): its results are then privileged, and ``evaluate`` asks for ``--privileged`` too."""
+    init_from: str | None = None
+    """The model zip the run's policy started from (``train --init-from``: fine-tuning a trained model on this run's
+    recipe), None: an untrained policy (or the imitation warm start of ``pretrain``)."""
     versions: dict[str, Any] = field(default_factory=dict)
     """Versions of the libraries the run was trained with."""
 
@@ -399,14 +402,8 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
-        if self.pretrain is not None and not algorithm.warm_start:
-            raise ConfigError(
-                f"--algo {self.algo} takes no imitation warm start (pretrain:): its policy is not one pretrain clones"
-            )
-        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
-            raise ConfigError(
-                f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
-            )
+        if self.pretrain is not None:
+            self._check_pretrain(algorithm)
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
         if fixed:
             raise ConfigError(f"env option(s) {', '.join(fixed)} are set by --backend/--scenario, not in 'env'")
@@ -416,6 +413,18 @@ class RunConfig:
             raise ConfigError(
                 f"env option(s) {', '.join(privileged)} let SUMO drive or protect the ego: a privileged run; train it with "
                 "--privileged (its results are then marked privileged)"
+            )
+
+    def _check_pretrain(self, algorithm: algorithms.Algorithm) -> None:
+        if not algorithm.warm_start:
+            raise ConfigError(
+                f"--algo {self.algo} takes no imitation warm start (pretrain:): its policy is not one pretrain clones"
+            )
+        if self.init_from is not None:
+            raise ConfigError("--init-from starts the policy from a trained model: it cannot be combined with pretrain:")
+        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
+            raise ConfigError(
+                f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
             )
 
     def _check_egos(self) -> None:

@@ -117,6 +117,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--eval-episodes", type=int, help=f"validation episodes per evaluation (default {DEFAULTS['eval_episodes']})")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR up to --total-timesteps")
+    p.add_argument(
+        "--init-from",
+        type=Path,
+        metavar="MODEL",
+        help="start the policy from a trained model (a run folder, a model folder or a zip) of the same algorithm and "
+        "observation: fine-tuning it on this run's recipe",
+    )
     p.add_argument("--torch-threads", type=int, default=1, help="torch CPU threads (small MLPs: 1 is fastest)")
     p.add_argument(
         "--privileged",
@@ -247,6 +254,56 @@ def _start_gaussian(model: Any, cls: type, key: str, values: list[float], tensor
         tensor.copy_(torch.tensor(values, dtype=tensor.dtype))
 
 
+#: Env options that give the observation and the action their meaning: a model fine-tuned with ``--init-from`` must
+#: have been trained with the same (the backend, the scenario and the reward may differ).
+MEANING_OPTIONS = (
+    "observation",
+    "neighbours",
+    "coordinates",
+    "sensing_radius",
+    "position_scale",
+    "speed_scale",
+    "max_speed",
+    "control_period",
+    "steering_mode",
+)
+
+
+def start_from(model: Any, config: RunConfig, venv: Any) -> None:
+    """``--init-from``: copy the policy of the trained model ``config.init_from`` into the new ``model`` (its
+    optimiser starts afresh, with this run's learning rate), or refuse in one line: no config beside it, another
+    algorithm, other observation or action options or spaces, a privileged model into a run that is not."""
+    from agents.evaluate import check_spaces, saved_algo
+
+    given = Path(config.init_from)
+    model_path = given / "model.zip" if given.is_dir() else given
+    if not model_path.is_file():
+        raise ConfigError(f"--init-from {given}: no model there (a run folder, a model folder or a model zip)")
+    home = model_path.parent.parent if model_path.parent.name == "checkpoints" else model_path.parent
+    if not (home / "config.yaml").is_file():
+        raise ConfigError(f"--init-from {given}: no config.yaml beside it (the options the model was trained with)")
+    source = runconfig.load(home)
+    saved = saved_algo(model_path)
+    if source.algo != config.algo or (saved is not None and saved != config.algo):
+        raise ConfigError(f"--init-from {given}: a {(saved or source.algo).upper()} model, not {config.algo.upper()}")
+    if source.privileged and not config.privileged:
+        raise ConfigError(f"--init-from {given}: a privileged run's model; train with --privileged (results marked privileged)")
+    mine, theirs = config.env_config(), source.env_config()
+    pairs = [(k, getattr(theirs, k), getattr(mine, k)) for k in MEANING_OPTIONS]
+    differ = [f"{k} {theirs!r} (here {mine!r})" for k, theirs, mine in pairs if theirs != mine]
+    if differ:
+        raise ConfigError(f"--init-from {given}: trained with other observation/action options: {', '.join(differ)}")
+    try:
+        trained = algorithm_class(config.algo).load(model_path, device="cpu")
+    except Exception as exc:  # noqa: BLE001 - SB3 raises anything from zipfile, pickle or torch on a bad file
+        raise ConfigError(f"--init-from {given}: not a readable {config.algo.upper()} model ({one_line(exc, 200)})") from exc
+    check_spaces(trained, venv, model_path)
+    try:
+        model.policy.load_state_dict(trained.policy.state_dict())
+    except RuntimeError as exc:  # another net_arch
+        raise ConfigError(f"--init-from {given}: its policy does not fit this run's ({one_line(exc, 200)})") from exc
+
+
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
     scenario = load_scenario(_value(args, "scenario"))
     config = runconfig.build(
@@ -264,6 +321,7 @@ def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:
         eval_freq=_value(args, "eval_freq"),
         eval_episodes=_value(args, "eval_episodes"),
         privileged=args.privileged,
+        init_from=None if args.init_from is None else str(args.init_from),
     )
     run_dir = args.out if args.out is not None else run_dir_for(config)
     if run_dir.exists() and not run_dir.is_dir():
@@ -317,6 +375,7 @@ def _check_resume_flags(args: argparse.Namespace, config: RunConfig) -> None:
         ("--out", args.out),
         ("--force", args.force or None),
         ("--privileged", args.privileged or None),
+        ("--init-from", args.init_from),
     ):
         if given is not None:
             raise ConfigError(f"--resume {args.resume}: {flag} cannot be combined with --resume")
@@ -470,6 +529,8 @@ def _train(args: argparse.Namespace) -> Path:
                 raise ConfigError(f"--resume {run_dir}: the run has {model.num_timesteps} steps already; ask for more")
         else:
             model = _new_model(config, venv, run_dir)
+            if config.init_from is not None:
+                start_from(model, config, venv)
     except BaseException:
         if "venv" in locals():
             venv.close()

@@ -423,3 +423,49 @@ def test_a_wrong_per_action_policy_start_is_one_line(tmp_path, capsys, key, algo
     err = capsys.readouterr().err.strip()
     assert re.search(match, err) and "\n" not in err
     assert not out.exists()
+
+
+def test_init_from_starts_the_policy_from_a_trained_model_and_refuses_what_does_not_fit(tmp_path):
+    """Fine-tuning a trained model on another recipe (e.g. a price per violation once the policy drives): the new
+    run's policy is the model's, the run records where it started; another algorithm, observation, steering, or a
+    missing model or config is one line, and resume or a warm start cannot be combined with it."""
+    import torch
+
+    source = train_run(tmp_path, "ppo", steps=128)
+    reward = tmp_path / "reward.yml"
+    reward.write_text("env: {reward: {right_of_way: -50.0}}\n")
+    out = tmp_path / "tuned"
+
+    def run(*flags):
+        return train.train(train.build_parser().parse_args(["--scenario", "tiny", "--no-progress", *flags]))
+
+    run("--init-from", str(source), "--config", str(reward), "--total-timesteps", "0", "--out", str(out))
+    assert yaml.safe_load((out / "config.yaml").read_text())["init_from"] == str(source)
+    from stable_baselines3 import PPO
+
+    before = PPO.load(source / "model.zip", device="cpu").policy.state_dict()
+    after = PPO.load(out / "model.zip", device="cpu").policy.state_dict()
+    assert all(torch.equal(before[k], after[k]) for k in before)
+    for flags, match in (
+        (["--algo", "trpo"], "a PPO model, not TRPO"),
+        (["--config", _write(tmp_path / "o.yml", "env: {observation: extended}")], "observation 'table1' \\(here 'extended'\\)"),
+        (["--config", _write(tmp_path / "s.yml", "env: {steering_mode: offset}")], "steering_mode 'lateral'"),
+        (["--config", _write(tmp_path / "p.yml", "pretrain: {steps: 100}")], "cannot be combined with pretrain"),
+    ):
+        with pytest.raises(ConfigError, match=match):
+            run("--init-from", str(source), "--total-timesteps", "128", "--out", str(tmp_path / "refused"), *flags)
+        assert not (tmp_path / "refused").exists()  # a refused new run leaves no stub
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    (bare / "model.zip").write_bytes((source / "model.zip").read_bytes())
+    for given, match in ((tmp_path / "none", "no model there"), (bare, "no config.yaml beside it")):
+        with pytest.raises(ConfigError, match=match):
+            run("--init-from", str(given), "--total-timesteps", "128", "--out", str(tmp_path / "refused"))
+    with pytest.raises(ConfigError, match="--init-from cannot be combined with --resume"):
+        args = ["--resume", str(out), "--total-timesteps", "256", "--init-from", str(source)]
+        train.train(train.build_parser().parse_args(args))
+
+
+def _write(path: Path, text: str) -> str:
+    path.write_text(text + "\n")
+    return str(path)
