@@ -72,9 +72,29 @@ def test_bench_runs_and_writes_every_figure(tmp_path):
         assert figures[key] > 0, key
     from tools.bench import ROWS
 
-    assert not [key for _label, key, *_rest in ROWS if key not in figures]  # a row whose figure nothing produced
+    assert not [f.key for f in ROWS if f.key not in figures]  # a row whose figure nothing produced
+    assert sorted(data["meta"]["benches"]) == sorted({f.bench for f in ROWS})
     assert "| PPO rollout collection" in proc.stdout
     report = tmp_path / "benchmarks.md"
     assert subprocess.run([sys.executable, "-m", "tools.bench_report", str(out), "--out", str(report)], cwd=ROOT).returncode == 0
     text = report.read_text()
     assert text.startswith("# Benchmarks") and "eclipse-sumo 1.28.0" in text and "| evaluation: 100 test episodes" in text
+
+
+def test_the_table_is_built_from_the_figures_that_ran_and_a_missing_one_is_an_error():
+    from tools.bench import ROWS, BenchError, Figure, table
+
+    render = {f.key: 1.0 for f in ROWS if f.bench == "render"}
+    text = table({**render, "vec_4_workers_steps_per_s": 123.0}, {"render"})
+    assert text.count("\n") == 2 + len(render)  # header, rule, the render rows and the figure no row names
+    assert "| `vec_4_workers_steps_per_s` | 123 |" in text
+    assert "| SUMO env step, render_mode rgb_array, render() not called" in text and "| ~1 | yes |" in text
+    with pytest.raises(BenchError, match="reset_ms_median \\(sumo\\)"):
+        table(render, {"render", "sumo"})
+    assert table(render, None).count("\n") == 1 + len(render)  # None: the benchmarks with a figure in the results
+    assert [Figure("x", "", "k", "", t).met(v) for t, v in ((">= 2", 2.0), ("< 10", 12.0), ("~1", 0.95), ("", 5.0))] == [
+        "yes",
+        "no",
+        "yes",
+        "",
+    ]

@@ -45,9 +45,11 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import re
 import statistics
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -616,76 +618,156 @@ def bench_slots(scenario: str, steps: int, repeats: int, egos: int) -> dict[str,
     }
 
 
-ROWS = [
-    ("raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
-    ("env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
-    ("env / raw, default control period", "env_to_raw_ratio_default", "ratio", ">= 0.8"),
-    ("raw libsumo simulationStep (same, 2nd run)", "raw_libsumo_steps_per_s_strict", "steps/s", ""),
-    ("env, control period 0.1 s (1 sim step per env step)", "env_sim_steps_per_s_strict", "sim steps/s", ""),
-    ("env / raw, 1 sim step per env step", "env_to_raw_ratio_strict", "ratio", ""),
-    ("env step via traci, default control period", "env_traci_steps_per_s", "env steps/s", ""),
-    ("  the same seeds via libsumo, side by side", "env_libsumo_beside_traci_steps_per_s", "env steps/s", ""),
-    ("  libsumo / traci (per-repeat ratio)", "libsumo_to_traci_ratio", "ratio", ""),
-    ("env step via libsumo, default control period", "env_steps_per_s_default", "env steps/s", ""),
-    ("reset (restore state + insert ego)", "reset_ms_median", "ms", "< 10"),
-    ("seeded reset (restart SUMO + warm-up)", "seeded_reset_ms_median", "ms", ""),
-    ("highway backend env step (10 Hz sim, 2 Hz policy)", "highway_env_steps_per_s", "steps/s", ""),
-    ("  its mean vehicle count", "highway_vehicles_mean", "vehicles", ""),
-    ("stock highway-env roundabout-v0, continuous, same Hz", "stock_highway_env_steps_per_s", "steps/s", ""),
-    ("  its mean vehicle count", "stock_vehicles_mean", "vehicles", ""),
-    ("highway backend / stock highway-env", "highway_to_stock_ratio", "ratio", ">= 3"),
-    ("highway backend, demand thinned to the stock count", "highway_env_steps_per_s_light", "steps/s", ""),
-    ("  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
-    ("  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
-    ("SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
-    ("ceiling: 1 env alone in 1 process (random actions)", "ceiling_1_process_steps_per_s", "steps/s", ""),
-    ("ceiling: 2 envs in 2 independent processes", "ceiling_2_processes_steps_per_s", "steps/s", ""),
-    ("  2 / 1 (what the two CPUs give at best)", "ceiling_2_to_1_ratio", "ratio", ""),
-    ("SubprocVecEnv, 1 worker (random actions)", "vec_1_workers_steps_per_s", "steps/s", ""),
-    ("SubprocVecEnv, 2 workers", "vec_2_workers_steps_per_s", "steps/s", ""),
-    ("  2 workers / 1 worker", "vec_2_to_1_ratio", "ratio", ">= 1.7"),
-    ("  peak memory per worker (2 workers)", "vec_2_workers_peak_mib_per_worker", "MiB", ""),
-    ("HybridVecEnv, 1 env (in this process)", "hybrid_1_workers_steps_per_s", "steps/s", ""),
-    ("HybridVecEnv, 2 envs (this process + 1 worker)", "hybrid_2_workers_steps_per_s", "steps/s", ""),
-    ("  2 envs / 1 env", "hybrid_2_to_1_ratio", "ratio", ">= 1.7"),
-    ("  2 envs / SubprocVecEnv 1 worker", "hybrid_2_to_vec_1_ratio", "ratio", ""),
-    ("PPO rollout collection (policy in the loop), 1 env", "collect_1_env_steps_per_s", "env steps/s", ""),
-    ("  2 envs (HybridVecEnv), lock-step", "collect_2_lockstep_steps_per_s", "env steps/s", ""),
-    ("    / 1 env", "collect_2_lockstep_to_1_ratio", "ratio", ""),
-    ("  2 envs (HybridVecEnv), parallel rollouts (train's path)", "collect_2_parallel_steps_per_s", "env steps/s", ""),
-    ("    / 1 env", "collect_2_parallel_to_1_ratio", "ratio", ">= 1.7"),
-    ("  ceiling: 1 env in each of 2 independent processes", "collect_2_independent_steps_per_s", "env steps/s", ""),
-    ("    / 1 env", "collect_2_independent_to_1_ratio", "ratio", ""),
-    ("  parallel rollouts / ceiling", "collect_2_parallel_to_independent_ratio", "ratio", ""),
-    ("the env alone, 1 env (random actions; same repeats as the PPO figures)", "ppo_env_alone_steps_per_s", "env steps/s", ""),
-    ("PPO training, SUMO, 1 env (train's path; 512-step rollouts, minibatch 64)", "ppo_sumo_steps_per_s", "env steps/s", ""),
-    ("  / the env alone", "ppo_sumo_to_env_ratio", "ratio", ">= 0.6"),
-    ("PPO training, SUMO backend, 2 envs (HybridVecEnv, parallel rollouts)", "ppo_sumo_2_envs_steps_per_s", "env steps/s", ""),
-    ("  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ">= 1.7"),
-    ("PPO, 1 env, teacher.yml's update (4096-step rollouts, batch 256)", "ppo_sumo_batch256_steps_per_s", "env steps/s", ""),
-    ("  / the env alone", "ppo_sumo_batch256_to_env_ratio", "ratio", ">= 0.6"),
-    ("PPO, 2 envs, teacher.yml's update", "ppo_sumo_batch256_2_envs_steps_per_s", "env steps/s", ""),
-    ("  2 envs / 1 env", "ppo_sumo_batch256_2_to_1_ratio", "ratio", ">= 1.7"),
-    ("SB3's stock PPO, 1 bare env (reference)", "ppo_sumo_stock_steps_per_s", "env steps/s", ""),
-    ("  train's path / stock", "ppo_sumo_to_stock_ratio", "ratio", ""),
-    ("PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
-    ("single-ego env, random actions, resets included", "slots_one_transitions_per_s", "transitions/s", ""),
-    ("K slots in one SUMO simulation (shared traffic), random actions", "slots_many_transitions_per_s", "transitions/s", ""),
-    ("  (K)", "slots_egos", "slots", ""),
-    ("  K slots / single-ego env", "slots_many_to_one_ratio", "ratio", ">= 4"),
-    ("K slots, tiled (one copy of the network each), random actions", "slots_tiled_transitions_per_s", "transitions/s", ""),
-    ("  tiled / single-ego env", "slots_tiled_to_one_ratio", "ratio", ">= 2"),
-    ("PPO training, 1 env (2048-step rollouts, minibatch 256)", "slots_ppo_one_steps_per_s", "env steps/s", ""),
-    ("PPO training, K shared slots (train --egos K, same update)", "slots_ppo_many_steps_per_s", "env steps/s", ""),
-    ("  K shared slots / 1 env", "slots_ppo_many_to_one_ratio", "ratio", ""),
-    ("PPO training, K tiled slots (train --egos K --layout tiled)", "slots_ppo_tiled_steps_per_s", "env steps/s", ""),
-    ("  K tiled slots / 1 env", "slots_ppo_tiled_to_one_ratio", "ratio", ""),
-    ("evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
-    ("  its env steps per second", "eval_steps_per_s", "steps/s", ""),
-    ("SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
-    ("SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
-    ("  / render_mode None", "render_idle_to_none_ratio", "ratio", "~1"),
-    ("SUMO env step + render() every step", "render_every_step_steps_per_s", "steps/s", ""),
+@dataclass(frozen=True)
+class Figure:
+    """One row of the benchmark's table: the benchmark that measures it (``bench_<name>``), its label, its key in
+    the results, its unit and its target ("" where it has none; ``>= x``, ``> x``, ``<= x``, ``< x`` or ``~x``,
+    within 10%)."""
+
+    bench: str
+    label: str
+    key: str
+    unit: str
+    target: str = ""
+
+    def met(self, value: float) -> str:
+        """ "yes" or "no" against the target, "" without one."""
+        if not self.target:
+            return ""
+        op, number = re.fullmatch(r"(>=|>|<=|<|~) ?([0-9.]+)", self.target).groups()
+        bound = float(number)
+        ok = {
+            ">=": value >= bound,
+            ">": value > bound,
+            "<=": value <= bound,
+            "<": value < bound,
+            "~": abs(value - bound) <= 0.1 * abs(bound),
+        }[op]
+        return "yes" if ok else "no"
+
+
+class BenchError(RuntimeError):
+    """A benchmark that ran did not produce one of its figures (a row would silently vanish from the table)."""
+
+
+ROWS: list[Figure] = [
+    Figure("sumo", "raw libsumo simulationStep (ego inserted)", "raw_libsumo_steps_per_s_default", "steps/s", ""),
+    Figure("sumo", "env, default control period 0.5 s", "env_sim_steps_per_s_default", "sim steps/s", ""),
+    Figure("sumo", "env / raw, default control period", "env_to_raw_ratio_default", "ratio", ">= 0.8"),
+    Figure("sumo", "raw libsumo simulationStep (same, 2nd run)", "raw_libsumo_steps_per_s_strict", "steps/s", ""),
+    Figure("sumo", "env, control period 0.1 s (1 sim step per env step)", "env_sim_steps_per_s_strict", "sim steps/s", ""),
+    Figure("sumo", "env / raw, 1 sim step per env step", "env_to_raw_ratio_strict", "ratio", ""),
+    Figure("traci", "env step via traci, default control period", "env_traci_steps_per_s", "env steps/s", ""),
+    Figure("traci", "  the same seeds via libsumo, side by side", "env_libsumo_beside_traci_steps_per_s", "env steps/s", ""),
+    Figure("traci", "  libsumo / traci (per-repeat ratio)", "libsumo_to_traci_ratio", "ratio", ""),
+    Figure("sumo", "env step via libsumo, default control period", "env_steps_per_s_default", "env steps/s", ""),
+    Figure("sumo", "reset (restore state + insert ego)", "reset_ms_median", "ms", "< 10"),
+    Figure("sumo", "seeded reset (restart SUMO + warm-up)", "seeded_reset_ms_median", "ms", ""),
+    Figure("highway", "highway backend env step (10 Hz sim, 2 Hz policy)", "highway_env_steps_per_s", "steps/s", ""),
+    Figure("highway", "  its mean vehicle count", "highway_vehicles_mean", "vehicles", ""),
+    Figure("highway", "stock highway-env roundabout-v0, continuous, same Hz", "stock_highway_env_steps_per_s", "steps/s", ""),
+    Figure("highway", "  its mean vehicle count", "stock_vehicles_mean", "vehicles", ""),
+    Figure("highway", "highway backend / stock highway-env", "highway_to_stock_ratio", "ratio", ">= 3"),
+    Figure("highway", "highway backend, demand thinned to the stock count", "highway_env_steps_per_s_light", "steps/s", ""),
+    Figure("highway", "  its mean vehicle count", "highway_vehicles_mean_light", "vehicles", ""),
+    Figure("highway", "  / stock highway-env", "highway_to_stock_ratio_light", "ratio", ">= 3"),
+    Figure("highway", "SUMO env / stock highway-env, simulated s per wall s", "sumo_to_stock_sim_time_ratio", "ratio", ">= 25"),
+    Figure("ceiling", "ceiling: 1 env alone in 1 process (random actions)", "ceiling_1_process_steps_per_s", "steps/s", ""),
+    Figure("ceiling", "ceiling: 2 envs in 2 independent processes", "ceiling_2_processes_steps_per_s", "steps/s", ""),
+    Figure("ceiling", "  2 / 1 (what the two CPUs give at best)", "ceiling_2_to_1_ratio", "ratio", ""),
+    Figure("vec", "SubprocVecEnv, 1 worker (random actions)", "vec_1_workers_steps_per_s", "steps/s", ""),
+    Figure("vec", "SubprocVecEnv, 2 workers", "vec_2_workers_steps_per_s", "steps/s", ""),
+    Figure("vec", "  2 workers / 1 worker", "vec_2_to_1_ratio", "ratio", ">= 1.7"),
+    Figure("vec", "  peak memory per worker (2 workers)", "vec_2_workers_peak_mib_per_worker", "MiB", "<= 500"),
+    Figure("vec", "HybridVecEnv, 1 env (in this process)", "hybrid_1_workers_steps_per_s", "steps/s", ""),
+    Figure("vec", "HybridVecEnv, 2 envs (this process + 1 worker)", "hybrid_2_workers_steps_per_s", "steps/s", ""),
+    Figure("vec", "  2 envs / 1 env", "hybrid_2_to_1_ratio", "ratio", ">= 1.7"),
+    Figure("vec", "  2 envs / SubprocVecEnv 1 worker", "hybrid_2_to_vec_1_ratio", "ratio", ""),
+    Figure("collect", "PPO rollout collection (policy in the loop), 1 env", "collect_1_env_steps_per_s", "env steps/s", ""),
+    Figure("collect", "  2 envs (HybridVecEnv), lock-step", "collect_2_lockstep_steps_per_s", "env steps/s", ""),
+    Figure("collect", "    / 1 env", "collect_2_lockstep_to_1_ratio", "ratio", ""),
+    Figure(
+        "collect",
+        "  2 envs (HybridVecEnv), parallel rollouts (train's path)",
+        "collect_2_parallel_steps_per_s",
+        "env steps/s",
+        "",
+    ),
+    Figure("collect", "    / 1 env", "collect_2_parallel_to_1_ratio", "ratio", ">= 1.7"),
+    Figure(
+        "collect", "  ceiling: 1 env in each of 2 independent processes", "collect_2_independent_steps_per_s", "env steps/s", ""
+    ),
+    Figure("collect", "    / 1 env", "collect_2_independent_to_1_ratio", "ratio", ""),
+    Figure("collect", "  parallel rollouts / ceiling", "collect_2_parallel_to_independent_ratio", "ratio", ""),
+    Figure(
+        "ppo",
+        "the env alone, 1 env (random actions; same repeats as the PPO figures)",
+        "ppo_env_alone_steps_per_s",
+        "env steps/s",
+        "",
+    ),
+    Figure(
+        "ppo",
+        "PPO training, SUMO, 1 env (train's path; 512-step rollouts, minibatch 64)",
+        "ppo_sumo_steps_per_s",
+        "env steps/s",
+        "",
+    ),
+    Figure("ppo", "  / the env alone", "ppo_sumo_to_env_ratio", "ratio", ">= 0.6"),
+    Figure(
+        "ppo",
+        "PPO training, SUMO backend, 2 envs (HybridVecEnv, parallel rollouts)",
+        "ppo_sumo_2_envs_steps_per_s",
+        "env steps/s",
+        "",
+    ),
+    Figure("ppo", "  2 envs / 1 env", "ppo_sumo_2_to_1_ratio", "ratio", ">= 1.7"),
+    Figure(
+        "ppo",
+        "PPO, 1 env, teacher.yml's update (4096-step rollouts, batch 256)",
+        "ppo_sumo_batch256_steps_per_s",
+        "env steps/s",
+        "",
+    ),
+    Figure("ppo", "  / the env alone", "ppo_sumo_batch256_to_env_ratio", "ratio", ">= 0.6"),
+    Figure("ppo", "PPO, 2 envs, teacher.yml's update", "ppo_sumo_batch256_2_envs_steps_per_s", "env steps/s", ""),
+    Figure("ppo", "  2 envs / 1 env", "ppo_sumo_batch256_2_to_1_ratio", "ratio", ">= 1.7"),
+    Figure("ppo", "SB3's stock PPO, 1 bare env (reference)", "ppo_sumo_stock_steps_per_s", "env steps/s", ""),
+    Figure("ppo", "  train's path / stock", "ppo_sumo_to_stock_ratio", "ratio", ""),
+    Figure("ppo", "PPO training, highway backend, 1 env", "ppo_highway_steps_per_s", "env steps/s", ""),
+    Figure("slots", "single-ego env, random actions, resets included", "slots_one_transitions_per_s", "transitions/s", ""),
+    Figure(
+        "slots",
+        "K slots in one SUMO simulation (shared traffic), random actions",
+        "slots_many_transitions_per_s",
+        "transitions/s",
+        "",
+    ),
+    Figure("slots", "  (K)", "slots_egos", "slots", ""),
+    Figure("slots", "  K slots / single-ego env", "slots_many_to_one_ratio", "ratio", ">= 4"),
+    Figure(
+        "slots",
+        "K slots, tiled (one copy of the network each), random actions",
+        "slots_tiled_transitions_per_s",
+        "transitions/s",
+        "",
+    ),
+    Figure("slots", "  tiled / single-ego env", "slots_tiled_to_one_ratio", "ratio", ">= 2"),
+    Figure("slots", "PPO training, 1 env (2048-step rollouts, minibatch 256)", "slots_ppo_one_steps_per_s", "env steps/s", ""),
+    Figure(
+        "slots", "PPO training, K shared slots (train --egos K, same update)", "slots_ppo_many_steps_per_s", "env steps/s", ""
+    ),
+    Figure("slots", "  K shared slots / 1 env", "slots_ppo_many_to_one_ratio", "ratio", ""),
+    Figure(
+        "slots", "PPO training, K tiled slots (train --egos K --layout tiled)", "slots_ppo_tiled_steps_per_s", "env steps/s", ""
+    ),
+    Figure("slots", "  K tiled slots / 1 env", "slots_ppo_tiled_to_one_ratio", "ratio", ""),
+    Figure("evaluate", "evaluation: 100 test episodes of a 64x64 MLP on SUMO, one core", "eval_100_episodes_s", "s", "< 60"),
+    Figure("evaluate", "  its env steps per second", "eval_steps_per_s", "steps/s", ""),
+    Figure("render", "SUMO env step, render_mode None", "render_none_steps_per_s", "steps/s", ""),
+    Figure("render", "SUMO env step, render_mode rgb_array, render() not called", "render_idle_steps_per_s", "steps/s", ""),
+    Figure("render", "  / render_mode None", "render_idle_to_none_ratio", "ratio", "~1"),
+    Figure("render", "SUMO env step + render() every step", "render_every_step_steps_per_s", "steps/s", ""),
 ]
 
 
@@ -751,14 +833,30 @@ def metadata(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
-def table(results: dict[str, float]) -> str:
-    lines = ["| figure | value | unit | target |", "|---|---|---|---|"]
-    for label, key, unit, target in ROWS:
-        if key in results:
-            value = results[key]
-            text = f"{value:.2f}" if abs(value) < 100 else f"{value:.0f}"
-            lines.append(f"| {label} | {text} | {unit} | {target} |")
+#: Figures a benchmark produces beside its rows, kept in bench.json but not tabled.
+UNTABLED = ("control_period_default_s", "stock_sim_s_per_s")
+
+
+def table(results: dict[str, float], benches: set[str] | None = None) -> str:
+    """The markdown table of ``results``: every row of each benchmark in ``benches`` (the ones that ran; None: each
+    benchmark with a figure in ``results``), with whether its target is met. A row of a benchmark that ran without
+    its figure is a :class:`BenchError`; figures that no row names (e.g. ``--workers 4``) follow by key."""
+    if benches is None:
+        benches = {f.bench for f in ROWS if f.key in results}
+    missing = [f"{f.key} ({f.bench})" for f in ROWS if f.bench in benches and f.key not in results]
+    if missing:
+        raise BenchError(f"benchmark figures not measured: {', '.join(missing)}")
+    lines = ["| figure | value | unit | target | met |", "|---|---|---|---|---|"]
+    for f in ROWS:
+        if f.bench in benches:
+            lines.append(f"| {f.label} | {_number(results[f.key])} | {f.unit} | {f.target} | {f.met(results[f.key])} |")
+    named = {f.key for f in ROWS}
+    lines += [f"| `{k}` | {_number(v)} | | | |" for k, v in results.items() if k not in named and k not in UNTABLED]
     return "\n".join(lines)
+
+
+def _number(value: float) -> str:
+    return f"{value:.2f}" if abs(value) < 100 else f"{value:.0f}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -780,20 +878,27 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args(argv)
     results: dict[str, Any] = bench_sumo(args.scenario, args.steps, args.repeats, args.resets)
+    benches = {"sumo", "traci", "render"}
     results.update(bench_traci(args.scenario, args.render_steps, args.repeats))
     results.update(bench_render(args.scenario, args.render_steps, args.repeats))
     if args.workers:
         results.update(bench_ceiling(args.scenario, args.vec_steps, args.repeats))
         results.update(bench_vec(args.scenario, args.workers, args.vec_steps, args.repeats))
-        if "hybrid_2_workers_steps_per_s" in results and "vec_1_workers_steps_per_s" in results:
+        benches.add("ceiling")
+        if {1, 2} <= set(args.workers):  # the rows' worker counts; others are listed by key
             results["hybrid_2_to_vec_1_ratio"] = results["hybrid_2_workers_steps_per_s"] / results["vec_1_workers_steps_per_s"]
+            benches.add("vec")
     if args.collect_steps:
         results.update(bench_collect(args.scenario, args.collect_steps, args.repeats))
+        benches.add("collect")
     if args.ppo_steps:
         results.update(bench_ppo(args.scenario, args.ppo_steps, min(args.repeats, 3)))
+        benches.add("ppo")
     if args.egos:
         results.update(bench_slots(args.scenario, max(args.steps, args.ppo_steps), min(args.repeats, 3), args.egos))
+        benches.add("slots")
     if not args.no_highway:
+        benches.add("highway")
         results.update(bench_highway(args.scenario, args.highway_steps, args.repeats))
         # the same comparison with our inflow thinned to the stock env's vehicle count
         light = bench_highway(args.scenario, args.highway_steps, args.repeats, demand_scale=args.light_demand)
@@ -802,9 +907,14 @@ def main(argv: list[str] | None = None) -> int:
         results["sumo_to_stock_sim_time_ratio"] = sumo_sim_s / results["stock_sim_s_per_s"]
     if args.eval_episodes:
         results.update(bench_evaluate(args.scenario, args.eval_episodes))
-    meta = metadata(args)
+        benches.add("evaluate")
+    meta = {**metadata(args), "benches": sorted(benches)}
     print(f"scenario {args.scenario}, {args.steps} steps x {args.repeats} repeats, {meta['machine']}, {meta['date']}")
-    print(table(results))
+    try:
+        print(table(results, benches))
+    except BenchError as exc:
+        print(f"bench: error: {exc}", file=sys.stderr)
+        return 1
     if args.json:
         args.json.write_text(json.dumps({"meta": meta, "results": results}, indent=2) + "\n")
     return 0

@@ -60,7 +60,8 @@ def report(data: dict) -> str:
         "Reproduce: `python -m tools.bench --json bench.json && python -m tools.bench_report bench.json` (`make bench`).",
         "",
     ]
-    return "\n".join(head) + table(results) + "\n\n" + NOTES
+    benches = set(meta["benches"]) if "benches" in meta else None  # a bench.json of before 2026-12-22: as measured
+    return "\n".join(head) + table(results, benches) + "\n\n" + NOTES
 
 
 def main(argv: list[str] | None = None) -> int:
