@@ -64,6 +64,8 @@ def test_checkpoint_selection_uses_validation_seeds_only(tmp_path):
     result = json.loads((run / "selection" / f"step{summary['selected']['steps']}" / "eval.json").read_text())
     assert [r["seed"] for r in result["episode_records"]] == [1_010_000_000]  # validation family 0, no test seed
     assert evaluate.main([str(run / "selected"), "--episodes", "1", "--label", "ppo (selected)", "--no-progress"]) == 0
+    later = [steps for steps, _ in select_checkpoint.candidates(run, min_steps=200)]
+    assert later and min(later) >= 200 and later[-1] == max(c["steps"] for c in summary["candidates"])  # final kept
     assert json.loads((run / "selected" / "eval" / "tiny-sumo" / "eval.json").read_text())["label"] == "ppo (selected)"
 
 
