@@ -100,14 +100,17 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def model_location(path: Path) -> tuple[Path, Path]:
+    """(model file, the run folder whose ``config.yaml`` describes it) of a run or model folder, a model zip, or a
+    run's checkpoint (whose config is one folder up); neither is checked to exist."""
+    if path.is_dir():
+        return path / "model.zip", path
+    return path, path.parent.parent if path.parent.name == "checkpoints" else path.parent
+
+
 def _load_run(path: Path, algo: str | None) -> tuple[Path, dict[str, Any]]:
     """(model file, run config as a mapping) for a run folder or a model zip."""
-    if path.is_dir():
-        model_path, run_dir = path / "model.zip", path
-    else:
-        model_path, run_dir = path, path.parent
-        if path.parent.name == "checkpoints":  # a run's checkpoint: the run's config is one folder up
-            run_dir = path.parent.parent
+    model_path, run_dir = model_location(path)
     if not model_path.is_file():
         raise ConfigError(f"no model at {model_path}")
     config: dict[str, Any] = runconfig.load(run_dir).to_dict() if (run_dir / "config.yaml").is_file() else {}

@@ -194,27 +194,25 @@ ACTION_DIMS = ("throttle", "steering")
 def _check_log_std_init(value: Any) -> None:
     """``log_std_init``: a number (SB3's), or one per action dimension (throttle, steering): PPO/TRPO's Gaussian
     starts with that exploration std per dimension (e.g. a narrow steering where leaving the road ends an episode)."""
-    if value is None:
-        return
-    where = "hyperparams.policy_kwargs.log_std_init"
-    values = value if isinstance(value, list) else [value]
-    if isinstance(value, list) and len(value) != len(ACTION_DIMS):
-        raise ConfigError(f"{where} must be a number or a list of {len(ACTION_DIMS)} ({', '.join(ACTION_DIMS)}), got {value!r}")
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not -20.0 <= float(v) <= 2.0:
-            raise ConfigError(f"{where} must be a number in [-20, 2] (a log std) or a list of such, got {value!r}")
+    if value is not None:
+        _check_per_action("hyperparams.policy_kwargs.log_std_init", value, -20.0, 2.0, "[-20, 2] (a log std)")
 
 
 def _check_action_noise_sigma(value: Any) -> None:
     """``action_noise_sigma`` (DDPG/TD3, the project's key): the exploration noise's std, one number for every action
     dimension or one per dimension (throttle, steering), as PPO/TRPO's per-action ``log_std_init``."""
-    where = "hyperparams.action_noise_sigma"
+    _check_per_action("hyperparams.action_noise_sigma", value, 0.0, 2.0, "[0, 2] (a std, in action units)")
+
+
+def _check_per_action(where: str, value: Any, low: float, high: float, bounds: str) -> None:
+    """A number in [``low``, ``high``] for every action dimension, or a list of one per dimension (:data:`ACTION_DIMS`);
+    ``bounds`` says the range and its unit in the one-line error."""
     values = value if isinstance(value, list) else [value]
     if isinstance(value, list) and len(value) != len(ACTION_DIMS):
         raise ConfigError(f"{where} must be a number or a list of {len(ACTION_DIMS)} ({', '.join(ACTION_DIMS)}), got {value!r}")
     for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 <= float(v) <= 2.0:
-            raise ConfigError(f"{where} must be a number in [0, 2] (a std, in action units) or a list of such, got {value!r}")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not low <= float(v) <= high:
+            raise ConfigError(f"{where} must be a number in {bounds} or a list of such, got {value!r}")
 
 
 def _check_action_mean_init(value: Any) -> None:
@@ -422,7 +420,7 @@ class RunConfig:
             )
         if self.init_from is not None:
             raise ConfigError("--init-from starts the policy from a trained model: it cannot be combined with pretrain:")
-        if self.pretrain is not None and self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
+        if self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
             raise ConfigError(
                 f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
             )

@@ -273,13 +273,12 @@ def start_from(model: Any, config: RunConfig, venv: Any) -> None:
     """``--init-from``: copy the policy of the trained model ``config.init_from`` into the new ``model`` (its
     optimiser starts afresh, with this run's learning rate), or refuse in one line: no config beside it, another
     algorithm, other observation or action options or spaces, a privileged model into a run that is not."""
-    from agents.evaluate import check_spaces, saved_algo
+    from agents.evaluate import check_spaces, model_location, saved_algo
 
     given = Path(config.init_from)
-    model_path = given / "model.zip" if given.is_dir() else given
+    model_path, home = model_location(given)
     if not model_path.is_file():
         raise ConfigError(f"--init-from {given}: no model there (a run folder, a model folder or a model zip)")
-    home = model_path.parent.parent if model_path.parent.name == "checkpoints" else model_path.parent
     if not (home / "config.yaml").is_file():
         raise ConfigError(f"--init-from {given}: no config.yaml beside it (the options the model was trained with)")
     source = runconfig.load(home)
