@@ -154,3 +154,53 @@ def test_a_human_driver_gives_way_at_an_entry_to_a_car_on_the_ring():
         assert front is not STOP_LINE  # a free ring: no reason to stop
     finally:
         env.close()
+
+
+def test_the_highway_backends_fast_paths_equal_highway_envs_own_to_the_last_bit():
+    """FastRoad.step (the collision pre-check over all pairs at once) and HumanDriver's scalar-clip steering and
+    IDM acceleration give exactly what highway-env's Road.step, ControlledVehicle.steering_control and
+    IDMVehicle.acceleration give, over 60 s of the roundabout's traffic at twice its demand."""
+    from highway_env.road.road import Road
+    from highway_env.vehicle.behavior import IDMVehicle
+    from highway_env.vehicle.controller import ControlledVehicle
+
+    from sumo_env.backends.highway.road import FastRoad
+    from sumo_env.backends.highway.traffic import add_human
+
+    def traffic(fast: bool):
+        env = gym.make(sumo_env.ENV_ID, backend="highway", scenario="roundabout", demand_scale=2.0)
+        backend = env.unwrapped.backend
+        backend.restart(3)
+        road = backend._working
+        assert isinstance(road, FastRoad)
+        if not fast:
+            road.__class__ = Road  # highway-env's own step (the drivers' coordinates then go uncached)
+            del road.coordinates
+        states, checked = [], 0
+        for step in range(600):
+            backend.traffic.spawn(road, backend._rng, backend.dt)
+            if step == 100:  # two cars 4 m apart on the ring: they touch, which only the exact test sees
+                destination = road.vehicles[0].destination_node
+                for s in (20.0, 24.0):
+                    add_human(road, np.random.default_rng(0), ("se", "ex", 0), s, destination)
+            if fast:
+                road.coordinates.clear()
+                for v in road.vehicles:
+                    lane = v.target_lane_index
+                    assert v.steering_control(lane) == ControlledVehicle.steering_control(v, lane)
+                    front = getattr(v, "_front", None)
+                    assert v.acceleration(v, front) == IDMVehicle.acceleration(v, v, front)
+                    checked += 1
+            road.act()
+            road.step(backend.dt)
+            states.append([(*v.position, v.heading, v.speed, v.crashed) for v in road.vehicles])
+            backend.traffic.no_reversing(road)
+            backend.traffic.retire(road, keep=None)  # crashed humans leave
+        env.close()
+        return states, checked
+
+    fast, checked = traffic(True)
+    stock, _ = traffic(False)
+    assert checked > 3000 and max(len(s) for s in fast) > 10
+    assert any(crashed for state in fast for *_, crashed in state)
+    assert fast == stock

@@ -26,7 +26,8 @@ restores highway-env's native semantics (steering = wheel angle, +1 = pi/4 to th
 entries, exits, the ego's start and goal, and speed limits. A scenario without one is a
 one-line :class:`~sumo_env.errors.ScenarioError` on this backend.
 
-Modules: ``road`` (highway-env's roads and a bounding-box lane index), ``traffic`` (human
+Modules: ``road`` (highway-env's roads, a bounding-box lane index and a road whose collision check and
+lane coordinates cost less, with the same results to the last bit), ``traffic`` (human
 demand), ``route`` (the ego's route and where it is on it), ``control`` (the lateral
 controller, a pure function), ``render`` (highway-env's renderer), ``backend`` (the
 :class:`HighwayBackend` that ties them together).

@@ -62,6 +62,59 @@ class IndexedRoadNetwork(RoadNetwork):
         return min(candidates, key=lambda idx: self.get_lane(idx).distance_with_heading(position, heading))
 
 
+class FastRoad(Road):
+    """highway-env's Road, stepping the same vehicles to the same states with less work.
+
+    * Collisions: highway-env tests every pair of vehicles on every step, each test starting with a
+      distance check (``RoadObject._is_colliding``); here the distances of all pairs come from one
+      numpy computation and only the pairs within that check's reach (plus :data:`COLLISION_SLACK`,
+      so that rounding never drops a pair) go to highway-env's own test, in highway-env's order.
+    * ``coordinates``: the lane coordinates of vehicles (``lane.local_coordinates(v.position)``)
+      computed during one decision round, which many drivers ask for (:func:`lane_coordinates`);
+      emptied whenever vehicles move.
+    """
+
+    #: Metres added to the pre-check's reach before a pair is left out (the exact test decides the rest).
+    COLLISION_SLACK = 1.0
+
+    coordinates: dict[tuple[Any, Any], tuple[float, float]]
+
+    def act(self) -> None:
+        self.coordinates.clear()
+        super().act()
+
+    def step(self, dt: float) -> None:
+        self.coordinates.clear()
+        vehicles = self.vehicles
+        if self.objects or len(vehicles) < 2:  # obstacles (none of our scenarios has any): highway-env's loop
+            super().step(dt)
+            self.coordinates.clear()
+            return
+        for vehicle in vehicles:
+            vehicle.step(dt)
+        self.coordinates.clear()
+        positions = np.array([v.position for v in vehicles], dtype=float)
+        half_diagonals = np.array([v.diagonal / 2 for v in vehicles])
+        reach = np.array([v.speed * dt for v in vehicles]) + half_diagonals + self.COLLISION_SLACK
+        deltas = positions[:, None, :] - positions[None, :, :]
+        near = np.hypot(deltas[..., 0], deltas[..., 1]) <= reach[:, None] + half_diagonals[None, :]
+        rows, cols = np.nonzero(np.triu(near, k=1))  # row-major: highway-env's order of pairs (i, j > i)
+        for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
+            vehicles[i].handle_collisions(vehicles[j], dt)
+
+
+def lane_coordinates(road: Road, lane: Any, vehicle: Any) -> tuple[float, float]:
+    """``lane.local_coordinates(vehicle.position)``, computed once per decision round on a :class:`FastRoad`."""
+    cache = getattr(road, "coordinates", None)
+    if cache is None:
+        return lane.local_coordinates(vehicle.position)
+    key = (lane, vehicle)
+    found = cache.get(key)
+    if found is None:
+        found = cache[key] = lane.local_coordinates(vehicle.position)
+    return found
+
+
 def build_road(task: HighwayConfig, rng: np.random.Generator) -> Road:
     """The road of ``task`` (highway-env's geometry), its lanes' speed limits set, indexed."""
     builder: Any
@@ -94,6 +147,8 @@ def build_road(task: HighwayConfig, rng: np.random.Generator) -> Road:
                 lane.speed_limit = limit if limit is not None else lane.speed_limit
     road.network.__class__ = IndexedRoadNetwork
     road.network.build_index()
+    road.__class__ = FastRoad
+    road.coordinates = {}
     return road
 
 

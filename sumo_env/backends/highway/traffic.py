@@ -27,11 +27,12 @@ import weakref
 from typing import Any
 
 import numpy as np
+from highway_env import utils
 from highway_env.road.road import Road, RoadNetwork
 from highway_env.vehicle.behavior import IDMVehicle
 from highway_env.vehicle.kinematics import Vehicle
 
-from sumo_env.backends.highway.road import RING_NODES, Edge, edge
+from sumo_env.backends.highway.road import RING_NODES, Edge, edge, lane_coordinates
 from sumo_env.scenarios import HighwayConfig, check_distribution
 
 #: Spawn only when no vehicle is this close to the spawn point (m).
@@ -85,7 +86,7 @@ class HumanDriver(IDMVehicle):
         if self.enable_lane_change:
             self.change_lane_policy()
         command["steering"] = float(
-            np.clip(self.steering_control(self.target_lane_index), -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE)
+            _clip(self.steering_control(self.target_lane_index), -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE)
         )
         front, self._front_gap = self.leader_on_route(self.lane_index)
         self._front = front
@@ -94,8 +95,37 @@ class HumanDriver(IDMVehicle):
             target_front, target_gap = self.leader_on_route(self.target_lane_index)
             self._front, self._front_gap = target_front, target_gap
             acceleration = min(acceleration, self.acceleration(ego_vehicle=self, front_vehicle=target_front))
-        command["acceleration"] = float(np.clip(acceleration, -self.ACC_MAX, self.ACC_MAX))
+        command["acceleration"] = float(_clip(acceleration, -self.ACC_MAX, self.ACC_MAX))
         Vehicle.act(self, command)  # as IDMVehicle.act: skip ControlledVehicle.act, which would override it
+
+    def steering_control(self, target_lane_index: tuple) -> float:
+        """highway-env's ``ControlledVehicle.steering_control``, the same arithmetic with scalar clips (np.clip on a
+        float costs more than the rest of the controller); the same angle to the last bit."""
+        target_lane = self.road.network.get_lane(target_lane_index)
+        s, lateral = lane_coordinates(self.road, target_lane, self)
+        future_heading = target_lane.heading_at(s + self.speed * self.TAU_PURSUIT)
+        lateral_speed_command = -self.KP_LATERAL * lateral
+        heading_command = np.arcsin(_clip(lateral_speed_command / utils.not_zero(self.speed), -1, 1))
+        heading_ref = future_heading + _clip(heading_command, -np.pi / 4, np.pi / 4)
+        heading_rate_command = self.KP_HEADING * utils.wrap_to_pi(heading_ref - self.heading)
+        slip_angle = np.arcsin(_clip(self.LENGTH / 2 / utils.not_zero(self.speed) * heading_rate_command, -1, 1))
+        steering_angle = np.arctan(2 * np.tan(slip_angle))
+        return float(_clip(steering_angle, -self.MAX_STEERING_ANGLE, self.MAX_STEERING_ANGLE))
+
+    def acceleration(self, ego_vehicle: Any, front_vehicle: Any = None, rear_vehicle: Any = None) -> float:
+        """highway-env's IDM acceleration (``IDMVehicle.acceleration``), its speed clip done on the scalar."""
+        if not ego_vehicle or not isinstance(ego_vehicle, Vehicle):
+            return 0
+        target_speed = getattr(ego_vehicle, "target_speed", 0)
+        if ego_vehicle.lane and ego_vehicle.lane.speed_limit is not None:
+            target_speed = _clip(target_speed, 0, ego_vehicle.lane.speed_limit)
+        acceleration = self.COMFORT_ACC_MAX * (
+            1 - np.power(max(ego_vehicle.speed, 0) / abs(utils.not_zero(target_speed)), self.DELTA)
+        )
+        if front_vehicle:
+            d = ego_vehicle.lane_distance_to(front_vehicle)
+            acceleration -= self.COMFORT_ACC_MAX * np.power(self.desired_gap(ego_vehicle, front_vehicle) / utils.not_zero(d), 2)
+        return acceleration
 
     def lane_distance_to(self, vehicle: Any, lane: Any = None) -> float:
         """The gap IDM uses: along the route to the leader found by :meth:`leader_on_route`, else highway-env's."""
@@ -105,8 +135,8 @@ class HumanDriver(IDMVehicle):
 
     def leader_on_route(self, lane_index: tuple) -> tuple[Any, float]:
         """(the nearest vehicle ahead on ``lane_index`` and the next lanes of the route, distance along them in m)."""
-        network = self.road.network
-        s = network.get_lane(lane_index).local_coordinates(self.position)[0]
+        road, network = self.road, self.road.network
+        s = lane_coordinates(road, network.get_lane(lane_index), self)[0]
         lanes = self._lanes_ahead(network, lane_index, s)
         best, best_s = None, np.inf
         px, py = float(self.position[0]), float(self.position[1])
@@ -118,7 +148,7 @@ class HumanDriver(IDMVehicle):
             if dx * dx + dy * dy > LOOKAHEAD * LOOKAHEAD or dx * hx + dy * hy < -self.LENGTH:
                 continue  # too far, or behind: never a leader (cheap test before the lane projections)
             for lane, offset in lanes:
-                s_v, lat_v = lane.local_coordinates(v.position)
+                s_v, lat_v = lane_coordinates(road, lane, v)
                 if not in_lane(lane, v, s_v, lat_v):
                     continue
                 s_v += offset
@@ -144,7 +174,7 @@ class HumanDriver(IDMVehicle):
             if v is self:
                 continue
             for ring, before in ring_lanes:
-                s_v, lat_v = ring.local_coordinates(v.position)
+                s_v, lat_v = lane_coordinates(self.road, ring, v)
                 to_go = before + ring.length - s_v  # along the ring to the merge point
                 if not (-v.LENGTH <= to_go <= YIELD_LOOKBACK and -v.LENGTH <= s_v) or not in_lane(ring, v, s_v, lat_v):
                     continue
@@ -305,6 +335,11 @@ class Traffic:
         for v in road.vehicles:
             if v.speed < 0.0:
                 v.speed = 0.0
+
+
+def _clip(x: float, low: float, high: float) -> float:
+    """``np.clip`` of one number (the same value; NaN stays NaN)."""
+    return low if x < low else high if x > high else x
 
 
 def in_lane(lane: Any, vehicle: Any, s: float, lateral: float) -> bool:
