@@ -9,7 +9,10 @@ comes under ``near_miss_ttc`` seconds to collision (``info["ttc"]``) from above,
 ``near_miss_cost``; one near miss per approach, whether or not a collision follows. Near misses
 are the traffic-conflict technique's surrogate of a collision (Hayward 1972): many more
 episodes show one than end in a crash, so the cost reaches the car-following errors (closing
-on the car ahead too fast) that a collision-only cost signals rarely.
+on the car ahead too fast) that a collision-only cost signals rarely. ``yield_gap`` above the
+evaluation's 2 s makes the constraint stricter than the test: an entry ahead of a priority
+vehicle under ``yield_gap`` seconds from the conflict point costs an event (a margin for a
+deterministic policy whose training episodes are driven with exploration noise).
 
 Its Lagrangian ``E[return] - lambda (E[cost] - cost_limit)`` is maximised by the policy with ``lambda``
 fixed, and minimised in ``lambda >= 0`` by gradient steps, the way PPO-Lagrangian does it (Ray, Achiam &
@@ -44,12 +47,14 @@ import numpy as np
 
 from sumo_env.config import check_types
 from sumo_env.errors import ConfigError
-from sumo_env.frame import STANDING_SPEED
+from sumo_env.frame import STANDING_SPEED, YIELD_GAP
 
 HISTORY_FILE = "lagrangian.json"
 #: DDPG and the like collect a step per rollout: their multiplier steps once per this many env steps instead (PPO's
 #: rollout length here), so that one step averages over episodes as an on-policy rollout's does.
 OFF_POLICY_UPDATE_STEPS = 2048
+#: The widest margin ``yield_gap`` may ask for (s): beyond it nearly every entry of a busy ring would cost.
+MAX_YIELD_GAP = 6.0
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,10 @@ class LagrangianConfig:
     """The cost of a near miss in events (0: near misses cost nothing)."""
     near_miss_ttc: float = 1.5
     """A near miss: the moving ego's TTC falls below this (s); the driving score's TTC bound by default."""
+    yield_gap: float = YIELD_GAP
+    """An entry costs an event when a priority vehicle was under this many seconds from the conflict point
+    (``info["right_of_way_gap"]``); the evaluation's violation rule by default (2 s). Above it, the constraint is
+    stricter than the test (a margin for a deterministic policy trained with exploration noise)."""
 
     def __post_init__(self) -> None:
         check_types(self, "lagrangian")
@@ -83,6 +92,11 @@ class LagrangianConfig:
                 f"lagrangian: cost_scale must be in (0, 1e4] and max_multiplier in [multiplier_init, 1e4], got "
                 f"{self.cost_scale}, {self.max_multiplier}"
             )
+        if not YIELD_GAP <= self.yield_gap <= MAX_YIELD_GAP:
+            raise ConfigError(
+                f"lagrangian: yield_gap must be in [{YIELD_GAP:g}, {MAX_YIELD_GAP:g}] s (the evaluation's violation rule "
+                f"at least), got {self.yield_gap}"
+            )
         if not 0 <= self.near_miss_cost <= 10 or not 0 < self.near_miss_ttc <= 10:
             raise ConfigError(
                 "lagrangian: near_miss_cost must be in [0, 10] and near_miss_ttc in (0, 10] s, got "
@@ -90,12 +104,14 @@ class LagrangianConfig:
             )
 
 
-def step_cost(info: dict[str, Any]) -> float:
-    """Safety events of one step: an at-fault collision and a right-of-way violation count one each."""
+def step_cost(info: dict[str, Any], yield_gap: float = YIELD_GAP) -> float:
+    """Safety events of one step: an at-fault collision and a right-of-way violation count one each; with
+    ``yield_gap`` above the evaluation's 2 s, an entry ahead of a priority vehicle under ``yield_gap`` s counts as a
+    violation."""
     cost = 0.0
     if info.get("collided") and info.get("collision_at_fault", True):
         cost += 1.0
-    if info.get("right_of_way_violation"):
+    if info.get("right_of_way_violation") or float(info.get("right_of_way_gap", math.inf)) < yield_gap:
         cost += 1.0
     return cost
 
@@ -114,6 +130,7 @@ class LagrangianCost(gym.Wrapper):
         self.cost_scale = config.cost_scale
         self.multiplier = config.multiplier_init if multiplier is None else float(multiplier)
         self.near_miss_cost, self.near_miss_ttc = config.near_miss_cost, config.near_miss_ttc
+        self.yield_gap = config.yield_gap
         self._close = False
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
@@ -122,7 +139,7 @@ class LagrangianCost(gym.Wrapper):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         obs, reward, terminated, truncated, info = self.env.step(action)
-        cost = step_cost(info)
+        cost = step_cost(info, self.yield_gap)
         if self.near_miss_cost > 0:
             close = near_miss(info, self.near_miss_ttc)
             if close and not self._close:

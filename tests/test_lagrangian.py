@@ -20,6 +20,39 @@ def test_a_step_costs_one_per_safety_event():
     assert step_cost({"collided": True, "collision_at_fault": True, "right_of_way_violation": True}) == 2.0
 
 
+def test_a_yield_gap_margin_costs_entries_the_evaluation_lets_pass_and_is_range_checked():
+    taken = {"collided": False, "right_of_way_violation": False, "right_of_way_gap": 2.5}
+    assert step_cost(taken) == 0.0  # the evaluation's rule: 2.5 s is no violation
+    assert step_cost(taken, yield_gap=3.0) == 1.0
+    assert step_cost({**taken, "right_of_way_gap": 3.0}, yield_gap=3.0) == 0.0
+    assert step_cost({"collided": False, "right_of_way_violation": True, "right_of_way_gap": 1.0}, yield_gap=3.0) == 1.0
+    assert step_cost({"collided": False}, yield_gap=3.0) == 0.0  # no entry this step (no gap read)
+    env = LagrangianCost(_Gap(2.5), LagrangianConfig(multiplier_init=1.0, cost_scale=10.0, yield_gap=3.0))
+    env.reset()
+    _, reward, *_, info = env.step(np.zeros(2, dtype=np.float32))
+    assert info["cost"] == 1.0 and reward == -10.0
+    for bad in (1.5, 7.0, float("nan")):
+        with pytest.raises(ConfigError, match="yield_gap must be"):
+            LagrangianConfig(yield_gap=bad)
+
+
+class _Gap(gym.Env):
+    """One step that enters ahead of a priority vehicle ``gap`` s away (no violation under the evaluation's rule)."""
+
+    observation_space = gym.spaces.Box(-1, 1, (1,))
+    action_space = gym.spaces.Box(-1, 1, (2,))
+
+    def __init__(self, gap):
+        self.gap = gap
+
+    def reset(self, seed=None, options=None):
+        return np.zeros(1, dtype=np.float32), {}
+
+    def step(self, action):
+        info = {"collided": False, "right_of_way_violation": False, "right_of_way_gap": self.gap}
+        return np.zeros(1, dtype=np.float32), 0.0, True, False, info
+
+
 class _OneCollision(gym.Env):
     observation_space = gym.spaces.Box(-1, 1, (1,))
     action_space = gym.spaces.Box(-1, 1, (2,))
