@@ -35,8 +35,7 @@ MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
 def ship(run: Path, episodes: int, models: Path = MODELS, label: str | None = None, suffix: str | None = None) -> Path:
-    model = run if run.suffix == ".zip" else run / "model.zip"
-    run_dir = run if run.suffix != ".zip" else run.parent.parent if run.parent.name == "checkpoints" else run.parent
+    model, run_dir = evaluate.model_location(run)
     config_path = run_dir / "config.yaml"
     if not model.is_file() or not config_path.is_file():
         raise SumoEnvError(f"{run} is not a run folder (needs model.zip and config.yaml)")
