@@ -134,6 +134,7 @@ class BehaviourSamples:
         self.ttc: list[float] = []
         self.low_ttc = 0
         self.lane_changes = 0
+        self.entry_gaps: list[float] = []
         self._last_offset: float | None = None
 
     def add(self, info: dict[str, Any]) -> None:
@@ -149,6 +150,9 @@ class BehaviourSamples:
         if math.isfinite(ttc):
             self.ttc.append(ttc)
         self.low_ttc += ttc < LOW_TTC
+        entry_gap = float(info.get("right_of_way_gap", math.inf))
+        if math.isfinite(entry_gap):  # entered a give-way conflict area with a priority vehicle coming
+            self.entry_gaps.append(entry_gap)
         gap, speed = info.get("leader_gap"), float(info["speed"])
         if gap is not None and gap < FOLLOW_GAP and speed > 1.0:
             self.headway.append(float(gap) / speed)
@@ -171,6 +175,7 @@ def behaviour_scores(episodes: list[EpisodeRecord], samples: list[BehaviourSampl
     headway = np.concatenate([s.headway for s in samples]) if samples else np.zeros(0)
     speed_error = np.concatenate([s.speed_error for s in samples]) if samples else np.zeros(0)
     ttc = np.concatenate([s.ttc for s in samples]) if samples else np.zeros(0)
+    entry_gaps = np.concatenate([s.entry_gaps for s in samples]) if samples else np.zeros(0)
 
     def pct(values: np.ndarray, q: float) -> float | None:
         return float(np.percentile(values, q)) if len(values) else None
@@ -188,7 +193,14 @@ def behaviour_scores(episodes: list[EpisodeRecord], samples: list[BehaviourSampl
         "ttc_median": pct(ttc, 50),
         "ttc_below_3s_share": sum(s.low_ttc for s in samples) / max(1, steps),
         "lane_changes_per_episode": float(np.mean([e.behaviour["lane_changes"] for e in episodes])),
-        "samples": {"headway": headway.round(3).tolist(), "ttc": ttc.round(3).tolist()},
+        "entry_gap_p5": pct(entry_gaps, 5),
+        "entry_gap_median": pct(entry_gaps, 50),
+        "entry_gaps_under_3s_share": float(np.mean(entry_gaps < 3.0)) if len(entry_gaps) else None,
+        "samples": {
+            "headway": headway.round(3).tolist(),
+            "ttc": ttc.round(3).tolist(),
+            "entry_gap": entry_gaps.round(3).tolist(),
+        },
     }
 
 
@@ -427,6 +439,9 @@ BEHAVIOUR_LABELS = (
     ("ttc_median", "TTC, median", "s"),
     ("ttc_below_3s_share", "time with TTC under 3 s", "%"),
     ("lane_changes_per_episode", "lane changes per episode", ""),
+    ("entry_gap_p5", "gap taken at a give-way entry with a priority car coming, 5th percentile", "s"),
+    ("entry_gap_median", "gap taken at a give-way entry, median", "s"),
+    ("entry_gaps_under_3s_share", "give-way entries taken under 3 s (a violation: under 2 s)", "%"),
 )
 
 

@@ -26,6 +26,7 @@ def _info(
     off_road=False,
     speed_limit=10.0,
     right_of_way_violation=False,
+    right_of_way_gap=math.inf,
 ):
     return {
         "rewards": {"lane_centering": lc, "efficient": eff, "comfort": comfort, "energy": energy},
@@ -45,6 +46,7 @@ def _info(
         "speed_limit": speed_limit,
         "collision_at_fault": (True if at_fault is None else at_fault) if collided else None,
         "right_of_way_violation": right_of_way_violation,
+        "right_of_way_gap": right_of_way_gap,
     }
 
 
@@ -84,6 +86,7 @@ def test_behaviour_scores_from_hand_made_steps():
         _info(offset=-1.6, heading=0.0, gap=80.0, speed=10.0, leader_speed=10.0),  # crossed into the next lane; leader too far
         _info(offset=-1.5, heading=0.0, speed=0.5, gap=3.0, leader_speed=0.0, arrived=True),  # standing: not following
     ]
+    steps[1]["right_of_way_gap"], steps[2]["right_of_way_gap"] = 2.5, 6.5  # two give-way entries, a car coming
     for k, info in enumerate(steps):
         a.add(1.0, info, k == len(steps) - 1, False)
     samples = [a.samples]
@@ -97,6 +100,8 @@ def test_behaviour_scores_from_hand_made_steps():
     assert d["speed_tracking_rmse"] == pytest.approx(2.0)
     assert d["ttc_below_3s_share"] == pytest.approx(1 / 5) and d["ttc_median"] == pytest.approx(3.5)
     assert d["lane_changes_per_episode"] == 1.0
+    assert d["entry_gap_median"] == pytest.approx(4.5) and d["entry_gaps_under_3s_share"] == pytest.approx(0.5)
+    assert d["samples"]["entry_gap"] == [2.5, 6.5]
     table = markdown_table({**result, "weights": PAPER_WEIGHTS})
     assert "time headway, median | 1.00 s" in table and "time out of lane | 60.0%" in table
 
