@@ -4,6 +4,8 @@
 # events that keep it from a driving score of 0.88 (its episodes without an event average 0.879); its training
 # episodes, driven with exploration noise, meet the 1% budget at the multiplier's equilibrium, so the test policy
 # sits at the rule's edge (docs/lab-notes.md, section 23).
+# Tried 2026-12-22 (seeds 0-3, 400k steps): the three seeds that drive, 9 safety events in 1,500 test episodes
+# (the recipe without the margin: 27) and slower, DS 0.8651; seed 1 never drove (0% training success to 200k).
 hyperparams:
   n_steps: 2048
   batch_size: 128
