@@ -71,7 +71,7 @@ class FastRoad(Road):
       so that rounding never drops a pair) go to highway-env's own test, in highway-env's order.
     * ``coordinates``: the lane coordinates of vehicles (``lane.local_coordinates(v.position)``)
       computed during one decision round, which many drivers ask for (:func:`lane_coordinates`);
-      emptied whenever vehicles move.
+      emptied as soon as vehicles have moved, and at the start of each round.
     """
 
     #: Metres added to the pre-check's reach before a pair is left out (the exact test decides the rest).
@@ -84,7 +84,6 @@ class FastRoad(Road):
         super().act()
 
     def step(self, dt: float) -> None:
-        self.coordinates.clear()
         vehicles = self.vehicles
         if self.objects or len(vehicles) < 2:  # obstacles (none of our scenarios has any): highway-env's loop
             super().step(dt)
