@@ -114,6 +114,8 @@ class SafetyLayer(gym.Wrapper):
         config = env.unwrapped.config
         if config.coordinates != "ego":
             raise ConfigError(f"the safety layer reads ego coordinates, got coordinates={config.coordinates!r}")
+        if config.throttle_mode != "acceleration":
+            raise ConfigError(f"the safety layer replaces accelerations, got throttle_mode={config.throttle_mode!r}")
         self.position_scale, self.speed_scale = config.position_scale, config.speed_scale
         self.first_row = first_neighbour_row(config)
         self._obs: np.ndarray | None = None

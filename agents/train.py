@@ -266,6 +266,7 @@ MEANING_OPTIONS = (
     "max_speed",
     "control_period",
     "steering_mode",
+    "throttle_mode",
 )
 
 

@@ -18,6 +18,12 @@ space):
   ``(target - offset) / OFFSET_TIME`` m/s, within ``MAX_LATERAL_SPEED``
   (:func:`offset_command`). A policy's small bias then stays a small offset instead of being
   integrated into one, and exploration noise moves the car within its lane instead of off it.
+* With ``throttle_mode="target"`` (both backends) ``throttle`` is instead a *target speed* as a share of the
+  limit of the ego's lane: ``-1`` = standing, ``+1`` = the limit (the road sign's, none of it privileged; the
+  ego's ``max_speed`` where the lane has none above it). The ego accelerates towards it at
+  ``(target - speed) / max(control_period, 0.5 s)`` within ``[-MAX_BRAKE, MAX_ACCEL]``, as the scripted drivers
+  track their desired speed (:func:`target_speed_command`): driving at the limit is a constant action, and
+  exploration noise is a noisy target instead of a noisy acceleration integrated into the speed.
 
 An action that is not finite is refused (:class:`~sumo_env.errors.ActionError`);
 finite values outside [-1, 1] are clipped, as SB3 policies' Gaussian samples are.
@@ -89,6 +95,19 @@ def offset_command(action: np.ndarray, lane_offset: float, lane_width: float) ->
     target = -float(action[1]) * lane_width
     lateral = min(MAX_LATERAL_SPEED, max(-MAX_LATERAL_SPEED, (target - lane_offset) / OFFSET_TIME))
     return Command(acceleration=command.acceleration, lateral_speed=lateral, steering=command.steering)
+
+
+def target_speed_command(
+    command: Command, throttle: float, speed: float, speed_limit: float, max_speed: float, control_period: float
+) -> Command:
+    """``command`` with its acceleration replaced, in ``throttle_mode="target"``: ``throttle`` (validated, in [-1, 1])
+    is the target speed as a share of ``speed_limit`` (m/s; ``max_speed`` caps it and stands in for a missing one),
+    tracked from ``speed`` with the time constant ``max(control_period, 0.5)`` s within the acceleration limits."""
+    limit = speed_limit if math.isfinite(speed_limit) and speed_limit > 0 else max_speed
+    target = 0.5 * (throttle + 1.0) * min(limit, max_speed)
+    current = speed if math.isfinite(speed) else 0.0
+    acceleration = min(MAX_ACCEL, max(-MAX_BRAKE, (target - current) / max(control_period, 0.5)))
+    return Command(acceleration=acceleration, lateral_speed=command.lateral_speed, steering=command.steering)
 
 
 def throttle_for(acceleration: float) -> float:

@@ -35,6 +35,7 @@ SUMO_INTERFACES = ("auto", "libsumo", "traci")
 #: privileged (marked in every table), and ``evaluate`` / ``train`` refuse them unless told ``--privileged``.
 PRIVILEGED_OPTIONS = {"sumo_safety": False, "autopilot": False}
 STEERING_MODES = ("lateral", "offset", "angle")
+THROTTLE_MODES = ("acceleration", "target")
 
 
 @dataclass(frozen=True)
@@ -149,6 +150,12 @@ class EnvConfig:
     right), reached with a 1 s time constant (both backends; for learned drivers: the scripted ones steer with
     lateral speeds); "angle": highway-env's native semantics, steering = wheel angle (+1 = pi/4 right; highway
     backend only)."""
+    throttle_mode: str = "acceleration"
+    """"acceleration": throttle is an acceleration (+1 = MAX_ACCEL, -1 = MAX_BRAKE; the paper's, the default);
+    "target": throttle is a target speed as a share of the ego's lane's limit (-1 = standing, +1 = the limit),
+    tracked as the scripted drivers track theirs (both backends; for learned drivers: the scripted ones, the safety
+    layer and the imitation teachers use accelerations). The comfort terms then read the throttle of the
+    acceleration commanded, not the target's change (sumo_env.action)."""
     render_size: int = 600
     """Width and height (pixels) of render_mode="rgb_array" frames."""
     render_view_radius: float = 60.0
@@ -200,6 +207,8 @@ class EnvConfig:
         """Options that only one backend understands are refused on the other, naming both."""
         if self.steering_mode not in STEERING_MODES:
             raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
+        if self.throttle_mode not in THROTTLE_MODES:
+            raise ConfigError(f"throttle_mode must be one of {THROTTLE_MODES}, got {self.throttle_mode!r}")
         from sumo_env.backends import REGISTRY
 
         for owner in REGISTRY.values():

@@ -78,6 +78,10 @@ class LaneFollower:
             raise ConfigError(
                 f"the scripted drivers steer with lateral speeds (steering_mode='lateral'), got {config.steering_mode!r}"
             )
+        if config.throttle_mode != "acceleration":
+            raise ConfigError(
+                f"the scripted drivers send accelerations (throttle_mode='acceleration'), got {config.throttle_mode!r}"
+            )
         self.config = config
         self.lane_width = lane_width if lane_width is not None else backends.get(config.backend).lane_width
         self.target_speed = target_speed

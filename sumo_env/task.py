@@ -25,6 +25,7 @@ class EpisodeTask:
         self.max_time = max_time
         self._previous_action: np.ndarray | None = None
         self._frame: Frame | None = None
+        self._commanded: float | None = None  # the acceleration of the last command (throttle_mode="target")
 
     @property
     def running(self) -> bool:
@@ -35,21 +36,34 @@ class EpisodeTask:
         """A new episode starts at ``frame``; returns its reset info (the backend adds its episode facts)."""
         self._frame = frame
         self._previous_action = None
+        self._commanded = None
         return step_info(frame, None, None)
 
     def command(self, applied: np.ndarray) -> action_map.Command:
         """The physical command of the (validated) action ``applied`` in the episode's state: in
-        ``steering_mode="offset"`` the steering is a target offset from the lane the ego is on now."""
-        if self.config.steering_mode == "offset" and self._frame is not None:
-            ego = self._frame.ego
-            return action_map.offset_command(applied, ego.lane_offset, ego.lane_width)
-        return action_map.to_command(applied)
+        ``steering_mode="offset"`` the steering is a target offset from the lane the ego is on now; in
+        ``throttle_mode="target"`` the throttle a target speed, a share of that lane's limit."""
+        config, frame = self.config, self._frame
+        if config.steering_mode == "offset" and frame is not None:
+            command = action_map.offset_command(applied, frame.ego.lane_offset, frame.ego.lane_width)
+        else:
+            command = action_map.to_command(applied)
+        if config.throttle_mode == "target" and frame is not None:
+            ego = frame.ego
+            command = action_map.target_speed_command(
+                command, float(applied[0]), ego.speed, ego.speed_limit, config.max_speed, config.control_period
+            )
+            self._commanded = command.acceleration
+        return command
 
     def score(self, frame: Frame, applied: np.ndarray) -> tuple[float, bool, bool, dict[str, Any]]:
         """(reward, terminated, truncated, info) of the step that took the episode to ``frame`` with the (validated)
         action ``applied``."""
         if self.config.autopilot:  # the simulator drove: score the throttle its driving amounts to (comfort)
             applied = np.array([action_map.throttle_for(frame.ego.acceleration), 0.0])
+        action = applied
+        if self._commanded is not None:  # a target speed: comfort reads the throttle of the acceleration commanded
+            applied = np.array([action_map.throttle_for(self._commanded), applied[1]])
         previous = applied if self._previous_action is None else self._previous_action
         change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
         self._previous_action = applied
@@ -62,7 +76,7 @@ class EpisodeTask:
             frame, change, vsp, self.config.reward, self.config.max_speed, share, terminated or truncated, truncated
         )
         info = step_info(frame, terms, vsp)
-        info["action"] = applied
+        info["action"] = action
         self._frame = None if (terminated or truncated) else frame
         return float(terms["total"]), bool(terminated), bool(truncated), info
 

@@ -118,11 +118,33 @@ def test_offset_steering_holds_a_small_bias_as_a_small_offset(backend):
     assert offsets["lateral"] < 2 * offsets["offset"]
 
 
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_a_target_speed_throttle_of_one_holds_the_lanes_limit(backend):
+    env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode="target")
+    try:
+        env.reset(seed=0)
+        for _ in range(8):
+            _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+            assert not (terminated or truncated)
+        assert info["speed"] == pytest.approx(env.unwrapped.last_frame.ego.speed_limit, abs=0.05)
+        for _ in range(3):  # 0: half the limit
+            _, _, _, _, info = env.step(np.array([0.0, 0.0], dtype=np.float32))
+        assert info["speed"] == pytest.approx(0.5 * env.unwrapped.last_frame.ego.speed_limit, abs=0.05)
+    finally:
+        env.close()
+
+
 def test_scripted_drivers_refuse_offset_steering():
     env = gym.make(sumo_env.ENV_ID, scenario="tiny", steering_mode="offset")
     try:
         with pytest.raises(ConfigError, match="steer with lateral speeds"):
             make_controller("lane-follower", env)
+    finally:
+        env.close()
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny", observation="following", throttle_mode="target")
+    try:
+        with pytest.raises(ConfigError, match="send accelerations"):
+            make_controller("map-limit", env)
     finally:
         env.close()
 

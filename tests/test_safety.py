@@ -58,6 +58,8 @@ def test_the_layer_needs_ego_coordinates():
 
     with pytest.raises(ConfigError, match="ego coordinates"):
         SafetyLayer(DrivingEnv(backend=FakeBackend(), coordinates="absolute"))
+    with pytest.raises(ConfigError, match="replaces accelerations"):
+        SafetyLayer(DrivingEnv(backend=FakeBackend(), throttle_mode="target"))
 
 
 @pytest.mark.parametrize("backend", ["sumo", "highway"])

@@ -50,6 +50,30 @@ def test_throttle_maps_to_3_and_minus_6_metres_per_second_squared():
     assert info["speed"] == pytest.approx(5.0 - 3.0 * 0.5) and info["acceleration"] == pytest.approx(-3.0)
 
 
+def test_a_target_speed_throttle_is_a_share_of_the_lanes_limit_tracked_within_the_acceleration_limits():
+    from fakes import SPEED_LIMIT
+
+    from sumo_env.reward import comfort_reward
+
+    base = action.to_command(np.array([0.0, 0.4]))
+    command = action.target_speed_command(base, 1.0, 8.0, 10.0, 20.0, 0.5)  # +1: the limit, from 8 m/s in 0.5 s
+    assert command.acceleration == pytest.approx(3.0) and command.lateral_speed == base.lateral_speed
+    assert action.target_speed_command(base, 0.0, 4.0, 10.0, 20.0, 0.5).acceleration == pytest.approx(2.0)  # 5 m/s
+    assert action.target_speed_command(base, -1.0, 9.0, 10.0, 20.0, 0.5).acceleration == -6.0  # stand: full brake
+    assert action.target_speed_command(base, 1.0, 10.0, 30.0, 20.0, 1.0).acceleration == pytest.approx(3.0)  # capped
+    assert action.target_speed_command(base, 1.0, 20.0, float("inf"), 20.0, 1.0).acceleration == 0.0  # no limit
+    # through the env: +1 holds the limit, and the comfort term reads the acceleration commanded, not the target
+    env = DrivingEnv(backend=FakeBackend(start_speed=SPEED_LIMIT, leader_gap=None), throttle_mode="target")
+    env.reset(seed=0)
+    for throttle in (1.0, 1.0, 0.0):
+        _, _, _, _, info = env.step(np.array([throttle, 0.0], dtype=np.float32))
+    assert info["speed"] == pytest.approx(SPEED_LIMIT - 6.0 * 0.5)  # halving the target brakes at the limit
+    assert info["rewards"]["comfort"] == pytest.approx(comfort_reward(1.0, 0.0))  # throttle 0 -> -1: rate 1
+    assert info["action"][0] == 0.0
+    with pytest.raises(ConfigError, match="throttle_mode must be one of"):
+        EnvConfig(scenario="tiny", throttle_mode="speed")
+
+
 def test_default_observation_scales_are_150_m_and_20_m_per_s():
     config = EnvConfig(neighbours=1, scenario="tiny")
     assert (config.position_scale, config.speed_scale, config.neighbours, config.sensing_radius) == (150.0, 20.0, 1, 60.0)
