@@ -138,7 +138,9 @@ class HybridVecEnv(RecordedReplay, VecEnv):
     def reset(self) -> np.ndarray:
         for i, remote in enumerate(self.remotes, 1):
             remote.send(("reset", self._seeds[i], self._options[i]))
-        self.local._seeds, self.local._options = self._seeds[:1], self._options[:1]
+        if self._seeds[0] is not None:  # the local env's share of seed() and set_options(), through its public API
+            self.local.seed(self._seeds[0])
+        self.local.set_options(self._options[:1])
         obs = self.local.reset()
         self._local_obs = obs[0]
         replies = [_unwrap(r.receive(), r.process.pid) for r in self.remotes]
