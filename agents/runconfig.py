@@ -172,6 +172,9 @@ def _check_policy_kwargs(value: Any) -> None:
         raise ConfigError(f"hyperparams.policy_kwargs must be a mapping, got {value!r}")
     _check_log_std_init(value.get("log_std_init"))
     _check_action_mean_init(value.get("action_mean_init"))
+    extractor = value.get("features_extractor", "flatten")
+    if extractor not in EXTRACTORS:
+        raise ConfigError(f"hyperparams.policy_kwargs.features_extractor must be one of {EXTRACTORS}, got {extractor!r}")
     arch = value.get("net_arch")
     if arch is None:
         return
@@ -186,6 +189,10 @@ def _check_policy_kwargs(value: Any) -> None:
                 f"{MAX_LAYER_SIZE} units and {MAX_WEIGHTS:,} weights a network (the observation is ~70 numbers)"
             )
 
+
+#: Names of ``policy_kwargs.features_extractor`` (the project's key): "flatten" is SB3's default (the flattened
+#: observation), "social-attention" :class:`agents.extractors.SocialAttention`.
+EXTRACTORS = ("flatten", "social-attention")
 
 #: The action's dimensions (throttle, steering), the order of a per-action ``log_std_init``.
 ACTION_DIMS = ("throttle", "steering")

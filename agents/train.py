@@ -220,6 +220,12 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
     kwargs = params.get("policy_kwargs")
     if isinstance(kwargs, dict):
         kwargs = dict(kwargs)
+        if "features_extractor" in kwargs:  # the project's key, not SB3's: a name of agents.extractors.EXTRACTORS
+            from agents import extractors
+            from sumo_env.observation import first_neighbour_row
+
+            ego_rows = first_neighbour_row(config.env_config())
+            kwargs.update(extractors.policy_kwargs(kwargs.pop("features_extractor"), ego_rows))
         if "action_mean_init" in kwargs:  # the project's key, not SB3's: where the Gaussian's mean starts
             mean_init = [float(v) for v in kwargs.pop("action_mean_init")]
         if isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension

@@ -402,9 +402,41 @@ def test_an_action_mean_per_dimension_starts_the_gaussian_there(tmp_path):
     assert "action_mean_init" not in model.policy_kwargs
 
 
+def test_the_social_attention_extractor_ignores_the_neighbours_order_and_the_absent_rows(tmp_path):
+    """policy_kwargs.features_extractor: social-attention trains, saves and loads (the model's features are the
+    attention's), and its features do not change when the neighbour rows are permuted or an absent row is filled."""
+    import torch
+
+    (tmp_path / "att.yml").write_text(
+        "hyperparams: {n_steps: 64, policy_kwargs: {features_extractor: social-attention}}\nenv: {observation: following}\n"
+    )
+    run = train_run(tmp_path, "ppo", "--config", str(tmp_path / "att.yml"), steps=64)
+    from stable_baselines3 import PPO
+
+    from agents.extractors import SocialAttention
+
+    extractor = PPO.load(run / "model.zip", device="cpu").policy.features_extractor
+    assert isinstance(extractor, SocialAttention) and extractor.ego_rows == 4  # ego + the following obs' 3 rows
+    rng = np.random.default_rng(0)
+    obs = rng.uniform(-1, 1, size=(3, *extractor._observation_space.shape)).astype(np.float32)
+    obs[:, 4:, 0] = 1.0  # every neighbour present
+    obs[:, -1, 0] = 0.0  # but the last
+    permuted = obs.copy()
+    permuted[:, 4:-1] = obs[:, 4:-1][:, ::-1]
+    filled = obs.copy()
+    filled[:, -1, 1:] = 0.7  # what an absent row holds is not read
+    with torch.no_grad():
+        features = [extractor(torch.as_tensor(o)).numpy() for o in (obs, permuted, filled)]
+    assert np.allclose(features[0], features[1], atol=1e-5) and np.allclose(features[0], features[2], atol=1e-6)
+    obs[:, 4, 1] += 0.5  # a present neighbour moves: the features do
+    with torch.no_grad():
+        assert not np.allclose(extractor(torch.as_tensor(obs)).numpy(), features[0], atol=1e-4)
+
+
 @pytest.mark.parametrize(
     "key, algo, value, match",
     [
+        ("features_extractor", "ppo", "attention", "features_extractor must be one of"),
         ("action_mean_init", "ppo", "[0.3]", "a list of 2"),
         ("action_mean_init", "ppo", "0.3", "a list of 2"),
         ("action_mean_init", "ppo", "[2.0, 0.0]", r"actions in \[-1, 1\]"),
