@@ -42,16 +42,31 @@ class SocialAttention(BaseFeaturesExtractor):
         self.ego_rows = ego_rows
         self.ego_encoder = nn.Sequential(nn.Linear(ego_rows * width, embed), nn.ReLU(), nn.Linear(embed, embed), nn.ReLU())
         self.other_encoder = nn.Sequential(nn.Linear(width, embed), nn.ReLU(), nn.Linear(embed, embed), nn.ReLU())
-        self.attention = nn.MultiheadAttention(embed, heads, batch_first=True)
+        if embed % heads:
+            raise ValueError(f"SocialAttention needs embed ({embed}) divisible by heads ({heads})")
+        self.heads = heads
+        self.query = nn.Linear(embed, embed, bias=False)
+        self.key = nn.Linear(embed, embed, bias=False)
+        self.value = nn.Linear(embed, embed, bias=False)
+        self.output = nn.Linear(embed, embed)
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
         ego = self.ego_encoder(observations[:, : self.ego_rows].flatten(1))
         others = observations[:, self.ego_rows :]
         absent = others[..., 0] <= 0.5
-        entities = torch.cat([ego[:, None], self.other_encoder(others)], dim=1)
+        entities = torch.cat([ego[:, None], self.other_encoder(others)], dim=1)  # (batch, 1 + neighbours, embed)
         mask = torch.cat([torch.zeros_like(absent[:, :1]), absent], dim=1)  # the ego itself is always there
-        attended, _ = self.attention(ego[:, None], entities, entities, key_padding_mask=mask, need_weights=False)
-        return torch.cat([ego, attended[:, 0]], dim=1)
+        batch, count, embed = entities.shape
+        size = embed // self.heads
+        # written out rather than torch's fused attention, whose CPU kernel has no second derivative (TRPO's
+        # Hessian-vector products need one)
+        query = self.query(ego).view(batch, self.heads, 1, size)
+        keys = self.key(entities).view(batch, count, self.heads, size).transpose(1, 2)
+        values = self.value(entities).view(batch, count, self.heads, size).transpose(1, 2)
+        scores = (query @ keys.transpose(-1, -2)) / size**0.5  # (batch, heads, 1, entities)
+        scores = scores.masked_fill(mask[:, None, None, :], float("-inf"))
+        attended = (torch.softmax(scores, dim=-1) @ values).reshape(batch, embed)
+        return torch.cat([ego, self.output(attended)], dim=1)
 
 
 def policy_kwargs(name: str, ego_rows: int) -> dict[str, Any]:

@@ -403,19 +403,20 @@ def test_an_action_mean_per_dimension_starts_the_gaussian_there(tmp_path):
 
 
 def test_the_social_attention_extractor_ignores_the_neighbours_order_and_the_absent_rows(tmp_path):
-    """policy_kwargs.features_extractor: social-attention trains, saves and loads (the model's features are the
-    attention's), and its features do not change when the neighbour rows are permuted or an absent row is filled."""
+    """policy_kwargs.features_extractor: social-attention trains (TRPO, whose update differentiates twice), saves and
+    loads, and its features do not change when the neighbour rows are permuted or an absent row is filled."""
     import torch
 
     (tmp_path / "att.yml").write_text(
-        "hyperparams: {n_steps: 64, policy_kwargs: {features_extractor: social-attention}}\nenv: {observation: following}\n"
+        "hyperparams: {n_steps: 64, batch_size: 64, policy_kwargs: {features_extractor: social-attention}}\n"
+        "env: {observation: following}\n"
     )
-    run = train_run(tmp_path, "ppo", "--config", str(tmp_path / "att.yml"), steps=64)
-    from stable_baselines3 import PPO
+    run = train_run(tmp_path, "trpo", "--config", str(tmp_path / "att.yml"), steps=64)  # TRPO: a second derivative
+    from sb3_contrib import TRPO
 
     from agents.extractors import SocialAttention
 
-    extractor = PPO.load(run / "model.zip", device="cpu").policy.features_extractor
+    extractor = TRPO.load(run / "model.zip", device="cpu").policy.features_extractor
     assert isinstance(extractor, SocialAttention) and extractor.ego_rows == 4  # ego + the following obs' 3 rows
     rng = np.random.default_rng(0)
     obs = rng.uniform(-1, 1, size=(3, *extractor._observation_space.shape)).astype(np.float32)
