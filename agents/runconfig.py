@@ -172,6 +172,9 @@ def _check_policy_kwargs(value: Any) -> None:
         raise ConfigError(f"hyperparams.policy_kwargs must be a mapping, got {value!r}")
     _check_log_std_init(value.get("log_std_init"))
     _check_action_mean_init(value.get("action_mean_init"))
+    if value.get("init_from_log_std") is not None:
+        where = "hyperparams.policy_kwargs.init_from_log_std"
+        _check_per_action(where, value["init_from_log_std"], -20.0, 2.0, "[-20, 2] (a log std)")
     extractor = value.get("features_extractor", "flatten")
     if extractor not in EXTRACTORS:
         raise ConfigError(f"hyperparams.policy_kwargs.features_extractor must be one of {EXTRACTORS}, got {extractor!r}")
@@ -407,6 +410,11 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
+        if (self.hyperparams.get("policy_kwargs") or {}).get("init_from_log_std") is not None and self.init_from is None:
+            raise ConfigError(
+                "hyperparams.policy_kwargs.init_from_log_std is the exploration a policy copied by --init-from goes on "
+                "with: it needs --init-from"
+            )
         if self.pretrain is not None:
             self._check_pretrain(algorithm)
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))

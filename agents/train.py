@@ -226,6 +226,7 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
 
             ego_rows = first_neighbour_row(config.env_config())
             kwargs.update(extractors.policy_kwargs(kwargs.pop("features_extractor"), ego_rows))
+        kwargs.pop("init_from_log_std", None)  # the project's key, applied by start_from
         if "action_mean_init" in kwargs:  # the project's key, not SB3's: where the Gaussian's mean starts
             mean_init = [float(v) for v in kwargs.pop("action_mean_init")]
         if isinstance(kwargs.get("log_std_init"), list):  # one log std per action dimension
@@ -308,6 +309,10 @@ def start_from(model: Any, config: RunConfig, venv: Any) -> None:
         model.policy.load_state_dict(trained.policy.state_dict())
     except RuntimeError as exc:  # another net_arch
         raise ConfigError(f"--init-from {given}: its policy does not fit this run's ({one_line(exc, 200)})") from exc
+    log_std = (config.hyperparams.get("policy_kwargs") or {}).get("init_from_log_std")
+    if log_std is not None:  # the copied policy goes on with this exploration instead of its own
+        values = [float(v) for v in log_std] if isinstance(log_std, list) else [float(log_std)] * venv.action_space.shape[0]
+        _start_gaussian(model, type(model), "init_from_log_std", values, lambda policy: policy.log_std)
 
 
 def _prepare_new_run(args: argparse.Namespace) -> tuple[RunConfig, Path]:

@@ -479,6 +479,13 @@ def test_init_from_starts_the_policy_from_a_trained_model_and_refuses_what_does_
     before = PPO.load(source / "model.zip", device="cpu").policy.state_dict()
     after = PPO.load(out / "model.zip", device="cpu").policy.state_dict()
     assert all(torch.equal(before[k], after[k]) for k in before)
+    narrow = _write(tmp_path / "narrow.yml", "hyperparams: {policy_kwargs: {init_from_log_std: [-2.5, -3.0]}}")
+    run("--init-from", str(source), "--config", narrow, "--total-timesteps", "0", "--out", str(tmp_path / "narrow"))
+    copied = PPO.load(tmp_path / "narrow" / "model.zip", device="cpu").policy.state_dict()
+    assert torch.allclose(copied["log_std"], torch.tensor([-2.5, -3.0]))  # the copy goes on with this exploration
+    assert all(torch.equal(before[k], copied[k]) for k in before if k != "log_std")
+    with pytest.raises(ConfigError, match="init_from_log_std .* it needs --init-from"):
+        run("--config", narrow, "--total-timesteps", "128", "--out", str(tmp_path / "refused"))
     for flags, match in (
         (["--algo", "trpo"], "a PPO model, not TRPO"),
         (["--config", _write(tmp_path / "o.yml", "env: {observation: extended}")], "observation 'table1' \\(here 'extended'\\)"),
