@@ -56,10 +56,13 @@ def test_every_shipped_config_resolves_for_its_algorithm(path):
     from agents import runconfig
     from sumo_env.scenarios import load_scenario
 
-    named = yaml.safe_load(path.read_text()).get("algo")  # a config that names its algorithm, else by its file name
+    content = yaml.safe_load(path.read_text())
+    named = content.get("algo")  # a config that names its algorithm, else by its file name
     algo = named or ("ddpg" if "ddpg" in path.stem else "trpo" if "trpo" in path.stem else "ppo")
     backend = "highway" if "highway" in path.stem else "sumo"
-    config = runconfig.build(algo, backend, load_scenario("roundabout"), path)
+    policy = (content.get("hyperparams") or {}).get("policy_kwargs") or {}
+    init_from = "models/roundabout-sumo-trpo-scratch" if "init_from_log_std" in policy else None  # a fine-tune's
+    config = runconfig.build(algo, backend, load_scenario("roundabout"), path, init_from=init_from)
     runconfig.check_hyperparams(algo, config.hyperparams)
 
 
