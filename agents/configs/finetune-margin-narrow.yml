@@ -4,6 +4,8 @@
 # tested deterministic but trained under noise of about +-1 m/s^2 a step, so it learns the caution that noise
 # needs; near-deterministic rollouts let it learn the pace its own deterministic driving allows
 # (docs/lab-notes.md, section 24).
+# Tried 2026-12-22 (200k steps from AR seed 2 and from the rolling start's seed 1): no change at test (DS 0.8633
+# and 0.8635 against their starts' 0.8674 and 0.8644).
 hyperparams:
   n_steps: 2048
   batch_size: 128

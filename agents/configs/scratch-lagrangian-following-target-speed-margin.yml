@@ -2,6 +2,7 @@
 # lane's limit) with the 3 s margin of scratch-lagrangian-following-target-steer-margin.yml in the constraint (an
 # entry under 3 s from a priority vehicle costs an event): the margin cut the events and cost pace
 # (docs/lab-notes.md, section 23); the target speed is meant to give the pace back.
+# Tried 2026-12-22 (seed 0, 400k): no violation in 500 test episodes, but slow (efficiency 0.604), DS 0.8271.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -2,6 +2,7 @@
 # 0.14 of half the limit, about +-1 m/s on a 13.9 m/s lane): with the acceleration recipe's std of 0.37 a target
 # drawn afresh every step asks for up to +-5 m/s^2 (tracked within 0.5 s), and that recipe's drivers approached
 # at 60% of the limit and rode less comfortably than the acceleration's (docs/lab-notes.md, section 24).
+# Tried 2026-12-22 (seed 0, 400k): slower still (efficiency 0.539), DS 0.7891.
 hyperparams:
   n_steps: 2048
   batch_size: 128

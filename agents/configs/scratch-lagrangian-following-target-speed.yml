@@ -4,6 +4,8 @@
 # holds the limit until it brakes for the yield line (docs/lab-notes.md, sections 20 and 23). With an
 # acceleration, holding the limit takes a policy that sends zero exactly once there and anything else drifts the
 # speed; with a target, the limit is one constant action and exploration noise no longer integrates into speed.
+# Tried 2026-12-22 (seed 0, 400k): slower and jerkier (efficiency 0.589, comfort 0.867), 11 violations in 500
+# test episodes, DS 0.8025: the policy approaches at 60% of the limit. Not the recipe.
 hyperparams:
   n_steps: 2048
   batch_size: 128

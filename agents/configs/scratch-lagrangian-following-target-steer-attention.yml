@@ -1,6 +1,8 @@
 # scratch-lagrangian-following-target-steer.yml with the social-attention extractor (Leurent & Mercat, 2019;
 # agents/extractors.py) in place of the flattened observation: one encoder for every neighbour row and the ego's
 # attention over them, so a car is weighed by what it does, not by the nearest-first slot it sits in.
+# Tried 2026-12-22 (seed 0, stopped at 200k; about 4x slower to train than the MLP here): tighter gaps at test
+# (18 violations in 500 episodes), DS 0.8310. Not the recipe.
 hyperparams:
   n_steps: 2048
   batch_size: 128
