@@ -118,6 +118,9 @@ CAR_WIDTH = 1.8
 LOW_TTC = 3.0
 #: Speed tracking is scored while following closely: time headway under this (s).
 CLOSE_HEADWAY = 3.0
+#: A give-way entry taken with a priority vehicle under this (s) from the conflict point counts as a tight gap
+#: (``entry_gaps_under_3s_share``; the violation's rule is ``sumo_env.frame.YIELD_GAP``, 2 s).
+TIGHT_ENTRY_GAP = 3.0
 LANE_CHANGE_JUMP = 0.6  # lane widths
 
 
@@ -195,7 +198,7 @@ def behaviour_scores(episodes: list[EpisodeRecord], samples: list[BehaviourSampl
         "lane_changes_per_episode": float(np.mean([e.behaviour["lane_changes"] for e in episodes])),
         "entry_gap_p5": pct(entry_gaps, 5),
         "entry_gap_median": pct(entry_gaps, 50),
-        "entry_gaps_under_3s_share": float(np.mean(entry_gaps < 3.0)) if len(entry_gaps) else None,
+        "entry_gaps_under_3s_share": float(np.mean(entry_gaps < TIGHT_ENTRY_GAP)) if len(entry_gaps) else None,
         "samples": {
             "headway": headway.round(3).tolist(),
             "ttc": ttc.round(3).tolist(),
