@@ -62,8 +62,8 @@ class EpisodeTask:
         if self.config.autopilot:  # the simulator drove: score the throttle its driving amounts to (comfort)
             applied = np.array([action_map.throttle_for(frame.ego.acceleration), 0.0])
         action = applied
-        if self._commanded is not None:  # a target speed: comfort reads the throttle of the acceleration commanded
-            applied = np.array([action_map.throttle_for(self._commanded), applied[1]])
+        if self._commanded is not None and not self.config.autopilot:  # a target speed: comfort reads the throttle
+            applied = np.array([action_map.throttle_for(self._commanded), applied[1]])  # of the acceleration commanded
         previous = applied if self._previous_action is None else self._previous_action
         change = (abs(applied[0] - previous[0]), abs(applied[1] - previous[1]))
         self._previous_action = applied
