@@ -2,8 +2,8 @@
 # highway recipe's): with the 3 s margin one seed in four never drove (its episodes stood at the entry from the
 # start, docs/lab-notes.md, section 23); a policy that starts by rolling forward meets the exit before the time
 # penalty teaches it to stand.
-# Tried 2026-12-22 (seeds 0-2, 400k steps): every seed drives (the margin alone: 3 of 4), 6.7 [1.3, 13.4] safety
-# events per 1,000 test crossings, DS 0.8658 [0.8598, 0.8709], the margin's driving seeds' figures.
+# Tried 2026-12-22 (seeds 0-3, 400k steps): every seed drives (the margin alone: 3 of 4), 5.5 [1.0, 11.0] safety
+# events per 1,000 test crossings, DS 0.8656 [0.8605, 0.8697], the margin's driving seeds' figures.
 hyperparams:
   n_steps: 2048
   batch_size: 128
