@@ -349,30 +349,28 @@ def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0
     (SB3's public API): the update between the two rollouts is not timed."""
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
-    class RolloutTimer(BaseCallback):
-        """Times each rollout collection; waits at ``start`` before the second (the timed one)."""
+    times: list[float] = []
 
-        def __init__(self) -> None:
-            super().__init__()
-            self.times: list[float] = []
-            self.t0 = 0.0
+    def timed(algorithm: type) -> type:
+        """``algorithm`` with each ``collect_rollouts`` call timed whole (the parallel rollouts run the envs before
+        SB3's rollout callbacks are called, so a callback would time the replay only); waits at ``start`` before
+        the second (the timed one)."""
 
-        def _on_rollout_start(self) -> None:
-            if self.times and start is not None:
-                start.wait()
-            self.t0 = time.perf_counter()
+        class Timed(algorithm):  # type: ignore[misc, valid-type]
+            def collect_rollouts(self, *args: Any, **kwargs: Any) -> bool:
+                if times and start is not None:
+                    start.wait()
+                t0 = time.perf_counter()
+                result = super().collect_rollouts(*args, **kwargs)
+                times.append(time.perf_counter() - t0)
+                return result
 
-        def _on_rollout_end(self) -> None:
-            self.times.append(time.perf_counter() - self.t0)
-
-        def _on_step(self) -> bool:
-            return True
+        return Timed
 
     torch.set_num_threads(1)
     if kind == "1_env":
@@ -383,10 +381,9 @@ def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0
     try:
         venv.seed(seed)
         n_steps = steps // venv.num_envs
-        model = cls("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
-        timer = RolloutTimer()
-        model.learn(2 * n_steps * venv.num_envs, callback=timer)  # a warm-up rollout, then the timed one
-        return n_steps * venv.num_envs / timer.times[1]
+        model = timed(cls)("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
+        model.learn(2 * n_steps * venv.num_envs)  # a warm-up rollout, then the timed one
+        return n_steps * venv.num_envs / times[1]
     finally:
         venv.close()
 
