@@ -345,8 +345,9 @@ def bench_ceiling(scenario: str, steps: int, repeats: int) -> dict[str, float]:
 def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0, start: Any = None) -> float:
     """Env steps per second of one timed PPO rollout collection (after a warm-up one) of ``kind``:
     "1_env" (DummyVecEnv, env pinned by ``rank`` when in a worker process), "2_lockstep" or
-    "2_parallel" (HybridVecEnv). ``start``: a barrier passed after the warm-up. Through ``learn`` and a callback
-    (SB3's public API): the update between the two rollouts is not timed."""
+    "2_parallel" (HybridVecEnv). ``start``: a barrier passed after the warm-up. Through ``learn``, with the
+    algorithm's ``collect_rollouts`` timed whole (the parallel rollouts run the envs before SB3's rollout callbacks
+    are called, so a callback would time the replay only): the update between the two rollouts is not timed."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv
@@ -354,34 +355,27 @@ def _collect_rate(kind: str, scenario: str, steps: int, seed: int, rank: int = 0
     from agents.envs import env_factory
     from agents.vecenv import HybridVecEnv, with_parallel_rollouts
 
-    times: list[float] = []
-
-    def timed(algorithm: type) -> type:
-        """``algorithm`` with each ``collect_rollouts`` call timed whole (the parallel rollouts run the envs before
-        SB3's rollout callbacks are called, so a callback would time the replay only); waits at ``start`` before
-        the second (the timed one)."""
-
-        class Timed(algorithm):  # type: ignore[misc, valid-type]
-            def collect_rollouts(self, *args: Any, **kwargs: Any) -> bool:
-                if times and start is not None:
-                    start.wait()
-                t0 = time.perf_counter()
-                result = super().collect_rollouts(*args, **kwargs)
-                times.append(time.perf_counter() - t0)
-                return result
-
-        return Timed
-
     torch.set_num_threads(1)
     if kind == "1_env":
         cls, venv = PPO, DummyVecEnv([env_factory("sumo", scenario, {}, rank=rank)])
     else:
         cls = with_parallel_rollouts(PPO) if kind == "2_parallel" else PPO
         venv = HybridVecEnv([env_factory("sumo", scenario, {}, rank=i) for i in range(2)])
+    times: list[float] = []
+
+    class Timed(cls):  # type: ignore[misc, valid-type]
+        def collect_rollouts(self, *args: Any, **kwargs: Any) -> bool:
+            if times and start is not None:  # the second rollout is the timed one
+                start.wait()
+            t0 = time.perf_counter()
+            result = super().collect_rollouts(*args, **kwargs)
+            times.append(time.perf_counter() - t0)
+            return result
+
     try:
         venv.seed(seed)
         n_steps = steps // venv.num_envs
-        model = timed(cls)("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
+        model = Timed("MlpPolicy", venv, n_steps=n_steps, policy_kwargs={"net_arch": [64, 64]}, seed=seed, device="cpu")
         model.learn(2 * n_steps * venv.num_envs)  # a warm-up rollout, then the timed one
         return n_steps * venv.num_envs / times[1]
     finally:
