@@ -24,6 +24,11 @@ space):
   ``(target - speed) / max(control_period, 0.5 s)`` within ``[-MAX_BRAKE, MAX_ACCEL]``, as the scripted drivers
   track their desired speed (:func:`target_speed_command`): driving at the limit is a constant action, and
   exploration noise is a noisy target instead of a noisy acceleration integrated into the speed.
+* With ``throttle_mode="target-ahead"`` the target is the same share of the speed the road allows *now, looking
+  ahead*: the lane's limit, or less where the next lane's limit is lower, so that braking at
+  :data:`AHEAD_DECEL` reaches it where the lane ends (:func:`limit_speed`, what the map-limit driver drives at;
+  the road signs and the lane's length, none of it privileged). ``+1`` then slows smoothly ahead of a slower
+  junction instead of braking hard on its first metre, as ``"target"``'s +1 must.
 
 An action that is not finite is refused (:class:`~sumo_env.errors.ActionError`);
 finite values outside [-1, 1] are clipped, as SB3 policies' Gaussian samples are.
@@ -44,6 +49,9 @@ MAX_ACCEL = 3.0
 MAX_BRAKE = 6.0
 #: Lateral speed at |steering| = 1 (m/s).
 MAX_LATERAL_SPEED = 1.5
+#: Deceleration (m/s^2) that ``throttle_mode="target-ahead"`` plans with to reach a lower limit where the lane ends
+#: (the scripted limit drivers' comfortable braking).
+AHEAD_DECEL = 2.0
 #: Time constant (s) of the move towards a target offset (``steering_mode="offset"``): the scripted drivers'
 #: centering time.
 OFFSET_TIME = 1.0
@@ -108,6 +116,14 @@ def target_speed_command(
     current = speed if math.isfinite(speed) else 0.0
     acceleration = min(MAX_ACCEL, max(-MAX_BRAKE, (target - current) / max(control_period, 0.5)))
     return Command(acceleration=acceleration, lateral_speed=command.lateral_speed, steering=command.steering)
+
+
+def limit_speed(speed_limit: float, next_speed_limit: float, lane_end_distance: float, decel: float) -> float:
+    """The speed to drive now: the lane's limit, or less, so that braking at ``decel`` m/s^2 reaches the next lane's
+    (lower) limit where the lane ends (2 m before it)."""
+    ahead = next_speed_limit or speed_limit
+    reach = math.sqrt(ahead * ahead + 2.0 * decel * max(0.0, lane_end_distance - 2.0))
+    return min(speed_limit, reach)
 
 
 def throttle_for(acceleration: float) -> float:

@@ -35,7 +35,7 @@ SUMO_INTERFACES = ("auto", "libsumo", "traci")
 #: privileged (marked in every table), and ``evaluate`` / ``train`` refuse them unless told ``--privileged``.
 PRIVILEGED_OPTIONS = {"sumo_safety": False, "autopilot": False}
 STEERING_MODES = ("lateral", "offset", "angle")
-THROTTLE_MODES = ("acceleration", "target")
+THROTTLE_MODES = ("acceleration", "target", "target-ahead")
 
 
 @dataclass(frozen=True)
@@ -154,7 +154,9 @@ class EnvConfig:
     """"acceleration": throttle is an acceleration (+1 = MAX_ACCEL, -1 = MAX_BRAKE; the paper's, the default);
     "target": throttle is a target speed as a share of the ego's lane's limit (-1 = standing, +1 = the limit),
     tracked as the scripted drivers track theirs (both backends; for learned drivers: the scripted ones, the safety
-    layer and the imitation teachers use accelerations). The comfort terms then read the throttle of the
+    layer and the imitation teachers use accelerations); "target-ahead": the same share of the speed the road allows
+    looking ahead (the lane's limit, lower where braking at 2 m/s^2 must reach a slower next lane's limit by the
+    lane's end: what the map-limit driver drives at). The comfort terms then read the throttle of the
     acceleration commanded, not the target's change (sumo_env.action)."""
     render_size: int = 600
     """Width and height (pixels) of render_mode="rgb_array" frames."""
@@ -177,6 +179,10 @@ class EnvConfig:
             raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
         if self.sumo_interface not in SUMO_INTERFACES:
             raise ConfigError(f"sumo_interface must be one of {SUMO_INTERFACES}, got {self.sumo_interface!r}")
+        if self.steering_mode not in STEERING_MODES:
+            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
+        if self.throttle_mode not in THROTTLE_MODES:
+            raise ConfigError(f"throttle_mode must be one of {THROTTLE_MODES}, got {self.throttle_mode!r}")
         self._check_backend_options()
         if self.sumo_gui and self.sumo_interface != "traci":
             raise ConfigError("sumo_gui=True needs sumo_interface='traci' (sumo-gui is unreliable through libsumo)")
@@ -205,10 +211,6 @@ class EnvConfig:
 
     def _check_backend_options(self) -> None:
         """Options that only one backend understands are refused on the other, naming both."""
-        if self.steering_mode not in STEERING_MODES:
-            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
-        if self.throttle_mode not in THROTTLE_MODES:
-            raise ConfigError(f"throttle_mode must be one of {THROTTLE_MODES}, got {self.throttle_mode!r}")
         from sumo_env.backends import REGISTRY
 
         for owner in REGISTRY.values():

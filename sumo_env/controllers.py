@@ -36,7 +36,6 @@ be expected to match by imitation alone.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -45,6 +44,7 @@ from sumo_env import action as action_map
 from sumo_env import backends
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
+from sumo_env.action import limit_speed
 from sumo_env.observation import first_neighbour_row, has_context_row
 
 VEHICLE_LENGTH = 5.0
@@ -147,14 +147,6 @@ class SpeedLimitDriver(LaneFollower):
             ego = frame.ego
             self.target_speed = limit_speed(ego.speed_limit, ego.next_speed_limit, ego.lane_end_distance, self.COMFORT_DECEL)
         return super().desired_speed(obs)
-
-
-def limit_speed(speed_limit: float, next_speed_limit: float, lane_end_distance: float, decel: float) -> float:
-    """The speed to drive now: the lane's limit, or less, so that braking at ``decel`` m/s^2 reaches the next lane's
-    (lower) limit where the lane ends (2 m before it)."""
-    ahead = next_speed_limit or speed_limit
-    reach = math.sqrt(ahead * ahead + 2.0 * decel * max(0.0, lane_end_distance - 2.0))
-    return min(speed_limit, reach)
 
 
 class MapLimitDriver(LaneFollower):

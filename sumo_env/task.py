@@ -6,6 +6,7 @@ automated vehicles (:mod:`sumo_env.multi`) runs one per slot, so both score a st
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -25,7 +26,7 @@ class EpisodeTask:
         self.max_time = max_time
         self._previous_action: np.ndarray | None = None
         self._frame: Frame | None = None
-        self._commanded: float | None = None  # the acceleration of the last command (throttle_mode="target")
+        self._commanded: float | None = None  # the acceleration of the last command (a target throttle_mode)
 
     @property
     def running(self) -> bool:
@@ -42,16 +43,20 @@ class EpisodeTask:
     def command(self, applied: np.ndarray) -> action_map.Command:
         """The physical command of the (validated) action ``applied`` in the episode's state: in
         ``steering_mode="offset"`` the steering is a target offset from the lane the ego is on now; in
-        ``throttle_mode="target"`` the throttle a target speed, a share of that lane's limit."""
+        ``throttle_mode="target"`` the throttle a target speed, a share of that lane's limit (``"target-ahead"``: of
+        the speed the road allows looking ahead to the next lane's limit)."""
         config, frame = self.config, self._frame
         if config.steering_mode == "offset" and frame is not None:
             command = action_map.offset_command(applied, frame.ego.lane_offset, frame.ego.lane_width)
         else:
             command = action_map.to_command(applied)
-        if config.throttle_mode == "target" and frame is not None:
+        if config.throttle_mode != "acceleration" and frame is not None:
             ego = frame.ego
+            limit = ego.speed_limit
+            if config.throttle_mode == "target-ahead" and math.isfinite(limit) and limit > 0:
+                limit = action_map.limit_speed(limit, ego.next_speed_limit, ego.lane_end_distance, action_map.AHEAD_DECEL)
             command = action_map.target_speed_command(
-                command, float(applied[0]), ego.speed, ego.speed_limit, config.max_speed, config.control_period
+                command, float(applied[0]), ego.speed, limit, config.max_speed, config.control_period
             )
             self._commanded = command.acceleration
         return command

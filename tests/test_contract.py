@@ -216,3 +216,25 @@ def test_sumo_steps_bare_until_the_ego_leaves():
             env.step(np.zeros(2, dtype=np.float32))
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_a_target_ahead_throttle_of_one_slows_ahead_of_a_slower_lane(backend):
+    """``target-ahead``'s +1 is the limit driver's pace: the ego never runs far over the limit of the lane it enters,
+    where ``target``'s +1 (the current lane's limit) carries the approach speed into the junction."""
+    overshoot = {}
+    for mode in ("target", "target-ahead"):
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode=mode)
+        try:
+            env.reset(seed=3)
+            worst = 0.0
+            for _ in range(60):
+                _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+                if terminated or truncated:
+                    break
+                worst = max(worst, info["speed"] - info["speed_limit"])
+            overshoot[mode] = worst
+        finally:
+            env.close()
+    assert overshoot["target-ahead"] < 1.5
+    assert overshoot["target"] > overshoot["target-ahead"] + 1.0

@@ -74,6 +74,18 @@ def test_a_target_speed_throttle_is_a_share_of_the_lanes_limit_tracked_within_th
         EnvConfig(scenario="tiny", throttle_mode="speed")
 
 
+def test_the_look_ahead_limit_brakes_to_the_next_lanes_limit_by_the_lanes_end():
+    assert action.limit_speed(13.9, 7.2, 200.0, 2.0) == 13.9  # far from the end: the lane's limit
+    # 20 m + 2 m from the end: v^2 = 7.2^2 + 2 * 2 * 20
+    assert action.limit_speed(13.9, 7.2, 22.0, 2.0) == pytest.approx(math.sqrt(7.2**2 + 80.0))
+    assert action.limit_speed(13.9, 7.2, 1.0, 2.0) == pytest.approx(7.2)  # at the end: the next limit
+    assert action.limit_speed(8.3, 13.9, 5.0, 2.0) == 8.3  # a faster next lane: the lane's own limit
+    assert action.limit_speed(8.3, 0.0, 5.0, 2.0) == 8.3  # no next lane known
+    assert action.limit_speed(8.3, 7.2, math.inf, 2.0) == 8.3
+    with pytest.raises(ConfigError, match="throttle_mode must be one of"):
+        EnvConfig(scenario="tiny", throttle_mode="target_ahead")
+
+
 def test_default_observation_scales_are_150_m_and_20_m_per_s():
     config = EnvConfig(neighbours=1, scenario="tiny")
     assert (config.position_scale, config.speed_scale, config.neighbours, config.sensing_radius) == (150.0, 20.0, 1, 60.0)
