@@ -42,9 +42,9 @@ import numpy as np
 
 from sumo_env import action as action_map
 from sumo_env import backends
+from sumo_env.action import limit_speed
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError
-from sumo_env.action import limit_speed
 from sumo_env.observation import first_neighbour_row, has_context_row
 
 VEHICLE_LENGTH = 5.0
