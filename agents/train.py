@@ -274,6 +274,7 @@ MEANING_OPTIONS = (
     "control_period",
     "steering_mode",
     "throttle_mode",
+    "target_speed_time",
 )
 
 

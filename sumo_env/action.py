@@ -21,7 +21,8 @@ space):
 * With ``throttle_mode="target"`` (both backends) ``throttle`` is instead a *target speed* as a share of the
   limit of the ego's lane: ``-1`` = standing, ``+1`` = the limit (the road sign's, none of it privileged; the
   ego's ``max_speed`` where the lane has none above it). The ego accelerates towards it at
-  ``(target - speed) / max(control_period, 0.5 s)`` within ``[-MAX_BRAKE, MAX_ACCEL]``, as the scripted drivers
+  ``(target - speed) / max(control_period, T)`` (``T = env.target_speed_time``, 0.5 s by default) within
+  ``[-MAX_BRAKE, MAX_ACCEL]``, as the scripted drivers
   track their desired speed (:func:`target_speed_command`): driving at the limit is a constant action, and
   exploration noise is a noisy target instead of a noisy acceleration integrated into the speed.
 * With ``throttle_mode="target-ahead"`` the target is the same share of the speed the road allows *now, looking
@@ -106,15 +107,22 @@ def offset_command(action: np.ndarray, lane_offset: float, lane_width: float) ->
 
 
 def target_speed_command(
-    command: Command, throttle: float, speed: float, speed_limit: float, max_speed: float, control_period: float
+    command: Command,
+    throttle: float,
+    speed: float,
+    speed_limit: float,
+    max_speed: float,
+    control_period: float,
+    time_constant: float = 0.5,
 ) -> Command:
     """``command`` with its acceleration replaced, in ``throttle_mode="target"``: ``throttle`` (validated, in [-1, 1])
     is the target speed as a share of ``speed_limit`` (m/s; ``max_speed`` caps it and stands in for a missing one),
-    tracked from ``speed`` with the time constant ``max(control_period, 0.5)`` s within the acceleration limits."""
+    tracked from ``speed`` with the time constant ``max(control_period, time_constant)`` s within the acceleration
+    limits (``env.target_speed_time``)."""
     limit = speed_limit if math.isfinite(speed_limit) and speed_limit > 0 else max_speed
     target = 0.5 * (throttle + 1.0) * min(limit, max_speed)
     current = speed if math.isfinite(speed) else 0.0
-    acceleration = min(MAX_ACCEL, max(-MAX_BRAKE, (target - current) / max(control_period, 0.5)))
+    acceleration = min(MAX_ACCEL, max(-MAX_BRAKE, (target - current) / max(control_period, time_constant)))
     return Command(acceleration=acceleration, lateral_speed=command.lateral_speed, steering=command.steering)
 
 

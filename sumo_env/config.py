@@ -158,6 +158,11 @@ class EnvConfig:
     looking ahead (the lane's limit, lower where braking at 2 m/s^2 must reach a slower next lane's limit by the
     lane's end: what the map-limit driver drives at). The comfort terms then read the throttle of the
     acceleration commanded, not the target's change (sumo_env.action)."""
+    target_speed_time: float = 0.5
+    """Time constant (s) of the tracking of a target throttle_mode's target speed: the ego accelerates at
+    (target - speed) / max(control_period, target_speed_time) within the acceleration limits. A longer one is a
+    smoother ride for the same targets (a change of the target moves the acceleration less) and a slower
+    approach to them; in (0, 10]."""
     render_size: int = 600
     """Width and height (pixels) of render_mode="rgb_array" frames."""
     render_view_radius: float = 60.0
@@ -179,10 +184,7 @@ class EnvConfig:
             raise ConfigError(f"coordinates must be one of {COORDINATES}, got {self.coordinates!r}")
         if self.sumo_interface not in SUMO_INTERFACES:
             raise ConfigError(f"sumo_interface must be one of {SUMO_INTERFACES}, got {self.sumo_interface!r}")
-        if self.steering_mode not in STEERING_MODES:
-            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
-        if self.throttle_mode not in THROTTLE_MODES:
-            raise ConfigError(f"throttle_mode must be one of {THROTTLE_MODES}, got {self.throttle_mode!r}")
+        self._check_action_options()
         self._check_backend_options()
         if self.sumo_gui and self.sumo_interface != "traci":
             raise ConfigError("sumo_gui=True needs sumo_interface='traci' (sumo-gui is unreliable through libsumo)")
@@ -208,6 +210,15 @@ class EnvConfig:
         for name in ("sensing_radius", "position_scale", "speed_scale", "max_speed", "render_view_radius"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"{name} must be > 0, got {getattr(self, name)}")
+
+    def _check_action_options(self) -> None:
+        """What the action means: the steering and throttle modes, the target speed's tracking time."""
+        if self.steering_mode not in STEERING_MODES:
+            raise ConfigError(f"steering_mode must be one of {STEERING_MODES}, got {self.steering_mode!r}")
+        if self.throttle_mode not in THROTTLE_MODES:
+            raise ConfigError(f"throttle_mode must be one of {THROTTLE_MODES}, got {self.throttle_mode!r}")
+        if not 0 < self.target_speed_time <= 10:
+            raise ConfigError(f"target_speed_time must be in (0, 10] s, got {self.target_speed_time}")
 
     def _check_backend_options(self) -> None:
         """Options that only one backend understands are refused on the other, naming both."""

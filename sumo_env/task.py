@@ -56,7 +56,13 @@ class EpisodeTask:
             if config.throttle_mode == "target-ahead" and math.isfinite(limit) and limit > 0:
                 limit = action_map.limit_speed(limit, ego.next_speed_limit, ego.lane_end_distance, action_map.AHEAD_DECEL)
             command = action_map.target_speed_command(
-                command, float(applied[0]), ego.speed, limit, config.max_speed, config.control_period
+                command,
+                float(applied[0]),
+                ego.speed,
+                limit,
+                config.max_speed,
+                config.control_period,
+                config.target_speed_time,
             )
             self._commanded = command.acceleration
         return command

@@ -86,6 +86,31 @@ def test_the_look_ahead_limit_brakes_to_the_next_lanes_limit_by_the_lanes_end():
         EnvConfig(scenario="tiny", throttle_mode="target_ahead")
 
 
+def test_a_longer_target_speed_time_tracks_the_target_more_gently():
+    from fakes import SPEED_LIMIT
+
+    base = action.to_command(np.array([0.0, 0.0]))
+    # from 8 m/s to a 9 m/s target: 1 m/s in 0.5 s by default, in 2 s with a 2 s time constant
+    assert action.target_speed_command(base, 0.8, 8.0, 10.0, 20.0, 0.5).acceleration == pytest.approx(2.0)
+    assert action.target_speed_command(base, 0.8, 8.0, 10.0, 20.0, 0.5, 2.0).acceleration == pytest.approx(0.5)
+    # a far target still gets the full acceleration and the full brake
+    assert action.target_speed_command(base, 1.0, 0.0, 10.0, 20.0, 0.5, 2.0).acceleration == pytest.approx(3.0)
+    assert action.target_speed_command(base, -1.0, 13.0, 10.0, 20.0, 0.5, 2.0).acceleration == pytest.approx(-6.0)
+    # through the env: the same target, half the step's acceleration at twice the time constant
+    speeds = {}
+    for time in (0.5, 1.0):
+        env = DrivingEnv(
+            backend=FakeBackend(start_speed=SPEED_LIMIT, leader_gap=None), throttle_mode="target", target_speed_time=time
+        )
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(np.array([0.8, 0.0], dtype=np.float32))  # the target: 0.9 x the limit
+        speeds[time] = info["speed"]
+    assert SPEED_LIMIT - speeds[1.0] == pytest.approx(0.5 * (SPEED_LIMIT - speeds[0.5]))
+    for bad in (0.0, -1.0, 11.0):
+        with pytest.raises(ConfigError, match=r"target_speed_time must be in \(0, 10\]"):
+            EnvConfig(scenario="tiny", throttle_mode="target", target_speed_time=bad)
+
+
 def test_default_observation_scales_are_150_m_and_20_m_per_s():
     config = EnvConfig(neighbours=1, scenario="tiny")
     assert (config.position_scale, config.speed_scale, config.neighbours, config.sensing_radius) == (150.0, 20.0, 1, 60.0)
