@@ -30,6 +30,9 @@ space):
   :data:`AHEAD_DECEL` reaches it where the lane ends (:func:`limit_speed`, what the map-limit driver drives at;
   the road signs and the lane's length, none of it privileged). ``+1`` then slows smoothly ahead of a slower
   junction instead of braking hard on its first metre, as ``"target"``'s +1 must.
+* With ``throttle_mode="acceleration-capped"`` ``throttle`` is the acceleration, as by default, capped at the one
+  ``"target-ahead"``'s +1 asks for: the ego never drives past the speed the road allows looking ahead (a speed
+  assistant; where that speed falls below the ego's, the cap brakes).
 
 An action that is not finite is refused (:class:`~sumo_env.errors.ActionError`);
 finite values outside [-1, 1] are clipped, as SB3 policies' Gaussian samples are.

@@ -35,7 +35,7 @@ SUMO_INTERFACES = ("auto", "libsumo", "traci")
 #: privileged (marked in every table), and ``evaluate`` / ``train`` refuse them unless told ``--privileged``.
 PRIVILEGED_OPTIONS = {"sumo_safety": False, "autopilot": False}
 STEERING_MODES = ("lateral", "offset", "angle")
-THROTTLE_MODES = ("acceleration", "target", "target-ahead")
+THROTTLE_MODES = ("acceleration", "target", "target-ahead", "acceleration-capped")
 
 
 @dataclass(frozen=True)
@@ -156,8 +156,10 @@ class EnvConfig:
     tracked as the scripted drivers track theirs (both backends; for learned drivers: the scripted ones, the safety
     layer and the imitation teachers use accelerations); "target-ahead": the same share of the speed the road allows
     looking ahead (the lane's limit, lower where braking at 2 m/s^2 must reach a slower next lane's limit by the
-    lane's end: what the map-limit driver drives at). The comfort terms then read the throttle of the
-    acceleration commanded, not the target's change (sumo_env.action)."""
+    lane's end: what the map-limit driver drives at); "acceleration-capped": the throttle is an acceleration, as in
+    "acceleration", capped where it would take the ego past that look-ahead speed (the acceleration "target-ahead"'s
+    +1 asks for: a speed assistant, which also brakes towards a slower lane ahead). The comfort terms then read
+    the throttle of the acceleration commanded, not the target's change (sumo_env.action)."""
     target_speed_time: float = 0.5
     """Time constant (s) of the tracking of a target throttle_mode's target speed: the ego accelerates at
     (target - speed) / max(control_period, target_speed_time) within the acceleration limits. A longer one is a

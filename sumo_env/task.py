@@ -44,7 +44,8 @@ class EpisodeTask:
         """The physical command of the (validated) action ``applied`` in the episode's state: in
         ``steering_mode="offset"`` the steering is a target offset from the lane the ego is on now; in
         ``throttle_mode="target"`` the throttle a target speed, a share of that lane's limit (``"target-ahead"``: of
-        the speed the road allows looking ahead to the next lane's limit)."""
+        the speed the road allows looking ahead to the next lane's limit); in ``"acceleration-capped"`` an
+        acceleration that never takes the ego past the look-ahead speed (what ``"target-ahead"``'s +1 tracks)."""
         config, frame = self.config, self._frame
         if config.steering_mode == "offset" and frame is not None:
             command = action_map.offset_command(applied, frame.ego.lane_offset, frame.ego.lane_width)
@@ -53,17 +54,25 @@ class EpisodeTask:
         if config.throttle_mode != "acceleration" and frame is not None:
             ego = frame.ego
             limit = ego.speed_limit
-            if config.throttle_mode == "target-ahead" and math.isfinite(limit) and limit > 0:
+            if config.throttle_mode != "target" and math.isfinite(limit) and limit > 0:  # looking ahead
                 limit = action_map.limit_speed(limit, ego.next_speed_limit, ego.lane_end_distance, action_map.AHEAD_DECEL)
-            command = action_map.target_speed_command(
+            capped = config.throttle_mode == "acceleration-capped"
+            target = action_map.target_speed_command(
                 command,
-                float(applied[0]),
+                1.0 if capped else float(applied[0]),
                 ego.speed,
                 limit,
                 config.max_speed,
                 config.control_period,
                 config.target_speed_time,
             )
+            if capped:  # the policy's acceleration, never past the speed the road allows looking ahead
+                target = action_map.Command(
+                    acceleration=min(command.acceleration, target.acceleration),
+                    lateral_speed=command.lateral_speed,
+                    steering=command.steering,
+                )
+            command = target
             self._commanded = command.acceleration
         return command
 

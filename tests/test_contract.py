@@ -238,3 +238,25 @@ def test_a_target_ahead_throttle_of_one_slows_ahead_of_a_slower_lane(backend):
             env.close()
     assert overshoot["target-ahead"] < 1.5
     assert overshoot["target"] > overshoot["target-ahead"] + 1.0
+
+
+@pytest.mark.parametrize("backend", ["sumo", "highway"])
+def test_a_capped_acceleration_of_one_never_runs_past_the_look_ahead_speed(backend):
+    """``acceleration-capped``: full throttle, which in ``acceleration`` mode runs over every limit, drives as
+    ``target-ahead``'s +1 does (the same look-ahead speed, reached within the acceleration limits)."""
+    overshoot = {}
+    for mode in ("acceleration", "acceleration-capped", "target-ahead"):
+        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode=mode)
+        try:
+            env.reset(seed=3)
+            worst = 0.0
+            for _ in range(60):
+                _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+                if terminated or truncated:
+                    break
+                worst = max(worst, info["speed"] - info["speed_limit"])
+            overshoot[mode] = worst
+        finally:
+            env.close()
+    assert overshoot["acceleration-capped"] == pytest.approx(overshoot["target-ahead"], abs=0.2)
+    assert overshoot["acceleration"] > overshoot["acceleration-capped"] + 3.0

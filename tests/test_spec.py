@@ -86,6 +86,24 @@ def test_the_look_ahead_limit_brakes_to_the_next_lanes_limit_by_the_lanes_end():
         EnvConfig(scenario="tiny", throttle_mode="target_ahead")
 
 
+def test_a_capped_acceleration_is_the_policys_below_the_look_ahead_speed_and_capped_at_it():
+    from fakes import SPEED_LIMIT
+
+    from sumo_env.reward import comfort_reward
+
+    env = DrivingEnv(backend=FakeBackend(start_speed=SPEED_LIMIT - 1.0, leader_gap=None), throttle_mode="acceleration-capped")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([0.2, 0.0], dtype=np.float32))  # 0.6 m/s^2 for 0.5 s: under the cap
+    assert info["speed"] == pytest.approx(SPEED_LIMIT - 0.7)
+    _, _, _, _, info = env.step(np.array([1.0, 0.0], dtype=np.float32))  # 3 m/s^2 would pass the limit: 1.4 reach it
+    assert info["speed"] == pytest.approx(SPEED_LIMIT)
+    assert info["rewards"]["comfort"] == pytest.approx(comfort_reward(1.4 / 3.0 - 0.2, 0.0))  # the throttle commanded
+    _, _, _, _, info = env.step(np.array([1.0, 0.0], dtype=np.float32))  # at the limit, +1 holds it
+    assert info["speed"] == pytest.approx(SPEED_LIMIT)
+    _, _, _, _, info = env.step(np.array([-0.5, 0.0], dtype=np.float32))  # braking is the policy's own
+    assert info["speed"] == pytest.approx(SPEED_LIMIT - 1.5)
+
+
 def test_a_longer_target_speed_time_tracks_the_target_more_gently():
     from fakes import SPEED_LIMIT
 
@@ -98,13 +116,13 @@ def test_a_longer_target_speed_time_tracks_the_target_more_gently():
     assert action.target_speed_command(base, -1.0, 13.0, 10.0, 20.0, 0.5, 2.0).acceleration == pytest.approx(-6.0)
     # through the env: the same target, half the step's acceleration at twice the time constant
     speeds = {}
-    for time in (0.5, 1.0):
+    for tracking in (0.5, 1.0):
         env = DrivingEnv(
-            backend=FakeBackend(start_speed=SPEED_LIMIT, leader_gap=None), throttle_mode="target", target_speed_time=time
+            backend=FakeBackend(start_speed=SPEED_LIMIT, leader_gap=None), throttle_mode="target", target_speed_time=tracking
         )
         env.reset(seed=0)
         _, _, _, _, info = env.step(np.array([0.8, 0.0], dtype=np.float32))  # the target: 0.9 x the limit
-        speeds[time] = info["speed"]
+        speeds[tracking] = info["speed"]
     assert SPEED_LIMIT - speeds[1.0] == pytest.approx(0.5 * (SPEED_LIMIT - speeds[0.5]))
     for bad in (0.0, -1.0, 11.0):
         with pytest.raises(ConfigError, match=r"target_speed_time must be in \(0, 10\]"):

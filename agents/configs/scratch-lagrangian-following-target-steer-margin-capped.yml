@@ -1,0 +1,28 @@
+# scratch-lagrangian-following-target-steer-margin-push.yml with the acceleration capped at the speed the road
+# allows looking ahead (env.throttle_mode: acceleration-capped, a speed assistant). The acceleration drivers of
+# that recipe ride as smoothly as map-limit (comfort 0.94-0.95) but run over the ring's limits: the shipped TRPO
+# from scratch is above its lane's limit on 20% of its steps, where eq. 5 pays less than 1 (its efficiency 0.732
+# would be 0.756 capped, 20 test episodes); a target speed that looks ahead removed the speeding and cost comfort
+# (0.85-0.86: a target's change moves the acceleration 2.3-4.6x as much; docs/lab-notes.md, section 25). Here the
+# throttle stays an acceleration and only the speeding is taken away.
+hyperparams:
+  n_steps: 2048
+  batch_size: 128
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: [-1.0, -3.0]
+    action_mean_init: [0.15, 0.0]
+env:
+  observation: following
+  steering_mode: offset
+  throttle_mode: acceleration-capped
+  reward:
+    collision: -100.0
+    progress: 20.0
+lagrangian:
+  cost_limit: 0.01
+  multiplier_init: 0.5
+  multiplier_lr: 0.1
+  cost_scale: 100.0
+  max_multiplier: 3.0
+  yield_gap: 3.0
