@@ -4,6 +4,8 @@
 # within 0.5 s; measured: 2.7), and eq. 8 reads the commanded acceleration: the target-ahead drivers' deterministic outputs moved
 # 0.19 a step and tested at comfort 0.86 (map-limit 0.94), while at 0.1 a step the whole jitter cost them about
 # 0.5 of reward an episode against the progress shaping's 20 (docs/lab-notes.md, section 25).
+# Tried 2026-12-22 (seeds 0-1, 400k steps): seed 0 lengthened its episodes (152 steps, 56% training success at the
+# end), seed 1 drove at 6.5 m/s with BA's comfort (0.858), DS 0.8115. Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -6,6 +6,8 @@
 # comfort 0.86 against 0.94-0.95; a comfort term ten times heavier did not change it (docs/lab-notes.md,
 # section 25). At 1 s the same output moves the acceleration half as much; a far target still gets the full
 # acceleration and the full brake, and the speed lags a braking target by about 2 m/s (2 m/s^2 x 1 s).
+# Tried 2026-12-22 (seeds 0-1, 400k steps): comfort 0.907-0.913; seed 0 slower (efficiency 0.628), seed 1 took
+# tighter gaps (15 violations in 500 episodes); DS 0.8267 [0.8074, 0.8410]. Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -4,6 +4,9 @@
 # lanes where map-limit holds 12-13 (docs/lab-notes.md, section 20); with the plain target speed (+1 = the lane's
 # own limit) a policy at +1 brakes at 6 m/s^2 on the junction's first metre and learned to approach slower still
 # (section 24). Here +1 is the limit driver's pace, and the rolling start is the mean target at 75% of it.
+# Tried 2026-12-22 (seeds 0-2, 400k steps): the speeding gone (2% of steps over the limit, the shipped acceleration
+# model's 20%), comfort 0.85-0.86 (a target's jitter moves the acceleration more), DS 0.8535 [0.8383, 0.8701];
+# seed 0 the fastest driver measured (efficiency 0.744) at 0.8705, seeds 1-2 0.8490, 0.8411. Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128

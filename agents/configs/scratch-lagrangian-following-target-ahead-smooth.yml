@@ -8,6 +8,8 @@
 # within 0.5 s; measured: 2.7), and eq. 8 reads the commanded acceleration: the target-ahead drivers' deterministic outputs moved
 # 0.19 a step and tested at comfort 0.86 (map-limit 0.94), while at 0.1 a step the whole jitter cost them about
 # 0.5 of reward an episode against the progress shaping's 20 (docs/lab-notes.md, section 25).
+# Tried 2026-12-22 (seed 0, 400k steps): smoother (comfort 0.894) and slower (6.0 m/s, efficiency 0.522), DS
+# 0.8018. Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128
