@@ -161,8 +161,9 @@ class EnvConfig:
     +1 asks for: a speed assistant, which also brakes towards a slower lane ahead). The comfort terms then read
     the throttle of the acceleration commanded, not the target's change (sumo_env.action)."""
     target_speed_time: float = 0.5
-    """Time constant (s) of the tracking of a target throttle_mode's target speed: the ego accelerates at
-    (target - speed) / max(control_period, target_speed_time) within the acceleration limits. A longer one is a
+    """Time constant (s) of the tracking of a target throttle_mode's target speed (and of "acceleration-capped"'s
+    approach to its cap): the ego accelerates at (target - speed) / max(control_period, target_speed_time) within
+    the acceleration limits. A longer one is a
     smoother ride for the same targets (a change of the target moves the acceleration less) and a slower
     approach to them; in (0, 10]."""
     render_size: int = 600
