@@ -5,6 +5,9 @@
 # would be 0.756 capped, 20 test episodes); a target speed that looks ahead removed the speeding and cost comfort
 # (0.85-0.86: a target's change moves the acceleration 2.3-4.6x as much; docs/lab-notes.md, section 25). Here the
 # throttle stays an acceleration and only the speeding is taken away.
+# Tried 2026-12-22 (TRPO, seeds 0-3, 400k steps): DS 0.8690 [0.8588, 0.8762], 7.0 [1.0, 17.0] safety events per
+# 1,000 test crossings, P(improvement) over map-limit 0.487 [0.447, 0.526]; fresh family 10: 0.8777, no event in
+# 400 episodes. PPO (seeds 0-1): 0.8691, faster (efficiency 0.738) with 24.0 events per 1,000. Kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128
