@@ -6,6 +6,7 @@ automated vehicles (:mod:`sumo_env.multi`) runs one per slot, so both score a st
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any
 
@@ -26,7 +27,7 @@ class EpisodeTask:
         self.max_time = max_time
         self._previous_action: np.ndarray | None = None
         self._frame: Frame | None = None
-        self._commanded: float | None = None  # the acceleration of the last command (a target throttle_mode)
+        self._commanded: float | None = None  # the acceleration of the last command (any throttle_mode but the default)
 
     @property
     def running(self) -> bool:
@@ -67,11 +68,7 @@ class EpisodeTask:
                 config.target_speed_time,
             )
             if capped:  # the policy's acceleration, never past the speed the road allows looking ahead
-                target = action_map.Command(
-                    acceleration=min(command.acceleration, target.acceleration),
-                    lateral_speed=command.lateral_speed,
-                    steering=command.steering,
-                )
+                target = dataclasses.replace(command, acceleration=min(command.acceleration, target.acceleration))
             command = target
             self._commanded = command.acceleration
         return command

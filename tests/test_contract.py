@@ -218,24 +218,27 @@ def test_sumo_steps_bare_until_the_ego_leaves():
         env.close()
 
 
+def _worst_overshoot_at_full_throttle(backend: str, throttle_mode: str) -> float:
+    """The most the ego runs over its lane's limit in 60 steps of throttle +1 from seed 3's start."""
+    env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode=throttle_mode)
+    try:
+        env.reset(seed=3)
+        worst = 0.0
+        for _ in range(60):
+            _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+            if terminated or truncated:
+                break
+            worst = max(worst, info["speed"] - info["speed_limit"])
+        return worst
+    finally:
+        env.close()
+
+
 @pytest.mark.parametrize("backend", ["sumo", "highway"])
 def test_a_target_ahead_throttle_of_one_slows_ahead_of_a_slower_lane(backend):
     """``target-ahead``'s +1 is the limit driver's pace: the ego never runs far over the limit of the lane it enters,
     where ``target``'s +1 (the current lane's limit) carries the approach speed into the junction."""
-    overshoot = {}
-    for mode in ("target", "target-ahead"):
-        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode=mode)
-        try:
-            env.reset(seed=3)
-            worst = 0.0
-            for _ in range(60):
-                _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
-                if terminated or truncated:
-                    break
-                worst = max(worst, info["speed"] - info["speed_limit"])
-            overshoot[mode] = worst
-        finally:
-            env.close()
+    overshoot = {mode: _worst_overshoot_at_full_throttle(backend, mode) for mode in ("target", "target-ahead")}
     assert overshoot["target-ahead"] < 1.5
     assert overshoot["target"] > overshoot["target-ahead"] + 1.0
 
@@ -244,19 +247,7 @@ def test_a_target_ahead_throttle_of_one_slows_ahead_of_a_slower_lane(backend):
 def test_a_capped_acceleration_of_one_never_runs_past_the_look_ahead_speed(backend):
     """``acceleration-capped``: full throttle, which in ``acceleration`` mode runs over every limit, drives as
     ``target-ahead``'s +1 does (the same look-ahead speed, reached within the acceleration limits)."""
-    overshoot = {}
-    for mode in ("acceleration", "acceleration-capped", "target-ahead"):
-        env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", throttle_mode=mode)
-        try:
-            env.reset(seed=3)
-            worst = 0.0
-            for _ in range(60):
-                _, _, terminated, truncated, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
-                if terminated or truncated:
-                    break
-                worst = max(worst, info["speed"] - info["speed_limit"])
-            overshoot[mode] = worst
-        finally:
-            env.close()
+    modes = ("acceleration", "acceleration-capped", "target-ahead")
+    overshoot = {mode: _worst_overshoot_at_full_throttle(backend, mode) for mode in modes}
     assert overshoot["acceleration-capped"] == pytest.approx(overshoot["target-ahead"], abs=0.2)
     assert overshoot["acceleration"] > overshoot["acceleration-capped"] + 3.0
