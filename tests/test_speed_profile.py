@@ -50,3 +50,27 @@ def test_parse_driver_refuses_an_empty_spec():
 def test_a_scripted_driver_profiles_on_the_highway_backend_too():
     result = speed_profile.profile("lf", "controller:lane-follower", 1, "validation", 0, 4, backend="highway")
     assert result.episodes == 1 and sum(len(cell) for cell in result.steps) > 0
+
+
+def test_summary_counts_the_speeding_steps_and_the_changes_within_episodes():
+    """The per-driver figures: a step over its limit (beyond the tolerance) counts, one within it does not; the
+    action changes skip each episode's first step, so a driver gets steps - episodes of them."""
+    p = speed_profile.Profile("x", bins=2)
+    p.add(0.1, 10.0, 10.0 + speed_profile.OVER_LIMIT_TOLERANCE / 2, 1.0)  # within the tolerance: not over
+    p.add(0.6, 12.0, 10.0, 0.8)
+    p.changes += [(0.5, 0.0), (0.1, 0.2)]
+    p.comfort += [0.9, 1.0]
+    s = p.summary()
+    assert s["over_limit"] == 0.5 and math.isclose(s["efficiency"], 0.9)
+    assert math.isclose(s["throttle_change"], 0.3) and math.isclose(s["steering_change"], 0.1)
+    assert math.isclose(s["comfort"], 0.95)
+    empty = speed_profile.Profile("y", bins=2).summary()
+    assert all(math.isnan(v) for v in empty.values())
+
+    result = speed_profile.profile("lf", "controller:lane-follower", 3, "validation", 0, 5, scenario="tiny")
+    steps = sum(len(cell) for cell in result.steps)
+    assert len(result.changes) == steps - result.episodes and len(result.comfort) == steps
+    s = result.summary()
+    assert 0.0 <= s["over_limit"] <= 1.0 and 0.0 <= s["comfort"] <= 1.0
+    assert all(0.0 <= c <= 2.0 for pair in result.changes for c in pair)
+    assert "| lf | 3 |" in speed_profile.markdown([result])

@@ -8,8 +8,11 @@ Each driver (a run or model folder, or ``controller:NAME`` for a scripted one) d
 actions; every step is binned by the share of the route driven before it. Per bin: the steps a
 driver spends there per episode, its mean speed, the mean speed limit of its lanes, and the mean of
 the paper's efficiency term (the driving score's efficiency is the episode mean of that term, so a
-bin's loss weighs by the time spent in it). Written as a Markdown table (stdout or ``--md``) and,
-with ``--out``, a plot of speed against the limit and of efficiency, by route share.
+bin's loss weighs by the time spent in it). Per driver, over all its steps: the share of steps above the
+lane's limit (by more than ``OVER_LIMIT_TOLERANCE``, where eq. 5 pays less than 1), the mean step-to-step change
+of each action dimension (the policy's output clipped to [-1, 1], within episodes) and the mean comfort term
+(eq. 8, which reads the throttle commanded). Written as Markdown tables (stdout or ``--md``) and, with ``--out``,
+a plot of speed against the limit and of efficiency, by route share.
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ from sumo_env.scenarios import load_scenario
 CONTROLLER_PREFIX = "controller:"
 MAX_EPISODES = 1_000
 MAX_BINS = 50
+#: A step counts as over its lane's limit above the limit plus this (m/s): SUMO's speeds carry rounding noise.
+OVER_LIMIT_TOLERANCE = 0.1
 
 
 @dataclass
@@ -43,6 +48,10 @@ class Profile:
     bins: int
     episodes: int = 0
     steps: list[list[tuple[float, float, float]]] = field(default_factory=list)
+    #: Per step, in order: the step-to-step change of (throttle, steering) of the policy's clipped output (0 at an
+    #: episode's first step is not recorded), and the comfort term.
+    changes: list[tuple[float, float]] = field(default_factory=list)
+    comfort: list[float] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.steps = [[] for _ in range(self.bins)]
@@ -67,6 +76,20 @@ class Profile:
                 }
             )
         return out
+
+    def summary(self) -> dict[str, float]:
+        """Over every step: the efficiency, the share above the lane's limit, the mean |change| of the throttle and
+        of the steering a step, the mean comfort term (nan where there is no step)."""
+        values = np.array([step for cell in self.steps for step in cell], dtype=float).reshape(-1, 3)
+        changes = np.array(self.changes, dtype=float).reshape(-1, 2)
+        with np.errstate(invalid="ignore"):
+            return {
+                "efficiency": self.efficiency(),
+                "over_limit": float(np.mean(values[:, 0] > values[:, 1] + OVER_LIMIT_TOLERANCE)) if len(values) else np.nan,
+                "throttle_change": float(changes[:, 0].mean()) if len(changes) else np.nan,
+                "steering_change": float(changes[:, 1].mean()) if len(changes) else np.nan,
+                "comfort": float(np.mean(self.comfort)) if self.comfort else np.nan,
+            }
 
     def efficiency(self) -> float:
         """The mean efficiency over every step (the time-weighted mean the score's efficiency is built from)."""
@@ -110,9 +133,18 @@ def profile(
     try:
         policy = make_controller(name, env) if config is None else load_model(model_path, config["algo"], env)
 
-        def on_step(_k: int, _obs: Any, _action: Any, info: dict[str, Any]) -> None:
+        previous: dict[int, np.ndarray] = {}
+
+        def on_step(k: int, _obs: Any, action: Any, info: dict[str, Any]) -> None:
             share = info["progress"] / info["route_length"] if info["route_length"] else 0.0
             result.add(share, float(info["speed"]), float(info["speed_limit"]), float(info["rewards"]["efficient"]))
+            output = np.clip(np.asarray(action, dtype=float).reshape(-1)[:2], -1.0, 1.0)
+            if k in previous:
+                change = np.abs(output - previous[k])
+                result.changes.append((float(change[0]), float(change[1])))
+            previous.clear()
+            previous[k] = output
+            result.comfort.append(float(info["rewards"]["comfort"]))
 
         done, _samples, _media = run_episodes(
             env,
@@ -139,6 +171,18 @@ def markdown(profiles: list[Profile]) -> str:
                 f"{row['efficiency']:.2f} |"
             )
         lines.append(f"| {p.label} | all ({p.episodes} episodes) | | | | **{p.efficiency():.3f}** |")
+    lines += [
+        "",
+        "| driver | episodes | efficiency | steps over the lane's limit | mean throttle change a step | "
+        "mean steering change a step | comfort term |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for p in profiles:
+        s = p.summary()
+        lines.append(
+            f"| {p.label} | {p.episodes} | {s['efficiency']:.3f} | {s['over_limit']:.1%} | {s['throttle_change']:.3f} | "
+            f"{s['steering_change']:.3f} | {s['comfort']:.3f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
