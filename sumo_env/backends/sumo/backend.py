@@ -122,6 +122,10 @@ class Slot:
     """The frame of the episode's last step; None when no episode is running."""
     waiting_since: float | None = None
     """Simulation time the slot's next vehicle was added at, while it waits for a gap to enter (None otherwise)."""
+    context: dict[str, dict[int, Any]] = dataclasses.field(default_factory=dict)
+    context_time: float | None = None
+    """The vehicles within the sensing radius (:meth:`SumoBackend._context`) and the simulation time they were read
+    at (None: not read yet this episode)."""
 
 
 #: The backend that holds this process's one libsumo simulation.
@@ -545,7 +549,7 @@ class SumoBackend:
             sim.gui.trackVehicle("View #0", vid)
             sim.gui.setZoom("View #0", 800)
         sim.vehicle.subscribe(vid, EGO_VARIABLES)
-        sim.vehicle.subscribeContext(vid, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius, NEIGHBOUR_VARIABLES)
+        slot.context_time = None  # a restored state can repeat a simulation time: nothing read before counts
         slot.best_lane.clear()
         slot.next_via.clear()
         slot.min_gap = sim.vehicle.getMinGap(vid)
@@ -585,8 +589,8 @@ class SumoBackend:
         vehicle = self._sim.vehicle
         if self.meter is not None:  # an episode that ends off its route is no trip
             self.meter.departed.pop(slot.vid, None)
+        slot.context_time = None
         with contextlib.suppress(*simulator_errors()):
-            vehicle.unsubscribeContext(slot.vid, CMD_GET_VEHICLE_VARIABLE, self.config.sensing_radius)
             vehicle.unsubscribe(slot.vid)
             vehicle.remove(slot.vid)
 
@@ -752,6 +756,25 @@ class SumoBackend:
             self._approach[via] = table
         return table
 
+    def _context(self, slot: Slot) -> dict[str, dict[int, Any]]:
+        """The vehicles within the sensing radius of ``slot``'s vehicle now (the vehicle itself among them): id ->
+        :data:`NEIGHBOUR_VARIABLES`.
+
+        Read on demand, once per simulation time: a context subscription answers when it is made, and one kept
+        open is evaluated by SUMO at every simulation step (about 16-25 us a vehicle a step here, on the roundabout
+        and its tiled copies), where the env reads it once a control period (every :attr:`config.substeps` steps)
+        and within a period only at the step a slot enters a give-way link. The values are those a kept
+        subscription would give at the same step."""
+        now = self._sim.simulation.getTime()
+        if slot.context_time != now:
+            vehicle = self._sim.vehicle
+            radius = self.config.sensing_radius
+            vehicle.subscribeContext(slot.vid, CMD_GET_VEHICLE_VARIABLE, radius, NEIGHBOUR_VARIABLES)
+            slot.context = dict(vehicle.getContextSubscriptionResults(slot.vid))  # traci reuses its own
+            vehicle.unsubscribeContext(slot.vid, CMD_GET_VEHICLE_VARIABLE, radius)
+            slot.context_time = now
+        return slot.context
+
     def _priority_vias(self, via: str) -> set[str]:
         """The via lanes of the connections that ``via`` (a yielding connection's) must give way to."""
         return {p_via for _lane, p_via in self.network.yield_links[via]}
@@ -759,11 +782,10 @@ class SumoBackend:
     def _priority_gap(self, slot: Slot, via: str, to_conflict: float) -> float:
         """Seconds the nearest priority vehicle behind the ego (``to_conflict`` metres from the conflict point of
         ``via`` along its path) needs to reach that point."""
-        sim = self._sim
         approach = self._approach_lanes(via)
         priority_vias = self._priority_vias(via)
         gap = math.inf
-        for vid, v in sim.vehicle.getContextSubscriptionResults(slot.vid).items():
+        for vid, v in self._context(slot).items():
             lane = v[VAR_LANE_ID]
             base = approach.get(lane) if vid != slot.vid else None
             if base is None:
@@ -826,7 +848,7 @@ class SumoBackend:
         """The frame of the ego still on the road; acceleration over the control period from ``speed0`` (0 at reset)."""
         sim = self._sim
         ego = sim.vehicle.getSubscriptionResults(slot.vid)
-        context = sim.vehicle.getContextSubscriptionResults(slot.vid)
+        context = self._context(slot)
         x, y = ego[VAR_POSITION]
         speed = ego[VAR_SPEED]
         lane = ego[VAR_LANE_ID]
