@@ -150,6 +150,19 @@ class LagrangianCost(gym.Wrapper):
         return obs, float(reward) - self.multiplier * self.cost_scale * cost, terminated, truncated, info
 
 
+def history(run_dir: Path) -> list[dict[str, float]] | None:
+    """A run's multiplier history (``lagrangian.json``: per multiplier step, the env steps, the episodes it
+    averaged, their mean cost and the multiplier after it), None for a run without one."""
+    path = run_dir / HISTORY_FILE
+    if not path.is_file():
+        return None
+    try:
+        rows = json.loads(path.read_text())["history"]
+        return [{k: float(row[k]) for k in ("steps", "episodes", "episode_cost", "multiplier")} for row in rows]
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ConfigError(f"{path}: not a multiplier history written by train ({exc})") from exc
+
+
 def last_multiplier(run_dir: Path) -> float | None:
     """The multiplier a run had reached (``lagrangian.json``), None for a run without one."""
     path = run_dir / HISTORY_FILE

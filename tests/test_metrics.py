@@ -218,6 +218,42 @@ def test_learning_curves_of_several_runs_and_bad_input(tmp_path, capsys):
     assert "no monitor.csv" in capsys.readouterr().err and not (tmp_path / "c.png").exists()
 
 
+def test_learning_curves_draw_the_constraint_of_lagrangian_runs(tmp_path):
+    """A run with a multiplier history gets the cost and multiplier panels; the cost is the episode-weighted mean
+    over the last COST_WINDOW multiplier steps; a broken history is one line, not a figure."""
+    import json
+
+    import numpy as np
+
+    from tools import learning_curves
+
+    rows = [{"steps": 2048 * (k + 1), "episodes": 2 * (k % 2), "episode_cost": 0.5, "multiplier": 0.5 + k} for k in range(4)]
+    cost = learning_curves.windowed_cost(rows, window=2)
+    assert np.isnan(cost[0]) and cost[1:].tolist() == [0.5, 0.5, 0.5]  # a step without an episode adds nothing
+    rows[3]["episode_cost"] = 0.0
+    assert learning_curves.windowed_cost(rows, window=2)[3] == 0.0  # steps 2 (no episode) and 3
+    assert learning_curves.windowed_cost(rows, window=4)[3] == pytest.approx(0.25)  # steps 1 and 3, 2 episodes each
+
+    run = tmp_path / "lag"
+    run.mkdir()
+    lines = "".join(f"{1.0 + k},{50 + k},{k * 0.1},True\n" for k in range(30))
+    (run / "monitor.csv").write_text('#{"t_start": 0}\nr,l,t,is_success\n' + lines)
+    (run / "lagrangian.json").write_text(json.dumps({"multiplier": 3.5, "history": rows}))
+    (run / "config.yaml").write_text("lagrangian:\n  cost_limit: 0.01\n")
+    assert learning_curves.cost_limit(run) == 0.01 and learning_curves.cost_limit(tmp_path) is None
+    plain, both = tmp_path / "plain.png", tmp_path / "both.png"
+    (tmp_path / "plain").mkdir()
+    (tmp_path / "plain" / "monitor.csv").write_text((run / "monitor.csv").read_text())
+    assert learning_curves.main([f"A={tmp_path / 'plain'}", "--out", str(plain)]) == 0
+    assert learning_curves.main([f"A={tmp_path / 'plain'}", f"L={run}", "--out", str(both)]) == 0
+    from PIL import Image
+
+    assert Image.open(both).size[1] > 1.5 * Image.open(plain).size[1]  # two rows of panels, not one
+    (run / "lagrangian.json").write_text('{"history": [{"steps": 1}]}')
+    assert learning_curves.main([f"L={run}", "--out", str(tmp_path / "broken.png")]) == 2
+    assert not (tmp_path / "broken.png").exists()
+
+
 def test_driving_score_bounds_progress_threshold_and_completion_clamp():
     from agents import scores
 

@@ -1,6 +1,9 @@
 """Training curves of several runs side by side: rolling success rate and episode length over env steps.
 
-Runs given as ``LABEL=RUN_DIR`` (several runs under one label are seeds: drawn in one colour).
+Runs given as ``LABEL=RUN_DIR`` (several runs under one label are seeds: drawn in one colour). Where a run
+has a Lagrange multiplier (``lagrangian.json``), two more panels show the constraint: the training cost per
+episode (safety events, the mean over the last ``COST_WINDOW`` multiplier steps, weighted by their episodes)
+against the budget, and the multiplier.
 
 Usage::
 
@@ -18,8 +21,37 @@ import numpy as np
 
 from agents.atomic import write_with
 from agents.curves import read_episodes, rolling_mean
+from agents.lagrangian import history
 from sumo_env.cli import run_cli
 from sumo_env.errors import SumoEnvError
+
+#: Multiplier steps (rollouts) the cost panel's mean runs over.
+COST_WINDOW = 10
+
+
+def windowed_cost(rows: list[dict[str, float]], window: int = COST_WINDOW) -> np.ndarray:
+    """Per multiplier step: the mean cost per episode over it and the ``window - 1`` before it, each step weighted
+    by the episodes it averaged (a step without an episode adds nothing)."""
+    episodes = np.array([r["episodes"] for r in rows], dtype=float)
+    cost = np.array([r["episode_cost"] for r in rows], dtype=float) * episodes
+    c_cost, c_episodes = np.cumsum(cost), np.cumsum(episodes)
+    lag = np.arange(len(rows)) - window
+    before_cost = np.where(lag >= 0, c_cost[np.maximum(lag, 0)], 0.0)
+    before_episodes = np.where(lag >= 0, c_episodes[np.maximum(lag, 0)], 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (c_cost - before_cost) / (c_episodes - before_episodes)
+
+
+def cost_limit(run: Path) -> float | None:
+    """The cost budget of a run's config (``lagrangian.cost_limit``), None where it names none."""
+    path = run / "config.yaml"
+    if not path.is_file():
+        return None
+    import yaml
+
+    config = yaml.safe_load(path.read_text()) or {}
+    value = (config.get("lagrangian") or {}).get("cost_limit") if isinstance(config, dict) else None
+    return float(value) if isinstance(value, (int, float)) else None
 
 
 def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
@@ -28,7 +60,12 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax_s, ax_l) = plt.subplots(1, 2, figsize=(11, 4))
+    histories = {run: history(run) for runs in groups.values() for run in runs}
+    constrained = any(h for h in histories.values())
+    if constrained:
+        fig, ((ax_s, ax_l), (ax_c, ax_m)) = plt.subplots(2, 2, figsize=(11, 8))
+    else:
+        fig, (ax_s, ax_l) = plt.subplots(1, 2, figsize=(11, 4))
     for i, (label, runs) in enumerate(groups.items()):
         colour = f"C{i}"
         for k, run in enumerate(runs):
@@ -40,11 +77,26 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
                 steps, rolling_mean(episodes["success"].astype(float), window), colour, lw=1.2, label=label if k == 0 else None
             )
             ax_l.plot(steps, rolling_mean(episodes["length"].astype(float), window), colour, lw=1.2)
+            rows = histories[run]
+            if constrained and rows:
+                at = [r["steps"] for r in rows]
+                ax_c.plot(at, windowed_cost(rows), colour, lw=1.2)
+                ax_m.plot(at, [r["multiplier"] for r in rows], colour, lw=1.2)
+    axes = [ax_s, ax_l]
+    if constrained:
+        for budget in sorted({b for b in (cost_limit(run) for run in histories) if b is not None}):
+            ax_c.axhline(budget, color="grey", ls="--", lw=1.0, label=f"budget {budget:g}")
+        if ax_c.get_legend_handles_labels()[0]:
+            ax_c.legend(loc="upper right", fontsize=8)
+        axes += [ax_c, ax_m]
+        ax_c.set(xlabel="env steps", ylabel=f"training cost per episode (mean of {COST_WINDOW} rollouts)")
+        ax_c.set_yscale("symlog", linthresh=0.01)
+        ax_m.set(xlabel="env steps", ylabel="Lagrange multiplier")
     ax_s.set(xlabel="env steps", ylabel=f"success rate (rolling mean, {window} episodes)", ylim=(0, 1.02))
     ax_l.set(xlabel="env steps", ylabel=f"episode length, steps (rolling mean, {window})")
     from matplotlib.ticker import EngFormatter
 
-    for ax in (ax_s, ax_l):
+    for ax in axes:
         ax.grid(alpha=0.3)
         ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 400k, not 400000 running into its neighbours
     ax_s.legend(loc="lower right", fontsize=8)
