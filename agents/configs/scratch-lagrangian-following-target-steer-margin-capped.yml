@@ -8,6 +8,8 @@
 # Tried 2026-12-22 (TRPO, seeds 0-3, 400k steps): DS 0.8690 [0.8588, 0.8762], 7.0 [1.0, 17.0] safety events per
 # 1,000 test crossings, P(improvement) over map-limit 0.487 [0.447, 0.526]; fresh family 10: 0.8777, no event in
 # 400 episodes. PPO (seeds 0-1): 0.8691, faster (efficiency 0.738) with 24.0 events per 1,000. Kept.
+# PPO to 800k steps (seeds 0-1 resumed, 2-3 in one go; 2026-12-22): 0.8760 [0.8656, 0.8868], 16.5 [5.0, 29.0] events
+# per 1,000, efficiency 0.739; fresh family 11: 0.8791 (map-limit 0.8463); seed 1 shipped as roundabout-sumo-ppo-scratch.
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -4,6 +4,8 @@
 # gaps than TRPO (5th percentile 2.74-3.06 s, TRPO's 3.4-4.7 s) and commits 24 safety events per 1,000 crossings
 # (map-limit 8): its training cost stays at 0.04-0.05 an episode, above the limit, close to the 3 s line. A wider
 # margin prices the entries that come close to a violation (docs/lab-notes.md, section 26).
+# Tried 2026-12-22 (PPO, seed 0, 400k): 4.0 [0.0, 12.0] events per 1,000 test crossings, no violation, gaps the
+# widest of any PPO driver (5th percentile 4.74 s), and slower (efficiency 0.683): DS 0.8690. Not continued.
 hyperparams:
   n_steps: 2048
   batch_size: 128

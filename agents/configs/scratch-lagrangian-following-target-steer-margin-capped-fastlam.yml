@@ -1,0 +1,26 @@
+# scratch-lagrangian-following-target-steer-margin-capped.yml with the multiplier's step doubled (0.1 -> 0.2 per
+# rollout). PPO on the capped recipe keeps its training cost at 0.02-0.06 an episode, above the 0.01 budget, to
+# 800k steps, its multiplier still climbing (1.8-2.4 at 800k; TRPO's settles at 0.95-1.25 by 400k); two of four
+# seeds commit 24-26 safety events per 1,000 test crossings (docs/lab-notes.md, section 26). A faster multiplier
+# prices the events sooner.
+hyperparams:
+  n_steps: 2048
+  batch_size: 128
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: [-1.0, -3.0]
+    action_mean_init: [0.15, 0.0]
+env:
+  observation: following
+  steering_mode: offset
+  throttle_mode: acceleration-capped
+  reward:
+    collision: -100.0
+    progress: 20.0
+lagrangian:
+  cost_limit: 0.01
+  multiplier_init: 0.5
+  multiplier_lr: 0.2
+  cost_scale: 100.0
+  max_multiplier: 3.0
+  yield_gap: 3.0
