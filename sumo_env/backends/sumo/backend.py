@@ -761,7 +761,7 @@ class SumoBackend:
         :data:`NEIGHBOUR_VARIABLES`.
 
         Read on demand, once per simulation time: a context subscription answers when it is made, and one kept
-        open is evaluated by SUMO at every simulation step (about 16-25 us a vehicle a step here, on the roundabout
+        open is evaluated by SUMO at every simulation step (about 16-25 us a subscription a step here, on the roundabout
         and its tiled copies), where the env reads it once a control period (every :attr:`config.substeps` steps)
         and within a period only at the step a slot enters a give-way link. The values are those a kept
         subscription would give at the same step."""
