@@ -91,6 +91,7 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
         axes += [ax_c, ax_m]
         ax_c.set(xlabel="env steps", ylabel=f"training cost per episode (mean of {COST_WINDOW} rollouts)")
         ax_c.set_yscale("symlog", linthresh=0.01)
+        ax_c.set_ylim(bottom=0.0)  # a cost is never negative
         ax_m.set(xlabel="env steps", ylabel="Lagrange multiplier")
     ax_s.set(xlabel="env steps", ylabel=f"success rate (rolling mean, {window} episodes)", ylim=(0, 1.02))
     ax_l.set(xlabel="env steps", ylabel=f"episode length, steps (rolling mean, {window})")
