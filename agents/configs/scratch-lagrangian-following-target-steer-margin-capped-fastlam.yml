@@ -3,6 +3,9 @@
 # 800k steps, its multiplier still climbing (1.8-2.4 at 800k; TRPO's settles at 0.95-1.25 by 400k); two of four
 # seeds commit 24-26 safety events per 1,000 test crossings (docs/lab-notes.md, section 26). A faster multiplier
 # prices the events sooner.
+# Tried 2026-12-22 (PPO, seeds 0-1, 800k): DS 0.8846 [0.8685, 0.8966], 18.0 [3.0, 39.0] events per 1,000 test
+# crossings (less safe than map-limit's 8.0), efficiency 0.772; the multiplier at its bound of 3 from 400-500k;
+# fresh family 11: 0.8948, 1 violation in 200 episodes (map-limit 0.8463 with 4 in 100).
 hyperparams:
   n_steps: 2048
   batch_size: 128
