@@ -38,9 +38,10 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import gymnasium as gym
 import numpy as np
@@ -50,6 +51,7 @@ from sumo_env.errors import ConfigError
 from sumo_env.frame import STANDING_SPEED, YIELD_GAP
 
 HISTORY_FILE = "lagrangian.json"
+_T = TypeVar("_T")
 #: DDPG and the like collect a step per rollout: their multiplier steps once per this many env steps instead (PPO's
 #: rollout length here), so that one step averages over episodes as an on-policy rollout's does.
 OFF_POLICY_UPDATE_STEPS = 2048
@@ -150,25 +152,25 @@ class LagrangianCost(gym.Wrapper):
         return obs, float(reward) - self.multiplier * self.cost_scale * cost, terminated, truncated, info
 
 
-def history(run_dir: Path) -> list[dict[str, float]] | None:
-    """A run's multiplier history (``lagrangian.json``: per multiplier step, the env steps, the episodes it
-    averaged, their mean cost and the multiplier after it), None for a run without one."""
+def _read_history(run_dir: Path, parse: Callable[[dict[str, Any]], _T]) -> _T | None:
+    """``parse`` of a run's ``lagrangian.json``, None for a run without one; a file train did not write is a
+    one-line :class:`ConfigError`."""
     path = run_dir / HISTORY_FILE
     if not path.is_file():
         return None
     try:
-        rows = json.loads(path.read_text())["history"]
-        return [{k: float(row[k]) for k in ("steps", "episodes", "episode_cost", "multiplier")} for row in rows]
+        return parse(json.loads(path.read_text()))
     except (ValueError, KeyError, TypeError) as exc:
         raise ConfigError(f"{path}: not a multiplier history written by train ({exc})") from exc
+
+
+def history(run_dir: Path) -> list[dict[str, float]] | None:
+    """A run's multiplier history (``lagrangian.json``: per multiplier step, the env steps, the episodes it
+    averaged, their mean cost and the multiplier after it), None for a run without one."""
+    keys = ("steps", "episodes", "episode_cost", "multiplier")
+    return _read_history(run_dir, lambda data: [{k: float(row[k]) for k in keys} for row in data["history"]])
 
 
 def last_multiplier(run_dir: Path) -> float | None:
     """The multiplier a run had reached (``lagrangian.json``), None for a run without one."""
-    path = run_dir / HISTORY_FILE
-    if not path.is_file():
-        return None
-    try:
-        return float(json.loads(path.read_text())["multiplier"])
-    except (ValueError, KeyError, TypeError) as exc:
-        raise ConfigError(f"{path}: not a multiplier history written by train ({exc})") from exc
+    return _read_history(run_dir, lambda data: float(data["multiplier"]))

@@ -21,8 +21,10 @@ import numpy as np
 
 from agents.atomic import write_with
 from agents.curves import read_episodes, rolling_mean
-from agents.lagrangian import history
+from agents.lagrangian import LagrangianConfig, history
+from agents.runconfig import read_yaml
 from sumo_env.cli import run_cli
+from sumo_env.config import from_mapping
 from sumo_env.errors import SumoEnvError
 
 #: Multiplier steps (rollouts) the cost panel's mean runs over.
@@ -34,24 +36,19 @@ def windowed_cost(rows: list[dict[str, float]], window: int = COST_WINDOW) -> np
     by the episodes it averaged (a step without an episode adds nothing)."""
     episodes = np.array([r["episodes"] for r in rows], dtype=float)
     cost = np.array([r["episode_cost"] for r in rows], dtype=float) * episodes
-    c_cost, c_episodes = np.cumsum(cost), np.cumsum(episodes)
-    lag = np.arange(len(rows)) - window
-    before_cost = np.where(lag >= 0, c_cost[np.maximum(lag, 0)], 0.0)
-    before_episodes = np.where(lag >= 0, c_episodes[np.maximum(lag, 0)], 0.0)
+    kernel = np.ones(window)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return (c_cost - before_cost) / (c_episodes - before_episodes)
+        return np.convolve(cost, kernel)[: len(rows)] / np.convolve(episodes, kernel)[: len(rows)]
 
 
 def cost_limit(run: Path) -> float | None:
-    """The cost budget of a run's config (``lagrangian.cost_limit``), None where it names none."""
+    """The cost budget of a run's config (its ``lagrangian`` section, the default where it names none), None for a
+    run without a constraint or a config."""
     path = run / "config.yaml"
     if not path.is_file():
         return None
-    import yaml
-
-    config = yaml.safe_load(path.read_text()) or {}
-    value = (config.get("lagrangian") or {}).get("cost_limit") if isinstance(config, dict) else None
-    return float(value) if isinstance(value, (int, float)) else None
+    section = read_yaml(path, "run config").get("lagrangian")
+    return from_mapping(LagrangianConfig, section, where=f"{path}: lagrangian").cost_limit if section else None
 
 
 def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:

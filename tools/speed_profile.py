@@ -133,17 +133,16 @@ def profile(
     try:
         policy = make_controller(name, env) if config is None else load_model(model_path, config["algo"], env)
 
-        previous: dict[int, np.ndarray] = {}
+        previous: list[tuple[int, np.ndarray]] = []  # (episode, output) of the step before, once there is one
 
         def on_step(k: int, _obs: Any, action: Any, info: dict[str, Any]) -> None:
             share = info["progress"] / info["route_length"] if info["route_length"] else 0.0
             result.add(share, float(info["speed"]), float(info["speed_limit"]), float(info["rewards"]["efficient"]))
             output = np.clip(np.asarray(action, dtype=float).reshape(-1)[:2], -1.0, 1.0)
-            if k in previous:
-                change = np.abs(output - previous[k])
+            if previous and previous[0][0] == k:
+                change = np.abs(output - previous[0][1])
                 result.changes.append((float(change[0]), float(change[1])))
-            previous.clear()
-            previous[k] = output
+            previous[:] = [(k, output)]
             result.comfort.append(float(info["rewards"]["comfort"]))
 
         done, _samples, _media = run_episodes(

@@ -589,7 +589,6 @@ class SumoBackend:
         vehicle = self._sim.vehicle
         if self.meter is not None:  # an episode that ends off its route is no trip
             self.meter.departed.pop(slot.vid, None)
-        slot.context_time = None
         with contextlib.suppress(*simulator_errors()):
             vehicle.unsubscribe(slot.vid)
             vehicle.remove(slot.vid)
