@@ -120,6 +120,8 @@ def fit(model: Any, demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int
     with torch.no_grad():
         if actor_critic and hasattr(policy, "log_std"):
             policy.log_std.fill_(cfg.log_std)
+            if cfg.steering_log_std is not None:
+                policy.log_std[-1] = cfg.steering_log_std  # the action's last dimension: the steering
         if not actor_critic:
             policy.actor_target.load_state_dict(policy.actor.state_dict())
             policy.critic_target.load_state_dict(policy.critic.state_dict())

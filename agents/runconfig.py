@@ -287,6 +287,9 @@ class PretrainConfig:
     learning_rate: float = 1.0e-3
     log_std: float = -1.5
     """PPO/TRPO: the exploration std after cloning is exp(log_std)."""
+    steering_log_std: float | None = None
+    """PPO/TRPO: the steering's log std after cloning, where it differs from the throttle's ``log_std`` (None: the
+    same); e.g. a narrow steering for a target-offset steering the demonstrator holds at the lane's centre."""
     dagger_rounds: int = 3
     """Rounds after the first in which the clone drives and the demonstrator labels (DAgger)."""
     anchor_steps: int = 0
@@ -321,6 +324,10 @@ class PretrainConfig:
             raise ConfigError(f"pretrain.dagger_rounds must be < {seeds.MAX_DEMO_ROUNDS}, got {self.dagger_rounds}")
         if not self.learning_rate > 0:
             raise ConfigError(f"pretrain.learning_rate must be > 0, got {self.learning_rate}")
+        for name in ("log_std", "steering_log_std"):
+            value = getattr(self, name)
+            if value is not None and not -20.0 <= value <= 2.0:
+                raise ConfigError(f"pretrain.{name} must be in [-20, 2] (a log std), got {value}")
         from sumo_env.controllers import CONTROLLERS
 
         if self.controller not in CONTROLLERS:

@@ -28,6 +28,9 @@ name                     what it does                                           
 
 ``map-limit``, ``no-yield`` and ``late-yield`` need ``observation="extended"`` (their
 :func:`env_options_for`); the others read Table I only, and any observation that has it.
+The lane followers drive in the env's ``steering_mode`` "lateral" or "offset" and its
+``throttle_mode`` "acceleration" or "acceleration-capped" (:data:`STEERING_MODES`,
+:data:`THROTTLE_MODES`), so a clone of one can be fine-tuned in a learned driver's modes.
 
 A privileged driver reads the env itself (its last :class:`~sumo_env.frame.Frame`), so it
 is a reference to compare with, never a result a policy acting from the observation could
@@ -48,6 +51,13 @@ from sumo_env.errors import ConfigError
 from sumo_env.observation import first_neighbour_row, has_context_row
 
 VEHICLE_LENGTH = 5.0
+#: The action modes the scripted drivers send (:class:`sumo_env.config.EnvConfig`): in ``steering_mode="offset"`` a
+#: lane follower's steering is the offset its lateral speed reaches in :data:`sumo_env.action.OFFSET_TIME` (the lane's
+#: centre: its centering time is that time); under ``throttle_mode="acceleration-capped"`` it sends the acceleration
+#: it would send without the cap (the env caps it at the look-ahead speed, which the map-limit drivers never exceed
+#: by more than their tracking: their plan brakes at the cap's own 2 m/s^2).
+STEERING_MODES = ("lateral", "offset")
+THROTTLE_MODES = ("acceleration", "acceleration-capped")
 
 
 class LaneFollower:
@@ -74,13 +84,15 @@ class LaneFollower:
     ):
         if config.coordinates != "ego":
             raise ConfigError(f"LaneFollower needs coordinates='ego', got {config.coordinates!r}")
-        if config.steering_mode != "lateral":
+        if config.steering_mode not in STEERING_MODES:
             raise ConfigError(
-                f"the scripted drivers steer with lateral speeds (steering_mode='lateral'), got {config.steering_mode!r}"
+                "the scripted drivers steer with lateral speeds or target offsets (steering_mode 'lateral' or "
+                f"'offset'), got {config.steering_mode!r}"
             )
-        if config.throttle_mode != "acceleration":
+        if config.throttle_mode not in THROTTLE_MODES:
             raise ConfigError(
-                f"the scripted drivers send accelerations (throttle_mode='acceleration'), got {config.throttle_mode!r}"
+                "the scripted drivers send accelerations (throttle_mode 'acceleration' or 'acceleration-capped'), got "
+                f"{config.throttle_mode!r}"
             )
         self.config = config
         self.lane_width = lane_width if lane_width is not None else backends.get(config.backend).lane_width
@@ -125,7 +137,12 @@ class LaneFollower:
         accel = (self.desired_speed(obs) - speed) / max(self.config.control_period, 0.5)
         offset = float(obs[0, 6]) * self.lane_width
         lateral_speed = -offset / self.centering_time
-        act = np.array([action_map.throttle_for(accel), action_map.steering_for(lateral_speed)], dtype=np.float32)
+        if self.config.steering_mode == "offset":  # the offset this lateral speed reaches in the env's offset time
+            target = offset + lateral_speed * action_map.OFFSET_TIME
+            steering = float(np.clip(-target / self.lane_width, -1.0, 1.0))
+        else:
+            steering = action_map.steering_for(lateral_speed)
+        act = np.array([action_map.throttle_for(accel), steering], dtype=np.float32)
         return act, None
 
 

@@ -134,19 +134,49 @@ def test_a_target_speed_throttle_of_one_holds_the_lanes_limit(backend):
         env.close()
 
 
-def test_scripted_drivers_refuse_offset_steering():
-    env = gym.make(sumo_env.ENV_ID, scenario="tiny", steering_mode="offset")
+def _drive(controller_name, seed, **options):
+    env = gym.make(sumo_env.ENV_ID, scenario="tiny", observation="following", **options)
     try:
-        with pytest.raises(ConfigError, match="steer with lateral speeds"):
-            make_controller("lane-follower", env)
+        controller = make_controller(controller_name, env)
+        obs, _ = env.reset(seed=seed)
+        rewards, done = [], False
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(controller.predict(obs)[0])
+            rewards.append(reward)
+            done = terminated or truncated
+        return rewards
     finally:
         env.close()
-    env = gym.make(sumo_env.ENV_ID, scenario="tiny", observation="following", throttle_mode="target")
-    try:
-        with pytest.raises(ConfigError, match="send accelerations"):
-            make_controller("map-limit", env)
-    finally:
-        env.close()
+
+
+def test_scripted_drivers_send_offset_steering_and_capped_accelerations():
+    # a learned driver's action modes: the clone's demonstrator drives the same episode in them
+    for seed in (0, 1):
+        plain = _drive("map-limit", seed)
+        modes = _drive("map-limit", seed, steering_mode="offset", throttle_mode="acceleration-capped")
+        assert len(modes) == len(plain) and modes == pytest.approx(plain, rel=1e-6)  # the cap's float round trip
+    # off the lane's centre, the offset it sends is where its lateral speed takes it (any centering time)
+    from sumo_env import action as action_map
+    from sumo_env.config import EnvConfig
+    from sumo_env.observation import observation_space
+
+    lateral, offset = (
+        LaneFollower(EnvConfig(scenario="tiny", steering_mode=mode), centering_time=2.0) for mode in ("lateral", "offset")
+    )
+    obs = np.zeros(observation_space(lateral.config).shape, np.float32)
+    for distance in (-0.3, 0.05, 0.2):
+        obs[0, 6] = distance
+        lane_offset = distance * offset.lane_width
+        expected = action_map.to_command(lateral.predict(obs)[0]).lateral_speed
+        sent = action_map.offset_command(offset.predict(obs)[0], lane_offset, offset.lane_width).lateral_speed
+        assert sent == pytest.approx(expected, abs=1e-6) and expected != 0.0
+    for mode in ("target", "target-ahead"):  # a target speed is not an acceleration
+        env = gym.make(sumo_env.ENV_ID, scenario="tiny", observation="following", throttle_mode=mode)
+        try:
+            with pytest.raises(ConfigError, match="send accelerations"):
+                make_controller("map-limit", env)
+        finally:
+            env.close()
 
 
 def test_highway_native_steering_angle_mode():

@@ -29,6 +29,21 @@ def test_pretraining_runs_dagger_rounds_and_resets_exploration(tmp_path):
     assert float(model.policy.log_std.detach().max()) < -1.5  # exploration std reset to exp(-2), moved little by one update
 
 
+def test_the_clone_in_offset_and_capped_modes_gets_a_steering_exploration_of_its_own(tmp_path):
+    config = tmp_path / "bc.yml"
+    config.write_text(
+        "env: {observation: following, steering_mode: offset, throttle_mode: acceleration-capped}\n"
+        "pretrain: {controller: map-limit, steps: 100, epochs: 2, dagger_rounds: 0, log_std: -2.0, steering_log_std: -3.0}\n"
+        "hyperparams: {n_steps: 64}\n"
+    )
+    run = train_run(tmp_path, "ppo", "--config", str(config), steps=64)
+    from stable_baselines3 import PPO
+
+    clone = PPO.load(run / "checkpoints" / "pretrained.zip", device="cpu")
+    assert clone.policy.log_std.detach().tolist() == [-2.0, -3.0]
+    assert json.loads((run / "training.json").read_text())["pretrain"]["rounds"][0]["driver_success_rate"] > 0
+
+
 @pytest.mark.parametrize("algo", ["ppo", "trpo", "ddpg"])
 def test_fit_clones_actions_and_returns(algo):
     space = gym.spaces.Box(-1.0, 1.0, (9, 7), np.float32)
@@ -193,6 +208,8 @@ def test_the_anchor_decays_by_rollout_from_the_runs_start():
         ("{anchor_decay: 0}", "anchor_decay must be in"),
         ("{anchor_decay: 1.5}", "anchor_decay must be in"),
         ("{actor_frozen_rollouts: -1}", "actor_frozen_rollouts must be >= 0"),
+        ("{steering_log_std: 5}", "steering_log_std must be in [-20, 2]"),
+        ("{steering_log_std: wide}", "steering_log_std"),
     ],
 )
 def test_bad_fine_tuning_options_are_refused_in_one_line(tmp_path, capsys, section, message):
