@@ -125,11 +125,12 @@ class MultiplierUpdate(BaseCallback):
     """After each rollout: the multiplier's gradient step from the rollout's episode costs, sent to every env
     (:mod:`agents.lagrangian`); ``lagrangian.json`` in ``run_dir`` keeps its history."""
 
-    def __init__(self, config: LagrangianConfig, run_dir: Path, multiplier: float):
+    def __init__(self, config: LagrangianConfig, run_dir: Path, multiplier: float | lagrangian.Multiplier):
         super().__init__()
         self.config = config
         self.run_dir = run_dir
-        self.multiplier = multiplier
+        self.rule = multiplier if isinstance(multiplier, lagrangian.Multiplier) else lagrangian.Multiplier(config, multiplier)
+        self.multiplier = self.rule.value
 
     def _init_callback(self) -> None:
         self.every = lagrangian.OFF_POLICY_UPDATE_STEPS if isinstance(self.model, OffPolicyAlgorithm) else 0
@@ -153,15 +154,15 @@ class MultiplierUpdate(BaseCallback):
             return
         self.last_update = self.num_timesteps
         cost = float(np.mean(self.finished))
-        step = self.config.multiplier_lr * (cost - self.config.cost_limit)
-        self.multiplier = float(np.clip(self.multiplier + step, 0.0, self.config.max_multiplier))
+        self.multiplier = self.rule.update(cost)
         self.training_env.set_attr("multiplier", self.multiplier)
         self.logger.record("lagrangian/multiplier", self.multiplier)
         self.logger.record("lagrangian/episode_cost", cost)
         row = {"steps": int(self.num_timesteps), "episode_cost": cost, "episodes": len(self.finished)}
         self.history.append({**row, "multiplier": self.multiplier})
         self.finished = []
-        write_text(self.run_dir / HISTORY_FILE, json.dumps({"multiplier": self.multiplier, "history": self.history}) + "\n")
+        data = {"multiplier": self.multiplier, "pid": self.rule.state(), "history": self.history}
+        write_text(self.run_dir / HISTORY_FILE, json.dumps(data) + "\n")
 
 
 class Validation(BaseCallback):

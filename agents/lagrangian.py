@@ -26,7 +26,9 @@ Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's ``PPOLag``):
   :class:`agents.callbacks.MultiplierUpdate` sets
   ``lambda <- max(0, lambda + multiplier_lr * (mean episode cost of the rollout - cost_limit))``
   and hands it to every env; ``lagrangian.json`` in the run folder keeps its history, and
-  ``--resume`` continues from the last value.
+  ``--resume`` continues from the last value. With ``multiplier_kp`` or ``multiplier_kd`` above 0
+  the update is PID-Lagrangian's (:class:`Multiplier`): that sum is its integral term, to which a
+  proportional and a derivative term of the recent costs are added.
 
 With ``cost_scale`` the multiplier is in units of the shaped reward's collision cost
 (``lambda = 1``: an event costs ``cost_scale``); the multiplier rises while the policy
@@ -81,6 +83,16 @@ class LagrangianConfig:
     """An entry costs an event when a priority vehicle was under this many seconds from the conflict point
     (``info["right_of_way_gap"]``); the evaluation's violation rule by default (2 s). Above it, the constraint is
     stricter than the test (a margin for a deterministic policy trained with exploration noise)."""
+    multiplier_kp: float = 0.0
+    """PID-Lagrangian's proportional gain (:class:`Multiplier`; 0: none): the multiplier rises at once by this times
+    the recent excess of the cost over the budget, and falls below the accumulated price while the cost is under it."""
+    multiplier_kd: float = 0.0
+    """PID-Lagrangian's derivative gain (0: none): the multiplier rises by this times the recent rise of the cost."""
+    pid_ema: float = 0.95
+    """The smoothing of the proportional and derivative terms' costs (an exponential moving average per update,
+    OmniSafe's 0.95)."""
+    pid_delay: int = 10
+    """The derivative term's rise is over this many updates (OmniSafe's ``pid_d_delay``)."""
 
     def __post_init__(self) -> None:
         check_types(self, "lagrangian")
@@ -104,6 +116,56 @@ class LagrangianConfig:
                 "lagrangian: near_miss_cost must be in [0, 10] and near_miss_ttc in (0, 10] s, got "
                 f"{self.near_miss_cost}, {self.near_miss_ttc}"
             )
+        if not 0 <= self.multiplier_kp <= 1e4 or not 0 <= self.multiplier_kd <= 1e4:
+            raise ConfigError(
+                f"lagrangian: multiplier_kp and multiplier_kd must be in [0, 1e4], got {self.multiplier_kp}, {self.multiplier_kd}"
+            )
+        if not 0 <= self.pid_ema < 1 or not 1 <= self.pid_delay <= 1000:
+            raise ConfigError(
+                f"lagrangian: pid_ema must be in [0, 1) and pid_delay in [1, 1000] updates, got {self.pid_ema}, {self.pid_delay}"
+            )
+
+
+class Multiplier:
+    """The Lagrange multiplier's update after each rollout, from the rollout's mean episode cost ``J``.
+
+    PID-Lagrangian (Stooke, Achiam & Abbeel, *Responsive Safety in Reinforcement Learning by PID Lagrangian
+    Methods*, ICML 2020, Algorithm 2; OmniSafe's ``PIDLagrangian``), with ``d`` the budget::
+
+        I      <- clip(I + multiplier_lr * (J - d), 0, max_multiplier)     # the plain gradient step
+        P      <- pid_ema * P + (1 - pid_ema) * (J - d)
+        C      <- pid_ema * C + (1 - pid_ema) * J
+        lambda =  clip(multiplier_kp * P + I + multiplier_kd * max(0, C - C[pid_delay updates ago]), 0, max_multiplier)
+
+    With ``multiplier_kp = multiplier_kd = 0`` (the default) ``lambda = I``: the plain update. The integral starts
+    at ``multiplier_init`` (or, resumed, where the run left it: :meth:`state`); P and C at 0.
+    """
+
+    def __init__(self, config: LagrangianConfig, value: float | None = None, state: dict[str, Any] | None = None):
+        self.config = config
+        self.value = config.multiplier_init if value is None else float(value)
+        state = state or {}
+        self.integral = float(state.get("integral", self.value))
+        self.excess = float(state.get("excess", 0.0))
+        self.cost = float(state.get("cost", 0.0))
+        self.costs = [float(c) for c in state.get("costs", [0.0])][-config.pid_delay :]
+
+    def update(self, cost: float) -> float:
+        """The multiplier after a rollout whose episodes cost ``cost`` on average."""
+        c = self.config
+        excess = cost - c.cost_limit
+        self.integral = float(np.clip(self.integral + c.multiplier_lr * excess, 0.0, c.max_multiplier))
+        self.excess = c.pid_ema * self.excess + (1.0 - c.pid_ema) * excess
+        self.cost = c.pid_ema * self.cost + (1.0 - c.pid_ema) * cost
+        rise = max(0.0, self.cost - self.costs[0])
+        self.costs = (self.costs + [self.cost])[-c.pid_delay :]
+        pid = c.multiplier_kp * self.excess + self.integral + c.multiplier_kd * rise
+        self.value = float(np.clip(pid, 0.0, c.max_multiplier))
+        return self.value
+
+    def state(self) -> dict[str, Any]:
+        """What a resumed run needs to go on with the same update (kept in ``lagrangian.json``)."""
+        return {"integral": self.integral, "excess": self.excess, "cost": self.cost, "costs": list(self.costs)}
 
 
 def step_cost(info: dict[str, Any], yield_gap: float = YIELD_GAP) -> float:
@@ -171,6 +233,15 @@ def history(run_dir: Path) -> list[dict[str, float]] | None:
     return _read_history(run_dir, lambda data: [{k: float(row[k]) for k in keys} for row in data["history"]])
 
 
-def last_multiplier(run_dir: Path) -> float | None:
-    """The multiplier a run had reached (``lagrangian.json``), None for a run without one."""
-    return _read_history(run_dir, lambda data: float(data["multiplier"]))
+def resumed_multiplier(run_dir: Path, config: LagrangianConfig) -> Multiplier:
+    """The multiplier's update as a run left it (``lagrangian.json``: its value and its PID state; a run written
+    before the PID terms existed resumes with its value as the integral), or a fresh one for a run without one."""
+
+    def parse(data: dict[str, Any]) -> Multiplier:
+        state = data.get("pid")
+        if state is not None and not isinstance(state, dict):
+            raise TypeError("pid is not a mapping")
+        return Multiplier(config, float(data["multiplier"]), state)
+
+    resumed = _read_history(run_dir, parse)
+    return Multiplier(config) if resumed is None else resumed

@@ -625,10 +625,9 @@ def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | No
     if config.eval_freq > 0:
         callbacks.insert(0, cb.Validation(config, run_dir, max(1, config.eval_freq // envs)))
     if config.lagrangian is not None:
-        from agents.lagrangian import last_multiplier
+        from agents.lagrangian import Multiplier, resumed_multiplier
 
-        start = last_multiplier(run_dir) if resumed else None
-        start = config.lagrangian.multiplier_init if start is None else start
+        start = resumed_multiplier(run_dir, config.lagrangian) if resumed else Multiplier(config.lagrangian)
         callbacks.insert(0, cb.MultiplierUpdate(config.lagrangian, run_dir, start))
     if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
         callbacks.insert(0, cb.Anchor(demos, config.pretrain, config.seed))

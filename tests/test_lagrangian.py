@@ -8,7 +8,7 @@ import pytest
 from helpers import train_run
 
 from agents import runconfig, train
-from agents.lagrangian import HISTORY_FILE, LagrangianConfig, LagrangianCost, step_cost
+from agents.lagrangian import HISTORY_FILE, LagrangianConfig, LagrangianCost, Multiplier, resumed_multiplier, step_cost
 from sumo_env.errors import ConfigError
 from sumo_env.scenarios import load_scenario
 
@@ -134,6 +134,11 @@ def test_a_near_miss_costs_once_per_approach_and_only_when_asked():
         ("lagrangian: {multiplier_lr: 0}\n", "multiplier_lr"),
         ("lagrangian: {budget: 1}\n", "unknown option lagrangian.budget"),
         ("lagrangian: {cost_scale: .nan}\n", "finite"),
+        ("lagrangian: {multiplier_kp: -1}\n", "multiplier_kp and multiplier_kd must be in"),
+        ("lagrangian: {multiplier_kd: 100000}\n", "multiplier_kp and multiplier_kd must be in"),
+        ("lagrangian: {pid_ema: 1.0}\n", "pid_ema must be in"),
+        ("lagrangian: {pid_delay: 0}\n", "pid_delay in"),
+        ("lagrangian: {pid_delay: 2.5}\n", "pid_delay"),
     ],
 )
 def test_bad_lagrangian_sections_are_one_line_errors(tmp_path, content, match):
@@ -151,6 +156,7 @@ def test_training_updates_the_multiplier_records_it_and_resume_continues_from_it
     history = json.loads((run / HISTORY_FILE).read_text())
     assert len(history["history"]) >= 1 and all(h["multiplier"] >= 0.0 for h in history["history"])
     assert history["multiplier"] == history["history"][-1]["multiplier"]
+    assert history["pid"]["integral"] == history["multiplier"]  # no PID gains: the plain update's value
     saved = runconfig.load(run)
     assert saved.lagrangian == LagrangianConfig(cost_limit=0.0, multiplier_init=0.0, multiplier_lr=5.0)
     before = len(history["history"])
@@ -169,3 +175,48 @@ def test_an_off_policy_multiplier_steps_once_per_update_interval_not_once_per_ep
     assert 1 <= len(steps) <= 1000 // 300
     assert all(b - a >= 300 for a, b in zip(steps, steps[1:], strict=False))
     assert sum(h["episodes"] for h in json.loads((run / HISTORY_FILE).read_text())["history"]) > len(steps)
+
+
+def test_the_pid_multiplier_without_gains_is_the_plain_gradient_step():
+    config = LagrangianConfig(cost_limit=0.01, multiplier_init=0.5, multiplier_lr=0.2, max_multiplier=3.0)
+    rule, plain = Multiplier(config), 0.5
+    for cost in (0.3, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 20.0, 0.02):
+        plain = float(np.clip(plain + 0.2 * (cost - 0.01), 0.0, 3.0))
+        assert rule.update(cost) == pytest.approx(plain)
+    assert rule.value == 3.0  # the bound holds
+
+
+def test_the_pid_terms_answer_the_cost_now_and_its_rise():
+    base = {"cost_limit": 0.1, "multiplier_init": 1.0, "multiplier_lr": 0.1, "pid_ema": 0.5, "pid_delay": 2}
+    plain, p, d = (
+        Multiplier(LagrangianConfig(**base, **gains)) for gains in ({}, {"multiplier_kp": 4.0}, {"multiplier_kd": 4.0})
+    )
+    assert p.update(0.5) > plain.update(0.5) + 0.5  # above the budget: the proportional term adds at once
+    d.update(0.5)
+    assert d.value > plain.value  # the cost rose from 0
+    for _ in range(20):  # long under the budget: the proportional term pulls below the integral, never below 0
+        for rule in (plain, p, d):
+            rule.update(0.0)
+    assert p.value < plain.value and p.value >= 0.0
+    assert d.value == pytest.approx(plain.value)  # a falling cost adds nothing
+
+
+def test_the_pid_state_resumes_the_same_update(tmp_path):
+    config = LagrangianConfig(multiplier_kp=5.0, multiplier_kd=3.0, pid_delay=3)
+    costs = [0.4, 0.1, 0.3, 0.0, 0.2, 0.6, 0.0, 0.05]
+    whole = Multiplier(config)
+    expected = [whole.update(c) for c in costs]
+    first = Multiplier(config)
+    for c in costs[:4]:
+        first.update(c)
+    (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": first.value, "pid": first.state(), "history": []}))
+    second = resumed_multiplier(tmp_path, config)
+    assert [second.update(c) for c in costs[4:]] == pytest.approx(expected[4:])
+    # a history written before the PID terms: its multiplier is the integral
+    (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": 2.5, "history": []}))
+    old = resumed_multiplier(tmp_path, LagrangianConfig(multiplier_lr=1.0))
+    assert old.value == old.integral == 2.5 and old.update(0.51) == pytest.approx(3.0)
+    assert resumed_multiplier(tmp_path / "none", config).value == config.multiplier_init
+    (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": 2.5, "pid": [1, 2], "history": []}))
+    with pytest.raises(ConfigError, match="not a multiplier history written by train"):
+        resumed_multiplier(tmp_path, config)
