@@ -24,7 +24,8 @@ moves crosses nothing and ranks last), then by the driving score. Columns:
   the model scores a higher driving score than an episode of the baseline), with its
   interval. "Beats" is said only where the whole interval is above 1/2 **and** the model's
   safety rate is shown not worse: the interval of (its rate - the baseline's) reaches no
-  higher than 0.
+  higher than 0. ``--reference LABEL`` adds a model row to the columns (a fine-tune's warm
+  start: did the fine-tune improve on it?).
 
 The best value per column is in bold; privileged baselines (which read what the
 observation lacks) are marked and never bolded.
@@ -41,6 +42,7 @@ import json
 import math
 import sys
 from collections import defaultdict
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -128,11 +130,11 @@ def _check_result(path: Path, data: dict[str, Any]) -> None:
             raise bad(f"{key} is {data.get(key)!r}, not a count")
 
 
-def compare(paths: list[Path]) -> dict[str, Any]:
+def compare(paths: list[Path], references: Sequence[str] = ()) -> dict[str, Any]:
     files = _inputs(paths)
     if not files:
         raise ConfigError("no evaluation results given")
-    return table_from_results([read_result(f) for f in files])
+    return table_from_results([read_result(f) for f in files], references)
 
 
 def _row_name(result: dict[str, Any], mixed: dict[str, bool], recipes: dict[str, set]) -> str:
@@ -148,8 +150,9 @@ def _row_name(result: dict[str, Any], mixed: dict[str, bool], recipes: dict[str,
     return result["label"] + (f" ({'; '.join(extra)})" if extra else "")
 
 
-def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
-    """The comparison of evaluation results (module docstring) as data."""
+def table_from_results(results: list[dict[str, Any]], references: Sequence[str] = ()) -> dict[str, Any]:
+    """The comparison of evaluation results (module docstring) as data; ``references``: labels of model rows every
+    other model is compared with too, as with a baseline (a fine-tune against its warm start)."""
     weights = {json.dumps(r["weights"], sort_keys=True) for r in results}
     if len(weights) > 1:
         raise ConfigError("the results were scored with different Table III weights (--weights): compare like with like")
@@ -167,14 +170,19 @@ def table_from_results(results: list[dict[str, Any]]) -> dict[str, Any]:
         groups[_row_name(r, mixed, recipes)].append(r)
     rows = {name: _row(members) for name, members in groups.items()}
     rows = dict(sorted(rows.items(), key=lambda item: (item[1]["safety_rate"][0], -item[1]["driving_score"][0])))
-    baselines = [n for n, r in rows.items() if r["baseline"]]
-    for row in rows.values():
+    unknown = [label for label in references if label not in rows]
+    if unknown:
+        raise ConfigError(f"--reference {unknown[0]!r} is no row of these results; rows: {', '.join(rows)}")
+    baselines = [n for n, r in rows.items() if r["baseline"]] + [n for n in references if not rows[n]["baseline"]]
+    for name, row in rows.items():
         row["improvement"] = {}
         row["safety_difference"] = {}
         row["beats"] = {}
         if row["baseline"]:
             continue
         for base in baselines:
+            if base == name:
+                continue
             if rows[base]["where"] != row["where"]:  # another scenario, backend, demand or split: no comparison
                 continue
             improvement = stats.improvement_ci(row["episode_scores"], rows[base]["episode_scores"])
@@ -448,12 +456,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--out", type=Path, default=Path("runs/compare"), help="folder for compare.md, compare.json, compare.png, safety.png"
     )
+    p.add_argument(
+        "--reference",
+        action="append",
+        default=[],
+        metavar="LABEL",
+        help="a model row (its label) that every other model is compared with too, as with a baseline: e.g. a "
+        "fine-tune's warm start (repeatable)",
+    )
     args = p.parse_args(argv)
     return run_cli("compare", lambda: _main(args))
 
 
 def _main(args: argparse.Namespace) -> int:
-    table = compare(args.results)
+    table = compare(args.results, args.reference)
     text = markdown(table)
     write_text(args.out / "compare.md", text)
     write_text(args.out / "compare.json", json.dumps(to_json(table), indent=2) + "\n")

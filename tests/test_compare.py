@@ -220,3 +220,22 @@ def test_edited_or_truncated_evaluations_are_one_line_not_tracebacks_or_nan_rows
     assert compare.main([str(path), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert match in err and "\n" not in err
+
+
+def test_a_reference_row_is_compared_with_like_a_baseline(tmp_path, capsys):
+    """A fine-tune against its warm start: --reference adds a model row to the probability-of-improvement columns."""
+    honest = _result("map-limit", [0.85] * 100, [True] * 100, controller="map-limit")
+    start = _result("clone", [0.80] * 100, [True] * 100)
+    tuned = _result("fine-tune", [0.90] * 100, [True] * 100)
+    table = compare.table_from_results([honest, start, tuned], references=["clone"])
+    assert table["rows"]["fine-tune"]["beats"] == {"map-limit": True, "clone": True}
+    assert "clone" not in table["rows"]["clone"]["improvement"]  # never against itself
+    assert "clone" not in compare.table_from_results([honest, start, tuned])["rows"]["fine-tune"]["improvement"]
+    with pytest.raises(ConfigError, match="--reference 'clone2' is no row of these results"):
+        compare.table_from_results([honest, start, tuned], references=["clone2"])
+    for name, r in (("a", start), ("b", tuned)):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "eval.json").write_text(json.dumps(r))
+    assert compare.main([str(tmp_path / "a"), str(tmp_path / "b"), "--reference", "nope", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--reference 'nope'" in err and "\n" not in err and not (tmp_path / "o").exists()
