@@ -5,6 +5,10 @@
 # (the highest-scoring from-scratch recipe measured). The critic learns alone for the first 5 rollouts (PIRLNav), the
 # cloning anchor decays by 0.95 a rollout (DAPG); the steering's exploration stays narrow (log std -3, the
 # from-scratch recipe's), the throttle's starts at exp(-2) = 0.14 around the clone's.
+# Tried 2026-12-22 (PPO, seed 0, 8 tiled slots, 600k steps): the clone 0.8625 [0.8473, 0.8751] (families 0-4); the
+# fine-tune's training cost stayed at 0.05-0.13 events an episode, the multiplier at its bound from 300k, and it
+# collapsed after 500k (final model: 78.6% success, DS 0.6672); its 300k checkpoint 0.8666, P(improvement) over the
+# clone 0.506 [0.467, 0.546]: no gain (docs/lab-notes.md, section 27).
 hyperparams:
   n_steps: 2048
   batch_size: 128

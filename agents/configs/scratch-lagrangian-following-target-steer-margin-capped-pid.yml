@@ -4,6 +4,10 @@
 # once it drives: +0.9) and a derivative term 30 times its recent rise; the bound is raised from 3 to 6. The plain
 # step alone reaches its bound of 3 at 400-500k steps with the cost still three times the budget (docs/lab-notes.md,
 # section 26): the proportional term prices the excess now, where the integral takes hundreds of rollouts.
+# Tried 2026-12-22 (PPO, seed 0, 800k): the multiplier at its bound of 6 within 30k steps, training success down to
+# 31% (it crawled) before it drove; from 250k the training cost 0.014-0.033 an episode (the plain step's: 0.03-0.06)
+# with the multiplier at 2.7-3.4; tested: DS 0.8587 [0.8445, 0.8710], 98.4% success, 7 at-fault collisions and 2
+# violations in 500 episodes (docs/lab-notes.md, section 27). A lower training cost did not carry to the test. Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128
