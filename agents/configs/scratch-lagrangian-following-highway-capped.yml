@@ -3,8 +3,9 @@
 # recipe) and the multiplier's step doubled. On SUMO the cap took TRPO from 0.8535 to 0.8690 and PPO to 0.8808
 # (docs/lab-notes.md, sections 25-26); on highway-env the timeout recipe's three TRPO seeds reached 89%, 94% and 74%
 # success, below the 97% target (sections 21-24).
-# Tried 2026-12-22 (TRPO, seed 0): training success 51-92% to 25k steps, then 10% by 38k and 0% by 40k (time-outs:
-# it stood); stopped at 41k steps (docs/lab-notes.md, section 27). Not kept.
+# Tried 2026-12-22 (TRPO, seed 0): training success 61-90% a 5k-step window to 25k steps, then 11-17% (collisions,
+# then time-outs) and 3% over 35-40k, its episodes at the 180-step limit: it stood; stopped at 41k steps
+# (docs/lab-notes.md, section 27). Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128
