@@ -156,12 +156,25 @@ NOT_RECIPE = (
 )
 
 
+#: Options added to a config section after recipe ids were first recorded, with the default that trains what a run
+#: without them trained: left out of the id while at that default, so that a run made before an option existed and
+#: one made after share their id (a seed trained today pools with the same recipe's seeds of yesterday).
+ADDED_OPTIONS: dict[str, dict[str, Any]] = {
+    "lagrangian": {"multiplier_kp": 0.0, "multiplier_kd": 0.0, "pid_ema": 0.95, "pid_delay": 10},
+    "pretrain": {"steering_log_std": None},
+}
+
+
 def recipe_id(config: dict[str, Any]) -> str:
-    """A short id of a run's recipe: its config without the seed and the bookkeeping (:data:`NOT_RECIPE`), so that
-    the seeds of one recipe share it and two recipes under one label do not."""
+    """A short id of a run's recipe: its config without the seed and the bookkeeping (:data:`NOT_RECIPE`) and
+    without later options at their defaults (:data:`ADDED_OPTIONS`), so that the seeds of one recipe share it and
+    two recipes under one label do not."""
     import hashlib
 
     kept = {k: v for k, v in config.items() if k not in NOT_RECIPE}
+    for section, defaults in ADDED_OPTIONS.items():
+        if isinstance(kept.get(section), dict):
+            kept[section] = {k: v for k, v in kept[section].items() if k not in defaults or v != defaults[k]}
     return hashlib.sha1(json.dumps(kept, sort_keys=True, default=str).encode()).hexdigest()[:8]
 
 

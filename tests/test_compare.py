@@ -191,6 +191,12 @@ def test_evaluate_records_the_recipe_and_refuses_a_model_of_another_algorithm(tm
     same = {**config, "seed": 7, "versions": {}, "total_timesteps": 999}  # a seed and a target, not another recipe
     assert evaluate.recipe_id(config) == evaluate.recipe_id(same)
     assert evaluate.recipe_id(config) != evaluate.recipe_id({**config, "hyperparams": {**config["hyperparams"], "gamma": 0.9}})
+    # an option added later, at the default that trains what its absence trained, leaves the id as it was
+    before = {**config, "lagrangian": {"cost_limit": 0.01, "yield_gap": 3.0}}
+    after = {**config, "lagrangian": {"cost_limit": 0.01, "yield_gap": 3.0, "multiplier_kp": 0.0, "pid_delay": 10}}
+    assert evaluate.recipe_id(before) == evaluate.recipe_id(after)
+    pid = {**after, "lagrangian": {**after["lagrangian"], "multiplier_kp": 30.0}}
+    assert evaluate.recipe_id(before) != evaluate.recipe_id(pid)
     loose = tmp_path / "loose.zip"
     loose.write_bytes((run / "model.zip").read_bytes())  # a zip without its run config: --algo says what it is
     assert evaluate.main([str(loose), "--algo", "trpo", "--episodes", "1", "--no-progress"]) == 2
