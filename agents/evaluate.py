@@ -156,9 +156,10 @@ NOT_RECIPE = (
 )
 
 
-#: Options added to a config section after recipe ids were first recorded, with the default that trains what a run
-#: without them trained: left out of the id while at that default, so that a run made before an option existed and
-#: one made after share their id (a seed trained today pools with the same recipe's seeds of yesterday).
+#: Options added to a config section since 2026-12-22, with the default that trains what a run without them trained:
+#: left out of the id while at that default, so that a run made before an option existed and one made after share
+#: their id (a seed trained today pools with the same recipe's seeds of yesterday). Options added before then are
+#: part of the ids already recorded (evaluations and model reports since), so they stay in.
 ADDED_OPTIONS: dict[str, dict[str, Any]] = {
     "lagrangian": {"multiplier_kp": 0.0, "multiplier_kd": 0.0, "pid_ema": 0.95, "pid_delay": 10},
     "pretrain": {"steering_log_std": None},
