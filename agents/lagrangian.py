@@ -148,7 +148,7 @@ class Multiplier:
         self.integral = float(state.get("integral", self.value))
         self.excess = float(state.get("excess", 0.0))
         self.cost = float(state.get("cost", 0.0))
-        self.costs = [float(c) for c in state.get("costs", [0.0])][-config.pid_delay :]
+        self.costs = [float(c) for c in state.get("costs", [])][-config.pid_delay :] or [0.0]
 
     def update(self, cost: float) -> float:
         """The multiplier after a rollout whose episodes cost ``cost`` on average."""

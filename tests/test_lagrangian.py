@@ -217,6 +217,9 @@ def test_the_pid_state_resumes_the_same_update(tmp_path):
     old = resumed_multiplier(tmp_path, LagrangianConfig(multiplier_lr=1.0))
     assert old.value == old.integral == 2.5 and old.update(0.51) == pytest.approx(3.0)
     assert resumed_multiplier(tmp_path / "none", config).value == config.multiplier_init
+    bare = {"multiplier": 1.0, "pid": {"integral": 1.0, "costs": []}, "history": []}
+    (tmp_path / HISTORY_FILE).write_text(json.dumps(bare))
+    assert resumed_multiplier(tmp_path, config).update(0.01) >= 0.0  # an empty cost memory starts from 0
     (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": 2.5, "pid": [1, 2], "history": []}))
     with pytest.raises(ConfigError, match="not a multiplier history written by train"):
         resumed_multiplier(tmp_path, config)
