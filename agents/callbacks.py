@@ -25,7 +25,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy
 
 from agents import lagrangian, seeds
 from agents.atomic import save_model, write_text
-from agents.lagrangian import HISTORY_FILE, LagrangianConfig
+from agents.lagrangian import HISTORY_FILE
 from agents.runconfig import PretrainConfig, RunConfig
 
 
@@ -125,12 +125,10 @@ class MultiplierUpdate(BaseCallback):
     """After each rollout: the multiplier's gradient step from the rollout's episode costs, sent to every env
     (:mod:`agents.lagrangian`); ``lagrangian.json`` in ``run_dir`` keeps its history."""
 
-    def __init__(self, config: LagrangianConfig, run_dir: Path, multiplier: float | lagrangian.Multiplier):
+    def __init__(self, run_dir: Path, rule: lagrangian.Multiplier):
         super().__init__()
-        self.config = config
         self.run_dir = run_dir
-        self.rule = multiplier if isinstance(multiplier, lagrangian.Multiplier) else lagrangian.Multiplier(config, multiplier)
-        self.multiplier = self.rule.value
+        self.rule = rule  # the update and its state; rule.value: the multiplier now
 
     def _init_callback(self) -> None:
         self.every = lagrangian.OFF_POLICY_UPDATE_STEPS if isinstance(self.model, OffPolicyAlgorithm) else 0
@@ -139,7 +137,7 @@ class MultiplierUpdate(BaseCallback):
         self.finished: list[float] = []
         path = self.run_dir / HISTORY_FILE
         self.history = json.loads(path.read_text()).get("history", []) if path.is_file() else []
-        self.training_env.set_attr("multiplier", self.multiplier)
+        self.training_env.set_attr("multiplier", self.rule.value)
 
     def _on_step(self) -> bool:
         for i, (info, done) in enumerate(zip(self.locals["infos"], self.locals["dones"], strict=True)):
@@ -154,14 +152,14 @@ class MultiplierUpdate(BaseCallback):
             return
         self.last_update = self.num_timesteps
         cost = float(np.mean(self.finished))
-        self.multiplier = self.rule.update(cost)
-        self.training_env.set_attr("multiplier", self.multiplier)
-        self.logger.record("lagrangian/multiplier", self.multiplier)
+        multiplier = self.rule.update(cost)
+        self.training_env.set_attr("multiplier", multiplier)
+        self.logger.record("lagrangian/multiplier", multiplier)
         self.logger.record("lagrangian/episode_cost", cost)
         row = {"steps": int(self.num_timesteps), "episode_cost": cost, "episodes": len(self.finished)}
-        self.history.append({**row, "multiplier": self.multiplier})
+        self.history.append({**row, "multiplier": multiplier})
         self.finished = []
-        data = {"multiplier": self.multiplier, "pid": self.rule.state(), "history": self.history}
+        data = {"multiplier": multiplier, "pid": self.rule.state(), "history": self.history}
         write_text(self.run_dir / HISTORY_FILE, json.dumps(data) + "\n")
 
 

@@ -628,7 +628,7 @@ def _callbacks(config: RunConfig, run_dir: Path, resumed: bool, demos: dict | No
         from agents.lagrangian import Multiplier, resumed_multiplier
 
         start = resumed_multiplier(run_dir, config.lagrangian) if resumed else Multiplier(config.lagrangian)
-        callbacks.insert(0, cb.MultiplierUpdate(config.lagrangian, run_dir, start))
+        callbacks.insert(0, cb.MultiplierUpdate(run_dir, start))
     if demos is not None and config.pretrain is not None and config.pretrain.anchor_steps > 0:
         callbacks.insert(0, cb.Anchor(demos, config.pretrain, config.seed))
     if config.pretrain is not None and config.pretrain.actor_frozen_rollouts > 0:
