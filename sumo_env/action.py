@@ -148,6 +148,14 @@ def steering_for(lateral_speed: float) -> float:
     return float(min(1.0, max(-1.0, -lateral_speed / MAX_LATERAL_SPEED)))
 
 
+def offset_steering_for(lateral_speed: float, lane_offset: float, lane_width: float) -> float:
+    """Inverse of :func:`offset_command`'s steering: the target offset (in lane widths, + = right, clipped) that asks
+    for ``lateral_speed`` (left +) from ``lane_offset`` (m, + = left): where that speed takes the ego in
+    :data:`OFFSET_TIME`."""
+    target = lane_offset + lateral_speed * OFFSET_TIME
+    return float(min(1.0, max(-1.0, -target / lane_width)))
+
+
 def integrate_speed(speed: float, acceleration: float, dt: float, max_speed: float) -> float:
     """Speed after ``dt`` seconds at ``acceleration``, clamped to [0, max_speed]."""
     return min(max_speed, max(0.0, speed + acceleration * dt)) if math.isfinite(speed) else 0.0

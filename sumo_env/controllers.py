@@ -137,9 +137,8 @@ class LaneFollower:
         accel = (self.desired_speed(obs) - speed) / max(self.config.control_period, 0.5)
         offset = float(obs[0, 6]) * self.lane_width
         lateral_speed = -offset / self.centering_time
-        if self.config.steering_mode == "offset":  # the offset this lateral speed reaches in the env's offset time
-            target = offset + lateral_speed * action_map.OFFSET_TIME
-            steering = float(np.clip(-target / self.lane_width, -1.0, 1.0))
+        if self.config.steering_mode == "offset":
+            steering = action_map.offset_steering_for(lateral_speed, offset, self.lane_width)
         else:
             steering = action_map.steering_for(lateral_speed)
         act = np.array([action_map.throttle_for(accel), steering], dtype=np.float32)

@@ -24,6 +24,9 @@ def test_inverse_mappings_round_trip():
         assert action.to_command(np.array([action.throttle_for(a), 0.0])).acceleration == pytest.approx(a)
     for lat in (-1.0, 0.0, 0.7):
         assert action.to_command(np.array([0.0, action.steering_for(lat)])).lateral_speed == pytest.approx(lat)
+    for lat, where in ((-1.0, 0.4), (0.0, -0.2), (0.7, 0.0)):  # the target-offset steering, from off the centre too
+        sent = action.offset_command(np.array([0.0, action.offset_steering_for(lat, where, 3.2)]), where, 3.2)
+        assert sent.lateral_speed == pytest.approx(lat)
 
 
 @pytest.mark.parametrize("bad", [[math.nan, 0.0], [0.0, math.inf], np.array([np.nan, 0.0], dtype=np.float32)])
