@@ -23,3 +23,13 @@ def _extended(tmp_path):
     path = tmp_path / "ext.yml"
     path.write_text("hyperparams: {n_steps: 128}\nenv: {observation: following}\n")
     return path
+
+
+def test_an_evaluation_at_the_scenarios_own_demand_replays_at_it_for_a_run_trained_denser(tmp_path):
+    config = tmp_path / "dense.yml"
+    config.write_text("hyperparams: {n_steps: 128}\nenv: {observation: following, demand_scale: 2.0}\n")
+    run = train_run(tmp_path, "ppo", "--config", str(config), steps=128)
+    out = tmp_path / "e1"
+    assert evaluate.main([str(run), "--episodes", "3", "--demand", "1", "--no-progress", "--plots", "0", "--out", str(out)]) == 0
+    text = replay_episodes.replay(run, out / "demand-1", which="all", last=2)
+    assert text.count("## seed ") == 3 and "differs" not in text  # demand x1, not the run's x2

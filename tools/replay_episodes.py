@@ -58,7 +58,7 @@ def replay(run: Path, eval_dir: Path, which: str = "collisions", last: int = 6, 
     backend = result.get("backend", config.get("backend", "sumo"))
     scenario = load_scenario(result.get("scenario", config.get("scenario", "roundabout")))
     options = dict(config.get("env") or {})
-    if result.get("demand_scale") not in (None, 1.0):
+    if result.get("demand_scale") is not None:  # the evaluation's demand, also where it set the run's own back to 1
         options["demand_scale"] = result["demand_scale"]
     chosen = [r for r in records if WHICH[which](r)][:limit]
     lines = [f"# {which} of {run} on {eval_dir} ({len(chosen)} of {len(records)} episodes)", ""]
