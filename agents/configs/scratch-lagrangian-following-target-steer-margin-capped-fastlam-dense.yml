@@ -5,6 +5,9 @@
 # way: stopped a metre behind a standing car, it accelerates (the following row's TTC is infinite while the ego
 # stands), brakes, and closes the gap a little each time until they touch. The roundabout's own demand rarely
 # makes such queues; denser training traffic shows them.
+# Tried 2026-12-23 (PPO, seed 0): the early safety events (0.65 an episode) put the multiplier at its bound of 3 within
+# 90k steps and the policy stood (training success 0.5% at 240k, every episode at the time limit); stopped. See
+# -dense15.yml (docs/lab-notes.md, section 28).
 hyperparams:
   n_steps: 2048
   batch_size: 128

@@ -6,6 +6,9 @@
 # Tried 2026-12-22 (PPO, seeds 0-1, 800k): DS 0.8846 [0.8685, 0.8966], 18.0 [3.0, 39.0] events per 1,000 test
 # crossings (less safe than map-limit's 8.0), efficiency 0.772; the multiplier at its bound of 3 from 400-500k;
 # fresh family 11: 0.8948, 1 violation in 200 episodes (map-limit 0.8463 with 4 in 100).
+# Run on to 1.2M steps (2026-12-23, seed 0): the training cost at the budget, half the test events (4 against 8 per
+# 1,000 crossings), slower: DS 0.8835 against its 800k checkpoint's 0.8892, P(improvement) 0.447 [0.400, 0.495]
+# (docs/lab-notes.md, section 28); 800k stays the recipe's length.
 hyperparams:
   n_steps: 2048
   batch_size: 128
