@@ -105,7 +105,7 @@ def test_an_interrupted_sweep_keeps_its_finished_trials_and_resumes(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "agents.sweep", str(grid_file), "--out", str(out), "--num-cpus", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    deadline = time.time() + 240
+    deadline = time.time() + 600  # Ray's start and the first trial: 240 s was too short on a loaded 2-core machine
     while time.time() < deadline and not ((out / "trials.jsonl").is_file() and (out / "trials.jsonl").read_text().strip()):
         time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
