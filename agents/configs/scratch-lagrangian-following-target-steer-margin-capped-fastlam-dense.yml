@@ -1,8 +1,8 @@
 # scratch-lagrangian-following-target-steer-margin-capped-fastlam.yml trained in twice the scenario's human demand
 # (env.demand_scale 2; evaluate it with --demand 1 for the scenario's own traffic). The recipe's shipped driver
 # collides where the traffic stands: in the queues at the entries at double demand on the roundabout (6 at-fault
-# collisions in 50 episodes, 23 in 47 at triple) and on the five-arm two-lane ring (8 in 100), each time the same
-# way: stopped a metre behind a standing car, it accelerates (the following row's TTC is infinite while the ego
+# collisions in 50 episodes, 23 in 47 at triple) and on the five-arm two-lane ring (8 in 100), 13 of the 14 replayed
+# the same way: stopped a metre behind a standing car, it accelerates (the following row's TTC is infinite while the ego
 # stands), brakes, and closes the gap a little each time until they touch. The roundabout's own demand rarely
 # makes such queues; denser training traffic shows them.
 # Tried 2026-12-23 (PPO, seed 0): the early safety events (0.65 an episode) put the multiplier at its bound of 3 within
