@@ -4,7 +4,8 @@
 # Tried 2026-12-23 (PPO, seeds 0-2, 800k, 2,263-3,341 s): at the scenario's demand DS 0.8738 [0.8591, 0.8885], 99.5%
 # success, 7 at-fault collisions and 17 violations in 1,500 episodes (BH's recipe: 0.8764); fivearm 90-92%, roundabout2
 # 92-95%, netedit 97-99%, twice the demand 90-96% (BH's seed 0 and the shipped model, trained at the scenario's demand:
-# 85-89%, 91-93%, 99-100%, 84%; docs/lab-notes.md, section 28).
+# 85-89%, 91-93%, 99-100%, 84%); on a fresh family (13) fivearm 88-90%, level with them, roundabout2 99-100% (they
+# 97%; docs/lab-notes.md, section 28).
 hyperparams:
   n_steps: 2048
   batch_size: 128
