@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 T = TypeVar("T")
 
 COORDINATES = ("ego", "relative", "absolute")
-OBSERVATIONS = ("table1", "extended", "conflict", "following")
+OBSERVATIONS = ("table1", "extended", "conflict", "following", "following-gap")
 #: Upper bounds of options whose larger values only exhaust memory or never return (a demand of 1e5 never reset).
 MAX_DEMAND_SCALE = 10.0
 MAX_EPISODE_TIME = 3600.0
@@ -112,7 +112,8 @@ class EnvConfig:
     "extended" plus a row on the ego's next give-way point (its distance, the nearest priority vehicle's time to
     it, the ego's own, the margin: :mod:`sumo_env.observation`); "following": "conflict" plus a row with the
     frame's TTC (the backend's leader along the ego's lanes and junction foes, in sensing range) and its
-    urgency, which a straight-corridor TTC misses on a ring."""
+    urgency, which a straight-corridor TTC misses on a ring; "following-gap": "following" with that leader's
+    bumper gap and closing speed in the row's free columns (the TTC is blind while the ego stands)."""
     neighbours: int = 8
     """Number of nearest vehicles observed (rows after the ego row)."""
     control_period: float = 0.5

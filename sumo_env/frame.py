@@ -81,6 +81,11 @@ class Frame(NamedTuple):
     """Vehicles within the sensing radius, nearest first; fields :data:`NEIGHBOUR_COLUMNS` (world frame)."""
     ttc: float = math.inf
     """Time to collision with the most pressing conflict (leader or junction foe), inf if none (s)."""
+    leader_gap: float = math.inf
+    """Bumper-to-bumper gap (m) to the vehicle ahead along the ego's lanes (the backend's leader, the one in
+    :attr:`ttc`), inf when none is within the TTC's look-ahead. Unlike the TTC it is finite while the ego stands."""
+    leader_closing: float = 0.0
+    """The ego's speed minus that leader's (m/s, + = closing in), 0 without a leader."""
     collided: bool = False
     """The ego collided during the last control period."""
     arrived: bool = False

@@ -42,6 +42,13 @@ along a 20 m radius curve is more than a lane's half width off the ego's tangent
 the corridor test misses it until the bodies nearly touch (docs/lab-notes.md, section 18). The
 space is ``(4 + neighbours, 7)``.
 
+``observation="following-gap"`` is the "following" one with two more columns in its third row
+(:data:`FOLLOWING_GAP_FEATURES`): the bumper gap to the frame's leader (the backend's, along the ego's
+lanes; / :data:`GAP_SCALE`, 1 when none within the look-ahead) and the closing speed to it (the ego's
+speed minus the leader's, / ``speed_scale``, + = closing in; 0 without a leader). The TTC reads
+"nothing closes in" while the ego stands, whatever the gap: a driver standing a metre behind a standing
+car in a queue sees the same row as one with an empty road ahead (docs/lab-notes.md, section 28).
+
 Coordinates (``coordinates`` option):
 
 * **ego row**: x, y are the ego's position relative to the scenario's reference point
@@ -70,10 +77,13 @@ FEATURES = ("presence", "x", "y", "vx", "vy", "lane_heading_difference", "lane_d
 CONTEXT_FEATURES = ("presence", "speed_limit", "next_speed_limit", "lane_end_distance", "path_ttc", "route_progress", "unused")
 CONFLICT_FEATURES = ("presence", "give_way_ahead", "yield_distance", "yield_gap", "ego_time", "margin", "unused")
 FOLLOWING_FEATURES = ("presence", "ttc", "ttc_urgency", "unused", "unused", "unused", "unused")
+FOLLOWING_GAP_FEATURES = ("presence", "ttc", "ttc_urgency", "leader_gap", "leader_closing", "unused", "unused")
+#: The "following-gap" row's leader gap is divided by this (m) and clipped: it resolves the queue's metres.
+GAP_SCALE = 20.0
 #: The context and conflict rows' times are divided by this (s) and clipped.
 TTC_SCALE = 10.0
 #: Rows between the ego row and the first neighbour row, per observation.
-CONTEXT_ROWS = {"table1": 0, "extended": 1, "conflict": 2, "following": 3}
+CONTEXT_ROWS = {"table1": 0, "extended": 1, "conflict": 2, "following": 3, "following-gap": 3}
 
 
 def first_neighbour_row(config: EnvConfig) -> int:
@@ -118,11 +128,20 @@ def _conflict_row(frame: Frame, config: EnvConfig) -> list[float]:
     return [1.0, 1.0, _clip(distance / config.position_scale), _clip(gap * inv_ttc), _clip(ego_time * inv_ttc), margin, 0.0]
 
 
-def _following_row(frame: Frame) -> list[float]:
+def _following_row(frame: Frame, config: EnvConfig) -> list[float]:
     ttc = frame.ttc
     if ttc == math.inf:
-        return [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    return [1.0, _clip(ttc / TTC_SCALE), 1.0 if ttc <= 1.0 else 1.0 / ttc, 0.0, 0.0, 0.0, 0.0]
+        row = [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    else:
+        row = [1.0, _clip(ttc / TTC_SCALE), 1.0 if ttc <= 1.0 else 1.0 / ttc, 0.0, 0.0, 0.0, 0.0]
+    if config.observation == "following-gap":
+        gap = frame.leader_gap
+        if gap == math.inf:
+            row[3] = 1.0
+        else:
+            row[3] = _clip(gap / GAP_SCALE)
+            row[4] = _clip(frame.leader_closing / config.speed_scale)
+    return row
 
 
 def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> np.ndarray:
@@ -154,7 +173,7 @@ def observe(frame: Frame, config: EnvConfig, reference: tuple[float, float]) -> 
         if context >= 2:
             rows.append(_conflict_row(frame, config))
         if context >= 3:
-            rows.append(_following_row(frame))
+            rows.append(_following_row(frame, config))
     if coordinates == "absolute":
         ox, oy, ovx, ovy = reference[0], reference[1], 0.0, 0.0
     else:

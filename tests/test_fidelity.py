@@ -204,3 +204,26 @@ def test_the_highway_backends_fast_paths_equal_highway_envs_own_to_the_last_bit(
     assert checked > 3000 and max(len(s) for s in fast) > 10
     assert any(crashed for state in fast for *_, crashed in state)
     assert fast == stock
+
+
+@pytest.mark.parametrize("backend, seed", [("sumo", 2), ("highway", 0)])
+def test_following_gap_row_reads_the_queue_the_ttc_cannot_see_while_the_ego_stands(backend, seed):
+    """At twice the demand the lane follower queues at an entry: standing behind a car, the frame's TTC has
+    nothing closing in, while the "following-gap" row reads the leader's bumper gap (docs/lab-notes.md, 28)."""
+    env = gym.make(sumo_env.ENV_ID, backend=backend, scenario="roundabout", observation="following-gap", demand_scale=2.0)
+    try:
+        policy = LaneFollower(env.unwrapped.config)
+        obs, _ = env.reset(seed=seed)
+        queued = []
+        while True:
+            obs, _, terminated, truncated, _ = env.step(policy.predict(obs)[0])
+            assert 0.0 <= obs[3][3] <= 1.0
+            if abs(obs[0][3]) < 0.01 and obs[3][3] < 0.5:  # standing, a leader within 10 m
+                queued.append(obs[3].copy())
+            if terminated or truncated:
+                break
+    finally:
+        env.close()
+    assert queued
+    if backend == "sumo":
+        assert any(row[1] == 1.0 and row[2] == 0.0 for row in queued)  # the TTC columns: nothing closes in

@@ -159,3 +159,24 @@ def test_following_observation_adds_the_frames_ttc_and_its_urgency():
     clear = observe(Frame(time=0.0, ego=ego), config, (0.0, 0.0))
     np.testing.assert_allclose(clear[3], [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     assert observation_space(config).contains(obs)
+
+
+def test_following_gap_observation_reads_the_leaders_gap_while_the_ego_stands():
+    from sumo_env.observation import GAP_SCALE
+
+    config = EnvConfig(neighbours=2, observation="following-gap", position_scale=100.0, speed_scale=20.0)
+    following = EnvConfig(neighbours=2, observation="following", position_scale=100.0, speed_scale=20.0)
+    # a queue: the ego stands a metre behind a standing car, so no TTC (nothing closes in)
+    queue = Frame(time=0.0, ego=_ego(speed=0.0), leader_gap=1.0, leader_closing=0.0)
+    clear = Frame(time=0.0, ego=_ego(speed=0.0))
+    q, c = observe(queue, config, (0.0, 0.0)), observe(clear, config, (0.0, 0.0))
+    np.testing.assert_allclose(q[3], [1.0, 1.0, 0.0, 1.0 / GAP_SCALE, 0.0, 0.0, 0.0], atol=1e-6)
+    np.testing.assert_allclose(c[3], [1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # no leader: the gap reads 1
+    # the "following" observation cannot tell the two apart: that is what the gap columns add
+    np.testing.assert_array_equal(observe(queue, following, (0.0, 0.0)), observe(clear, following, (0.0, 0.0)))
+    np.testing.assert_array_equal(np.delete(q, 3, axis=0), np.delete(observe(queue, following, (0.0, 0.0)), 3, axis=0))
+    closing = observe(Frame(time=0.0, ego=_ego(speed=10.0), ttc=2.5, leader_gap=10.0, leader_closing=4.0), config, (0.0, 0.0))
+    np.testing.assert_allclose(closing[3], [1.0, 0.25, 0.4, 10.0 / GAP_SCALE, 0.2, 0.0, 0.0], atol=1e-6)
+    far = observe(Frame(time=0.0, ego=_ego(), leader_gap=55.0, leader_closing=-30.0), config, (0.0, 0.0))
+    assert far[3][3] == 1.0 and far[3][4] == -1.0  # clipped into the space
+    assert observation_space(config).contains(q) and observation_space(config).contains(far)

@@ -23,6 +23,8 @@ from sumo_env.errors import ScenarioError, UsageError
 from sumo_env.frame import YIELD_HORIZON, EgoState, Frame, Neighbour, RoadGeometry, nearest_first, path_ttc
 from sumo_env.scenarios import Scenario
 
+#: Metres ahead within which the route lane's leader is reported (:attr:`Frame.leader_gap`; the SUMO backend's TTC look-ahead).
+LEADER_LOOKAHEAD = 60.0
 #: Miss distance under which two vehicles' closest approach counts as a conflict (m).
 CONFLICT_DISTANCE = 2.5
 
@@ -293,7 +295,7 @@ class HighwayBackend:
         off_road = abs(lat) > lane_width  # more than a lane width from the nearest lane of the route
         ends_soon = lane.length - s < max(2.0, speed * WRONG_LANE_HORIZON)
         wrong_lane = (not position.continues and ends_soon) or off_road
-        neighbours, ttc = neighbours_and_ttc(self._road, ego, position, self.config.sensing_radius)
+        neighbours, ttc, leader_gap, leader_closing = neighbours_and_ttc(self._road, ego, position, self.config.sensing_radius)
         ttc = min(ttc, path_ttc(ego_state, neighbours))
         yield_distance, yield_gap = (math.inf, math.inf) if arrived else self._give_way_ahead()
         return Frame(
@@ -301,6 +303,8 @@ class HighwayBackend:
             ego=ego_state,
             neighbours=neighbours,
             ttc=0.0 if collided else ttc,
+            leader_gap=leader_gap,
+            leader_closing=leader_closing,
             collided=collided,
             arrived=arrived,
             wrong_lane=bool(wrong_lane and not arrived),
@@ -348,8 +352,11 @@ class HighwayBackend:
         self._last = None
 
 
-def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius: float) -> tuple[tuple[Neighbour, ...], float]:
-    """The vehicles within ``radius`` (frame rows, world coordinates) and the ego's TTC.
+def neighbours_and_ttc(
+    road: Road, ego: Vehicle, position: RoutePosition, radius: float
+) -> tuple[tuple[Neighbour, ...], float, float, float]:
+    """The vehicles within ``radius`` (frame rows, world coordinates), the ego's TTC, and the bumper gap (m, inf
+    without one) and closing speed (m/s) of the leader on its route lane (:attr:`Frame.leader_gap`).
 
     TTC: the leader on the ego's route lane (bumper gap over closing speed) and, for the other
     vehicles nearby, the time of closest approach at constant velocities when the predicted
@@ -359,7 +366,7 @@ def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius
     evx, evy = float(ego.velocity[0]), float(ego.velocity[1])
     route_lane = position.target
     front, _rear = road.neighbour_vehicles(ego, position.lane_index)
-    ttc = math.inf
+    ttc, leader_gap, leader_closing = math.inf, math.inf, 0.0
     rows = []
     for v in road.vehicles:
         if v is ego:
@@ -388,6 +395,8 @@ def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius
             s_f = route_lane.local_coordinates(v.position)[0]
             gap = s_f - s_e - (ego.LENGTH + v.LENGTH) / 2
             closing = float(ego.speed) - float(v.speed)
+            if gap <= LEADER_LOOKAHEAD:
+                leader_gap, leader_closing = max(0.0, gap), closing
             if closing > 1e-6:
                 ttc = min(ttc, max(0.0, gap) / closing)
             continue
@@ -403,7 +412,7 @@ def neighbours_and_ttc(road: Road, ego: Vehicle, position: RoutePosition, radius
             # time until the bodies touch along the closing line, not until the centres meet
             ttc = min(ttc, max(0.0, t_star - ego.LENGTH / 2 / math.sqrt(w2)))
     rows.sort(key=nearest_first)
-    return tuple(rows), ttc
+    return tuple(rows), ttc, leader_gap, leader_closing
 
 
 def _highway_scenarios() -> list[str]:

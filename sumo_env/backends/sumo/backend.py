@@ -877,11 +877,14 @@ class SumoBackend:
         neighbours = self._neighbours(context, x, y, slot.vid)
         side = self._lane_side(lane)
         yield_distance, yield_gap = self._give_way_ahead(slot, lane, ego_state.lane_end_distance)
+        ttc, leader_gap, leader_closing = self._ttc(slot, context, speed)
         return Frame(
             time=sim.simulation.getTime() - slot.t0,
             ego=ego_state,
             neighbours=neighbours,
-            ttc=0.0 if collided else min(self._ttc(slot, context, speed), path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
+            ttc=0.0 if collided else min(ttc, path_ttc(ego_state, neighbours, TTC_LOOKAHEAD)),
+            leader_gap=leader_gap,
+            leader_closing=leader_closing,
             collided=collided,
             wrong_lane=wrong_lane,
             off_road=off_road(lane_offset, lane_width, *side),
@@ -969,14 +972,16 @@ class SumoBackend:
         seen = context.get(vid)
         return float(seen[VAR_SPEED]) if seen is not None else float(self._sim.vehicle.getSpeed(vid))
 
-    def _ttc(self, slot: Slot, context: dict[str, dict[int, Any]], speed: float) -> float:
-        """Min of the leader's TTC and the junction foes' (time until both occupy the conflict area)."""
+    def _ttc(self, slot: Slot, context: dict[str, dict[int, Any]], speed: float) -> tuple[float, float, float]:
+        """Min of the leader's TTC and the junction foes' (time until both occupy the conflict area), with the
+        leader's bumper gap (inf without one) and closing speed (:attr:`Frame.leader_gap`, ``leader_closing``)."""
         vehicle = self._sim.vehicle
-        ttc = math.inf
+        ttc, leader_gap, leader_closing = math.inf, math.inf, 0.0
         leader = vehicle.getLeader(slot.vid, TTC_LOOKAHEAD)
         if leader and leader[0]:
             gap = leader[1] + slot.min_gap
             closing = speed - self._speed_of(context, leader[0])
+            leader_gap, leader_closing = max(0.0, gap), closing
             if closing > 1e-6:
                 ttc = max(0.0, gap) / closing
         if speed > 0.1:
@@ -994,7 +999,7 @@ class SumoBackend:
                     continue
                 if ego_in <= foe_out and foe_in <= ego_out:
                     ttc = min(ttc, max(ego_in, foe_in))
-        return ttc
+        return ttc, leader_gap, leader_closing
 
     def episode_info(self) -> dict[str, Any]:
         return dict(self._ego.episode)
