@@ -44,7 +44,17 @@ from sumo_env.scenarios import Scenario, load_scenario
 
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 VEC_ENVS = ("hybrid", "subproc")
-CONFIG_FILE_KEYS = ("algo", "hyperparams", "env", "pretrain", "safety_layer", "safety_penalty", "objective", "lagrangian")
+CONFIG_FILE_KEYS = (
+    "algo",
+    "hyperparams",
+    "env",
+    "pretrain",
+    "safety_layer",
+    "safety_penalty",
+    "objective",
+    "lagrangian",
+    "tile_demand",
+)
 #: Env options a run config may not set: the run's own arguments decide them.
 RUN_ENV_KEYS = ("backend", "scenario")
 MAX_ENVS = seeds.MAX_ENVS
@@ -350,6 +360,10 @@ class RunConfig:
     layout: str = "shared"
     """With ``egos`` > 1, where the slots drive (:data:`sumo_env.multi.LAYOUTS`): "shared" (among the human drivers of
     one network) or "tiled" (each in its own copy of the network, with the scenario's demand)."""
+    tile_demand: tuple[float, ...] = ()
+    """With ``layout`` "tiled": copy ``k``'s human demand is also multiplied by ``tile_demand[k % len]`` (training
+    in a spread of densities; :class:`sumo_env.multi.MultiEgoSim`); empty: every copy at ``env.demand_scale``.
+    Training only: evaluation drives the single-ego env at ``env.demand_scale``."""
     egos: int = 1
     """Automated vehicles per simulation, each a training env of its own (:mod:`agents.slots`; 1: the single-ego
     env). The recipe's ``n_steps`` is then the simulation's rollout, ``n_steps / egos`` per slot, so a recipe
@@ -399,6 +413,7 @@ class RunConfig:
             raise ConfigError(f"--layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
         if self.egos != 1:
             self._check_egos()
+        self._check_tile_demand()
         if self.vec_env not in VEC_ENVS:
             raise ConfigError(f"--vec-env must be one of {', '.join(VEC_ENVS)}, got {self.vec_env!r}")
         from agents.objective import OBJECTIVES
@@ -445,6 +460,18 @@ class RunConfig:
         if self.pretrain.actor_frozen_rollouts and not algorithm.on_policy:
             raise ConfigError(
                 f"pretrain.actor_frozen_rollouts is for PPO/TRPO (an actor and a critic in one policy), not {self.algo}"
+            )
+
+    def _check_tile_demand(self) -> None:
+        from sumo_env.multi import check_tile_demand
+
+        if not self.tile_demand:
+            return
+        object.__setattr__(self, "tile_demand", check_tile_demand(self.tile_demand))
+        if self.layout != "tiled" or self.egos < 2:
+            raise ConfigError(
+                f"tile_demand sets each tiled copy's demand: it needs --layout tiled and --egos > 1 "
+                f"(got --layout {self.layout} --egos {self.egos})"
             )
 
     def _check_egos(self) -> None:
@@ -498,6 +525,10 @@ class RunConfig:
             out[key] = asdict(getattr(self, key)) if getattr(self, key) is not None else None
             if out[key] is None:
                 del out[key]
+        if self.tile_demand:
+            out["tile_demand"] = list(self.tile_demand)
+        else:
+            del out["tile_demand"]  # a run without it reads as every run made before it
         return out
 
     def write(self, run_dir: Path) -> None:
@@ -590,6 +621,8 @@ def build(
             pretrain = from_mapping(PretrainConfig, data["pretrain"], where="pretrain")
         if data.get("lagrangian") is not None:
             lagrangian = from_mapping(LagrangianConfig, data["lagrangian"], where="lagrangian")
+        if "tile_demand" in data:
+            run.setdefault("tile_demand", data["tile_demand"])
         safety_layer = data.get("safety_layer", False)
         safety_penalty = data.get("safety_penalty", 0.0)
         objective = data.get("objective", "env")

@@ -89,9 +89,15 @@ class SlotVecEnv(RecordedReplay, VecEnv):
     ``reset_infos``, a seed applied at the next :meth:`reset` (the whole simulation's: slot 0's seed)."""
 
     def __init__(
-        self, egos: int, scenario: Any, env_options: dict[str, Any] | None = None, layout: str = "shared", **wrappers: Any
+        self,
+        egos: int,
+        scenario: Any,
+        env_options: dict[str, Any] | None = None,
+        layout: str = "shared",
+        tile_demand: tuple[float, ...] = (),
+        **wrappers: Any,
     ):
-        self.sim = MultiEgoSim(check_egos(egos), layout=layout, scenario=scenario, **(env_options or {}))
+        self.sim = MultiEgoSim(check_egos(egos), layout=layout, tile_demand=tile_demand, scenario=scenario, **(env_options or {}))
         self.views = [SlotView(self.sim, i) for i in range(self.sim.egos)]
         self.envs = [wrap(view, **wrappers) for view in self.views]
         super().__init__(self.sim.egos, self.sim.observation_space, self.sim.action_space)

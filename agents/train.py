@@ -176,6 +176,7 @@ def _make_vec_env(config: RunConfig, run_dir: Path, seed: int) -> Any:
             "safety_penalty": config.safety_penalty,
             "lagrangian": config.lagrangian,
             "layout": config.layout,
+            "tile_demand": config.tile_demand,
         }
         if config.n_envs > 1:
             venv = SlotShards(config.n_envs, config.egos, config.scenario_object, config.env, **wrappers)

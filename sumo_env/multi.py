@@ -99,21 +99,45 @@ def check_egos(egos: Any, limit: int | None = None, minimum: int = 1) -> int:
     return int(egos)
 
 
+def check_tile_demand(tile_demand: Any) -> tuple[float, ...]:
+    """``tile_demand`` checked: a list of at most :data:`MAX_COPIES` demand multipliers in [0, ``MAX_DEMAND_SCALE``]
+    (empty: every copy at the run's ``demand_scale``); a one-line :class:`ConfigError` otherwise."""
+    from sumo_env.config import MAX_DEMAND_SCALE
+
+    if not isinstance(tile_demand, list | tuple):
+        raise ConfigError(f"tile_demand must be a list of demand multipliers, one per tiled copy, got {tile_demand!r}")
+    if len(tile_demand) > MAX_COPIES:
+        raise ConfigError(f"tile_demand: at most {MAX_COPIES} multipliers (one per copy), got {len(tile_demand)}")
+    out = []
+    for value in tile_demand:
+        if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+            raise ConfigError(f"tile_demand's multipliers must be numbers, got {value!r}")
+        if not 0 <= float(value) <= MAX_DEMAND_SCALE:
+            raise ConfigError(f"tile_demand's multipliers must be in [0, {MAX_DEMAND_SCALE:g}], got {value!r}")
+        out.append(float(value))
+    return tuple(out)
+
+
 class MultiEgoSim:
     """``egos`` automated vehicles, each in its own episode, in one SUMO simulation (module docstring).
 
     ``options`` are the env's (:class:`~sumo_env.config.EnvConfig`); the backend is SUMO. Slots are numbered
     0..egos-1; :meth:`reset` begins an episode in every slot, :meth:`step` takes the actions of the running slots.
-    ``egos=0`` runs the human traffic alone (a mixed-autonomy study's baseline).
+    ``egos=0`` runs the human traffic alone (a mixed-autonomy study's baseline). ``tile_demand`` (tiled layout
+    only): copy ``k``'s human demand is also multiplied by ``tile_demand[k % len(tile_demand)]``, a spread of
+    traffic densities in one simulation (``[1, 1.5, 2]``: copies 0, 3, 6 at the run's demand, ...).
     """
 
-    def __init__(self, egos: int, layout: str = "shared", **options: Any):
+    def __init__(self, egos: int, layout: str = "shared", tile_demand: Any = (), **options: Any):
         from sumo_env.backends.sumo import SumoBackend
         from sumo_env.backends.sumo.backend import Slot
 
         egos = check_egos(egos, minimum=0)
         if layout not in LAYOUTS:
             raise ConfigError(f"layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
+        tile_demand = check_tile_demand(tile_demand)
+        if tile_demand and layout != "tiled":
+            raise ConfigError("tile_demand sets each tiled copy's demand: it needs layout 'tiled'")
         config = from_mapping(EnvConfig, {"backend": "sumo", **options})
         if config.backend != "sumo":
             raise ConfigError(f"egos > 1 needs the sumo backend (backend {config.backend!r} has one controlled vehicle)")
@@ -127,7 +151,8 @@ class MultiEgoSim:
                 raise ConfigError(f"egos={egos} tiled copies: at most {MAX_COPIES} copies of a network in one simulation")
             config = replace(config, scenario=_tiled(config.scenario, max(egos, 1)))
         self.config = config
-        self.backend = SumoBackend(config, config.scenario)
+        self.tile_demand = tile_demand
+        self.backend = SumoBackend(config, config.scenario, tile_demand=tile_demand)
         entries = {entry for entry, _exit in self.backend.ego_pairs}
         try:
             limit = MAX_COPIES if layout == "tiled" else EGOS_PER_ENTRY * len(entries)

@@ -251,6 +251,55 @@ def test_train_tiled_on_tiny(tmp_path):
     assert (out / "model.zip").is_file() and "layout: tiled" in (out / "config.yaml").read_text()
 
 
+def _humans_per_copy(sim: MultiEgoSim) -> dict[int, int]:
+    from sumo_env.backends.sumo.network import copy_index
+
+    vehicle = sim.backend._sim.vehicle
+    counts: dict[int, int] = {}
+    for vid in vehicle.getIDList():
+        if not vid.startswith("av"):
+            k = copy_index(vehicle.getRoadID(vid).lstrip(":"))
+            counts[k] = counts.get(k, 0) + 1
+    return counts
+
+
+def test_tile_demand_gives_each_tiled_copy_its_own_density():
+    seen: dict[int, int] = {}
+    with MultiEgoSim(3, layout="tiled", scenario="tiny", tile_demand=[0.0, 4.0]) as sim:
+        assert sim.tile_demand == (0.0, 4.0)
+        sim.reset(seed=3)
+        for _ in range(40):
+            sim.step(dict.fromkeys(sim.running, np.array([0.3, 0.0], dtype=np.float32)))
+            for k, n in _humans_per_copy(sim).items():
+                seen[k] = seen.get(k, 0) + n
+    assert seen.get(1, 0) > 0  # copy 1 at 4x the demand
+    assert seen.get(0, 0) == 0 and seen.get(2, 0) == 0  # copies 0 and 2 (0 mod 2) without human drivers
+
+
+@pytest.mark.parametrize(
+    "bad, match",
+    [("1.5", "list"), ([1.0, "x"], "numbers"), ([1.0, -0.5], r"in \[0"), ([float("nan")], r"in \[0"), ([True], "numbers")],
+)
+def test_tile_demand_is_checked_where_it_enters(bad, match):
+    with pytest.raises(ConfigError, match=match) as err:
+        MultiEgoSim(2, layout="tiled", scenario="tiny", tile_demand=bad)
+    assert "\n" not in str(err.value)
+    with pytest.raises(ConfigError, match="needs layout 'tiled'"):
+        MultiEgoSim(2, scenario="tiny", tile_demand=[1.0, 2.0])
+
+
+def test_a_run_with_tile_demand_trains_and_resumes_with_it_and_refuses_it_untiled(tmp_path, capsys):
+    config = tmp_path / "spread.yml"
+    config.write_text("hyperparams: {n_steps: 128}\ntile_demand: [0.5, 2.0]\n")
+    out = train_run(tmp_path, "ppo", "--egos", "2", "--layout", "tiled", "--config", str(config), steps=256)
+    assert "tile_demand:\n- 0.5\n- 2.0\n" in (out / "config.yaml").read_text()
+    assert train.main(["--resume", str(out), "--total-timesteps", "384", "--no-progress"]) == 0
+    assert "tile_demand:\n- 0.5\n- 2.0\n" in (out / "config.yaml").read_text()
+    code = train.main(["--scenario", "tiny", "--config", str(config), "--out", str(tmp_path / "untiled"), "--no-progress"])
+    assert code != 0 and "tile_demand sets each tiled copy's demand" in capsys.readouterr().err
+    assert not (tmp_path / "untiled" / "model.zip").exists()
+
+
 def test_a_slots_vehicle_starts_its_episode_at_the_depart_speed_as_the_single_ego_does():
     import gymnasium as gym
 

@@ -50,7 +50,7 @@ from sumo_env.action import Command, integrate_speed
 from sumo_env.backends.base import WRONG_LANE_HORIZON
 from sumo_env.backends.pool import MAX_SIMULATOR_SEED, StatePool
 from sumo_env.backends.sumo import demand
-from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file
+from sumo_env.backends.sumo.network import RoundaboutNetwork, check_routes_file, copy_index
 from sumo_env.config import EnvConfig
 from sumo_env.errors import ConfigError, EntryBlocked, ScenarioError, UsageError
 from sumo_env.frame import (
@@ -226,9 +226,12 @@ class TrafficMeter:
 class SumoBackend:
     """A :class:`~sumo_env.backends.base.Backend` on SUMO (see module docstring)."""
 
-    def __init__(self, config: EnvConfig, scenario: Scenario):
+    def __init__(self, config: EnvConfig, scenario: Scenario, tile_demand: tuple[float, ...] = ()):
+        """``tile_demand``: on a tiled network (:func:`~sumo_env.backends.sumo.network.tile_network`), copy ``k``'s
+        human demand is also multiplied by ``tile_demand[k % len(tile_demand)]`` (:class:`sumo_env.multi.MultiEgoSim`)."""
         self.config = config
         self.scenario = scenario
+        self.tile_demand = tuple(tile_demand)
         self.network = RoundaboutNetwork(scenario.network, require_roundabout=scenario.roundabout)
         self.reference_point = self.network.reference_point
         self.ego_pairs = self._ego_pairs()
@@ -240,7 +243,9 @@ class SumoBackend:
             traffic = dataclasses.replace(
                 scenario.traffic, vehicles_per_hour=scenario.traffic.vehicles_per_hour * config.demand_scale
             )
-            self._route_files = [demand.write_routes(tmp / "demand.rou.xml", self.network.od_pairs, traffic)]
+            pairs = list(self.network.od_pairs)
+            scales = [self._tile_scale(entry) for entry, _exit in pairs] if self.tile_demand else None
+            self._route_files = [demand.write_routes(tmp / "demand.rou.xml", pairs, traffic, scales)]
         else:
             check_routes_file(scenario.routes)
             ego_file = tmp / "ego.rou.xml"
@@ -379,6 +384,12 @@ class SumoBackend:
         self._seed = seed
         self._crashed_humans: set[str] = set()
 
+    def _tile_scale(self, edge: str) -> float:
+        k = copy_index(edge)
+        if k is None:
+            raise ConfigError(f"scenario {self.scenario.name}: tile_demand needs a tiled network (edge {edge!r} is in no copy)")
+        return self.tile_demand[k % len(self.tile_demand)]
+
     def _probe(self, args: list[str]) -> None:
         """Run the warm-up once in a child SUMO before this process loads the network into libsumo: a network SUMO
         crashes on (a hand-edited file can make it segfault) then fails in the child, with a one-line error naming
@@ -391,6 +402,7 @@ class SumoBackend:
                     [(str(p), p.stat().st_size, p.stat().st_mtime_ns) for p in identity],
                     self.scenario.traffic,
                     self.config.demand_scale,
+                    self.tile_demand,
                     self.config.step_length,
                     sumo_binary(),
                 )

@@ -239,6 +239,15 @@ TILE_MARGIN = 500.0
 TILE_PREFIX = "c{}_"
 
 
+def copy_index(edge: str) -> int | None:
+    """The copy ``k`` of a tiled network that ``edge`` (an id with :data:`TILE_PREFIX`) belongs to; None for an id
+    without the prefix."""
+    head, sep, _rest = edge.partition("_")
+    if sep and len(head) > 1 and head[0] == "c" and head[1:].isdigit():
+        return int(head[1:])
+    return None
+
+
 def tile_network(path: str | Path, copies: int, folder: str | Path) -> Path:
     """``copies`` disconnected copies of the network at ``path`` in one file, copy ``k``'s edge and junction ids
     prefixed ``c<k>_`` and shifted :data:`TILE_MARGIN` m past the one before it along x; netconvert rebuilds each
