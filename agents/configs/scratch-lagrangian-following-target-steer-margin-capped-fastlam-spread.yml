@@ -4,6 +4,10 @@
 # policy stood (the multiplier at its bound within 90k steps); at 1.5 times it drove and queued better off its own
 # roundabout but slower on it (docs/lab-notes.md, section 28). The spread keeps half the slots in the scenario's
 # own traffic and shows the others the queues.
+# Tried 2026-12-24 (PPO, seeds 0-1): the multiplier at its bound of 3 from the first 100k steps, training success
+# 36-50% at 390-400k, the failures time-outs (median episode 168 steps against 78 for the uniform 1.5x recipe): the
+# twice-demand copies make it crawl everywhere, as twice the demand for all did. Stopped (docs/lab-notes.md,
+# section 29).
 tile_demand: [1.0, 1.0, 1.5, 2.0]
 hyperparams:
   n_steps: 2048
