@@ -62,7 +62,8 @@ def test_every_shipped_config_resolves_for_its_algorithm(path):
     backend = "highway" if "highway" in path.stem else "sumo"
     policy = (content.get("hyperparams") or {}).get("policy_kwargs") or {}
     init_from = "models/roundabout-sumo-trpo-scratch" if "init_from_log_std" in policy else None  # a fine-tune's
-    config = runconfig.build(algo, backend, load_scenario("roundabout"), path, init_from=init_from)
+    tiled = {"egos": 8, "layout": "tiled"} if "tile_demand" in content else {}  # copies' demands need the copies
+    config = runconfig.build(algo, backend, load_scenario("roundabout"), path, init_from=init_from, **tiled)
     runconfig.check_hyperparams(algo, config.hyperparams)
 
 
