@@ -4,6 +4,9 @@
 # its own roundabout (fivearm 94-95%) and one seed of two was slow on it; at the scenario's demand it is as fast as
 # the recipe without the gap and no better off it; a spread up to twice the demand crawled (docs/lab-notes.md,
 # section 29). This keeps half the slots at the roundabout's own pace and shows the other half queues.
+# Tried 2026-12-24 (PPO, seeds 0-2, 800k, 1,165-1,445 s): DS 0.8586 [0.8422, 0.8738], 21.3 events per 1,000
+# crossings; fivearm 94.3% [91.7, 96.7] (families 0 and 14), roundabout2 97.7%: the uniform 1.5x config's figures
+# (docs/lab-notes.md, section 29).
 tile_demand: [1.0, 1.5]
 hyperparams:
   n_steps: 2048
