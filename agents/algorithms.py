@@ -33,6 +33,30 @@ def _action_noise(params: dict[str, Any], action_dim: int) -> None:
         params["action_noise"] = NormalActionNoise(np.zeros(action_dim), stds)
 
 
+#: Hyperparameter keys of ours that every algorithm takes (turned into SB3 arguments by :meth:`Algorithm.sb3_kwargs`).
+COMMON_KEYS = ("learning_rate_final",)
+
+
+def _learning_rate_schedule(params: dict[str, Any], cls: Callable[[], type]) -> None:
+    """``learning_rate_final`` -> a learning rate annealed linearly from ``learning_rate`` (the SB3 class's default,
+    ``cls()``, where the run sets none) at the first step to ``learning_rate_final`` at the last: SB3's
+    ``LinearSchedule`` over its ``progress_remaining``, which a resumed run reads against its new total (a run resumed
+    to its own target goes on where the schedule stood; one resumed to a larger total goes back up the line to where
+    that total puts it)."""
+    final = params.pop("learning_rate_final", None)
+    if final is not None:
+        from stable_baselines3.common.utils import LinearSchedule
+
+        start = params["learning_rate"] if "learning_rate" in params else _default(cls(), "learning_rate")
+        params["learning_rate"] = LinearSchedule(float(start), float(final), 1.0)
+
+
+def _default(cls: type, name: str) -> Any:
+    import inspect
+
+    return inspect.signature(cls.__init__).parameters[name].default
+
+
 def _ppo_checks(params: Mapping[str, Any]) -> None:
     if params.get("batch_size", 64) < 2:
         raise ConfigError("hyperparams.batch_size must be >= 2 for PPO (it normalises advantages over a minibatch)")
@@ -74,6 +98,7 @@ class Algorithm:
     def sb3_kwargs(self, params: Mapping[str, Any], action_dim: int) -> dict[str, Any]:
         """The constructor arguments of the SB3 class from a run's hyperparameters (``policy`` left in)."""
         out = dict(params)
+        _learning_rate_schedule(out, self.sb3_class)
         if self.to_sb3 is not None:
             self.to_sb3(out, action_dim)
         return out

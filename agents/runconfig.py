@@ -85,7 +85,7 @@ def read_yaml(path: str | Path, what: str) -> dict[str, Any]:
 
 
 # ------------------------------------------------------------------ hyperparameters
-_POSITIVE = ("learning_rate", "clip_range", "clip_range_vf", "max_grad_norm", "cg_damping", "target_kl")
+_POSITIVE = ("learning_rate", "learning_rate_final", "clip_range", "clip_range_vf", "max_grad_norm", "cg_damping", "target_kl")
 _NON_NEGATIVE = ("ent_coef", "vf_coef")
 _UNIT_OPEN_CLOSED = ("gamma", "tau")  # (0, 1]
 _UNIT = ("gae_lambda",)  # [0, 1]
@@ -110,7 +110,7 @@ def check_hyperparams(algo: str, params: Mapping[str, Any]) -> None:
     algorithm = algorithms.get(algo)
     cls = algorithm.sb3_class()
     accepted = _accepted(cls)
-    unknown = sorted(set(params) - accepted - set(algorithm.extra_keys))
+    unknown = sorted(set(params) - accepted - set(algorithm.extra_keys) - set(algorithms.COMMON_KEYS))
     if unknown:
         raise ConfigError(f"unknown hyperparameter(s) {', '.join(unknown)} for {cls.__name__}")
     for name, value in params.items():

@@ -79,3 +79,34 @@ def test_a_new_algorithm_is_one_entry_and_trains_evaluates_and_is_told_apart(tmp
     assert evaluate.saved_algo(ppo / "model.zip") == "ppo"  # the new entry does not claim PPO's zips
     assert evaluate.main([str(run), "--episodes", "1", "--no-progress", "--plots", "0", "--out", str(tmp_path / "e")]) == 0
     assert json.loads((tmp_path / "e" / "eval.json").read_text())["algo"] == "a2c"
+
+
+def test_an_annealed_learning_rate_falls_to_its_final_value_and_resume_goes_on_down_the_line(tmp_path):
+    """``learning_rate_final``: every algorithm's learning rate annealed linearly from ``learning_rate`` (or the
+    class's default) to it over the run's total; a run resumed to its own target carries on where the line stood."""
+    kwargs = algorithms.get("ppo").sb3_kwargs({"learning_rate": 3.0e-4, "learning_rate_final": 3.0e-5}, 2)
+    schedule = kwargs["learning_rate"]
+    assert "learning_rate_final" not in kwargs
+    assert schedule(1.0) == pytest.approx(3.0e-4) and schedule(0.5) == pytest.approx(1.65e-4)
+    assert schedule(0.0) == pytest.approx(3.0e-5)
+    assert algorithms.get("ddpg").sb3_kwargs({"learning_rate_final": 1.0e-4}, 2)["learning_rate"](1.0) == pytest.approx(1.0e-3)
+    config = tmp_path / "c.yml"
+    for bad in ("0", "-1.0e-4", ".nan", "fast"):
+        config.write_text(f"hyperparams: {{learning_rate_final: {bad}}}\n")
+        with pytest.raises(ConfigError, match="hyperparams.learning_rate_final must be"):
+            runconfig.build("trpo", "sumo", load_scenario("tiny"), config)
+    config.write_text("hyperparams: {learning_rate: 1.0e-3, learning_rate_final: 1.0e-4, n_steps: 128, batch_size: 64}\n")
+    run = train_run(tmp_path, "ppo", "--config", str(config), steps=256)
+    from stable_baselines3 import PPO
+
+    def rate(model):
+        return model.policy.optimizer.param_groups[0]["lr"]
+
+    first = PPO.load(run / "model.zip")
+    assert rate(first) == pytest.approx(1.0e-4)  # the last update of the run ran at the line's end
+    assert first.lr_schedule(1.0) == pytest.approx(1.0e-3)  # the zip keeps the line, not a number
+    from agents import train
+
+    assert train.main(["--resume", str(run), "--total-timesteps", "512", "--no-progress"]) == 0
+    done = PPO.load(run / "model.zip")
+    assert done.lr_schedule(0.5) == pytest.approx(5.5e-4) and rate(done) == pytest.approx(1.0e-4)
