@@ -1,7 +1,7 @@
 algo: ppo
 backend: sumo
 scenario: roundabout
-seed: 1
+seed: 2
 total_timesteps: 800000
 n_envs: 1
 vec_env: hybrid
@@ -30,13 +30,14 @@ hyperparams:
     action_mean_init:
     - 0.15
     - 0.0
+  learning_rate_final: 3.0e-05
 env:
   reward:
     offset: -0.8
     collision: -100.0
     arrive: 20.0
     progress: 20.0
-  observation: following
+  observation: following-gap
   steering_mode: offset
   throttle_mode: acceleration-capped
 safety_layer: false
@@ -45,12 +46,16 @@ objective: env
 lagrangian:
   cost_limit: 0.01
   multiplier_init: 0.5
-  multiplier_lr: 0.1
+  multiplier_lr: 0.2
   cost_scale: 100.0
   max_multiplier: 3.0
   near_miss_cost: 0.0
   near_miss_ttc: 1.5
   yield_gap: 3.0
+  multiplier_kp: 0.0
+  multiplier_kd: 0.0
+  pid_ema: 0.95
+  pid_delay: 10
 privileged: false
 init_from: null
 versions:
