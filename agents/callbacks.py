@@ -135,15 +135,19 @@ class MultiplierUpdate(BaseCallback):
         self.last_update = self.model.num_timesteps
         self.running = np.zeros(self.training_env.num_envs)
         self.finished: list[float] = []
+        self.arrived: list[bool] = []
         path = self.run_dir / HISTORY_FILE
         self.history = json.loads(path.read_text()).get("history", []) if path.is_file() else []
         self.training_env.set_attr("multiplier", self.rule.value)
+        if self.rule.config.min_success > 0:
+            self.training_env.set_attr("success_multiplier", self.rule.success)
 
     def _on_step(self) -> bool:
         for i, (info, done) in enumerate(zip(self.locals["infos"], self.locals["dones"], strict=True)):
             self.running[i] += float(info.get("cost", 0.0))
             if done:
                 self.finished.append(float(self.running[i]))
+                self.arrived.append(bool(info.get("is_success", False)))
                 self.running[i] = 0.0
         return True
 
@@ -151,14 +155,18 @@ class MultiplierUpdate(BaseCallback):
         if not self.finished or self.num_timesteps - self.last_update < self.every:
             return
         self.last_update = self.num_timesteps
-        cost = float(np.mean(self.finished))
-        multiplier = self.rule.update(cost)
+        cost, arrived = float(np.mean(self.finished)), float(np.mean(self.arrived))
+        multiplier = self.rule.update(cost, arrived)
         self.training_env.set_attr("multiplier", multiplier)
         self.logger.record("lagrangian/multiplier", multiplier)
         self.logger.record("lagrangian/episode_cost", cost)
         row = {"steps": int(self.num_timesteps), "episode_cost": cost, "episodes": len(self.finished)}
+        if self.rule.config.min_success > 0:
+            self.training_env.set_attr("success_multiplier", self.rule.success)
+            self.logger.record("lagrangian/success_multiplier", self.rule.success)
+            row.update(success_rate=arrived, success_multiplier=self.rule.success)
         self.history.append({**row, "multiplier": multiplier})
-        self.finished = []
+        self.finished, self.arrived = [], []
         data = {"multiplier": multiplier, "pid": self.rule.state(), "history": self.history}
         write_text(self.run_dir / HISTORY_FILE, json.dumps(data) + "\n")
 

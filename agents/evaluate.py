@@ -161,7 +161,15 @@ NOT_RECIPE = (
 #: their id (a seed trained today pools with the same recipe's seeds of yesterday). Options added before then are
 #: part of the ids already recorded (evaluations and model reports since), so they stay in.
 ADDED_OPTIONS: dict[str, dict[str, Any]] = {
-    "lagrangian": {"multiplier_kp": 0.0, "multiplier_kd": 0.0, "pid_ema": 0.95, "pid_delay": 10},
+    "lagrangian": {
+        "multiplier_kp": 0.0,
+        "multiplier_kd": 0.0,
+        "pid_ema": 0.95,
+        "pid_delay": 10,
+        "min_success": 0.0,
+        "success_lr": 1.0,
+        "max_success_multiplier": 3.0,
+    },
     "pretrain": {"steering_log_std": None},
 }
 

@@ -30,6 +30,16 @@ Amodei, *Benchmarking Safe Exploration*, 2019; OmniSafe's ``PPOLag``):
   the update is PID-Lagrangian's (:class:`Multiplier`): that sum is its integral term, to which a
   proportional and a derivative term of the recent costs are added.
 
+**A floor on success** (``min_success`` > 0): a second constraint, ``E[arrived] >= min_success``, with its own
+multiplier ``nu`` (0 at the start): the step on which an episode ends at the exit earns ``nu * cost_scale``, and after
+every rollout ``nu <- clip(nu + success_lr * (min_success - share of the rollout's episodes that arrived), 0,
+max_success_multiplier)``. The cost constraint alone has an equilibrium at a standstill: a driver that stops short of
+the ring causes no event, so the cost stays under the budget and its multiplier falls only by
+``multiplier_lr * cost_limit`` a rollout, while every entry still costs ``lambda * cost_scale`` -- from a multiplier
+near its bound that takes thousands of rollouts, and a seed that stops early never drives again. The floor prices
+exactly that corner: the arrival bonus grows while too few episodes arrive, and falls back to 0 once enough do, so a
+driving policy's objective is the cost-constrained one again.
+
 With ``cost_scale`` the multiplier is in units of the shaped reward's collision cost
 (``lambda = 1``: an event costs ``cost_scale``); the multiplier rises while the policy
 causes more events than the budget allows and falls back once it causes fewer, so the
@@ -93,6 +103,13 @@ class LagrangianConfig:
     OmniSafe's 0.95)."""
     pid_delay: int = 10
     """The derivative term's rise is over this many updates (OmniSafe's ``pid_d_delay``)."""
+    min_success: float = 0.0
+    """The floor on the share of training episodes that end at the exit (0: no such constraint); below it the
+    arrival bonus's multiplier rises (the module's docstring)."""
+    success_lr: float = 1.0
+    """The arrival multiplier's step per rollout, per unit of the share of arrivals under (or over) ``min_success``."""
+    max_success_multiplier: float = 3.0
+    """An upper bound on the arrival multiplier (in units of ``cost_scale``, as the cost's)."""
 
     def __post_init__(self) -> None:
         check_types(self, "lagrangian")
@@ -120,6 +137,11 @@ class LagrangianConfig:
             raise ConfigError(
                 f"lagrangian: multiplier_kp and multiplier_kd must be in [0, 1e4], got {self.multiplier_kp}, {self.multiplier_kd}"
             )
+        if not 0 <= self.min_success < 1 or not 0 < self.success_lr <= 100 or not 0 < self.max_success_multiplier <= 1e4:
+            raise ConfigError(
+                "lagrangian: min_success must be in [0, 1), success_lr in (0, 100] and max_success_multiplier in "
+                f"(0, 1e4], got {self.min_success}, {self.success_lr}, {self.max_success_multiplier}"
+            )
         if not 0 <= self.pid_ema < 1 or not 1 <= self.pid_delay <= 1000:
             raise ConfigError(
                 f"lagrangian: pid_ema must be in [0, 1) and pid_delay in [1, 1000] updates, got {self.pid_ema}, {self.pid_delay}"
@@ -138,7 +160,8 @@ class Multiplier:
         lambda =  clip(multiplier_kp * P + I + multiplier_kd * max(0, C - C[pid_delay updates ago]), 0, max_multiplier)
 
     With ``multiplier_kp = multiplier_kd = 0`` (the default) ``lambda = I``: the plain update. The integral starts
-    at ``multiplier_init`` (or, resumed, where the run left it: :meth:`state`); P and C at 0.
+    at ``multiplier_init`` (or, resumed, where the run left it: :meth:`state`); P and C at 0. ``success`` is the
+    arrival multiplier of ``min_success`` (plain gradient steps from 0; 0 throughout without the floor).
     """
 
     def __init__(self, config: LagrangianConfig, value: float | None = None, state: dict[str, Any] | None = None):
@@ -149,10 +172,15 @@ class Multiplier:
         self.excess = float(state.get("excess", 0.0))
         self.cost = float(state.get("cost", 0.0))
         self.costs = [float(c) for c in state.get("costs", [])][-config.pid_delay :] or [0.0]
+        self.success = float(state.get("success_multiplier", 0.0)) if config.min_success > 0 else 0.0
 
-    def update(self, cost: float) -> float:
-        """The multiplier after a rollout whose episodes cost ``cost`` on average."""
+    def update(self, cost: float, arrived: float | None = None) -> float:
+        """The multiplier after a rollout whose episodes cost ``cost`` on average and of which the share ``arrived``
+        ended at the exit (the arrival multiplier steps only with a floor and a share)."""
         c = self.config
+        if c.min_success > 0 and arrived is not None:
+            step = c.success_lr * (c.min_success - float(arrived))
+            self.success = float(np.clip(self.success + step, 0.0, c.max_success_multiplier))
         excess = cost - c.cost_limit
         self.integral = float(np.clip(self.integral + c.multiplier_lr * excess, 0.0, c.max_multiplier))
         self.excess = c.pid_ema * self.excess + (1.0 - c.pid_ema) * excess
@@ -165,7 +193,8 @@ class Multiplier:
 
     def state(self) -> dict[str, Any]:
         """What a resumed run needs to go on with the same update (kept in ``lagrangian.json``)."""
-        return {"integral": self.integral, "excess": self.excess, "cost": self.cost, "costs": list(self.costs)}
+        state = {"integral": self.integral, "excess": self.excess, "cost": self.cost, "costs": list(self.costs)}
+        return {**state, "success_multiplier": self.success}
 
 
 def step_cost(info: dict[str, Any], yield_gap: float = YIELD_GAP) -> float:
@@ -187,7 +216,8 @@ def near_miss(info: dict[str, Any], ttc: float) -> bool:
 
 
 class LagrangianCost(gym.Wrapper):
-    """Training reward minus ``multiplier * cost_scale * cost``; ``info["cost"]`` is the step's cost."""
+    """Training reward minus ``multiplier * cost_scale * cost``, plus ``success_multiplier * cost_scale`` on the step
+    an episode ends at the exit; ``info["cost"]`` is the step's cost."""
 
     def __init__(self, env: gym.Env, config: LagrangianConfig, multiplier: float | None = None):
         super().__init__(env)
@@ -195,6 +225,7 @@ class LagrangianCost(gym.Wrapper):
         self.multiplier = config.multiplier_init if multiplier is None else float(multiplier)
         self.near_miss_cost, self.near_miss_ttc = config.near_miss_cost, config.near_miss_ttc
         self.yield_gap = config.yield_gap
+        self.success_multiplier = 0.0  # the arrival multiplier, set by the update as the multiplier is
         self._close = False
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
@@ -211,7 +242,10 @@ class LagrangianCost(gym.Wrapper):
                 info["near_miss"] = True
             self._close = close
         info["cost"] = cost
-        return obs, float(reward) - self.multiplier * self.cost_scale * cost, terminated, truncated, info
+        reward = float(reward) - self.multiplier * self.cost_scale * cost
+        if self.success_multiplier and (terminated or truncated) and info.get("is_success"):
+            reward += self.success_multiplier * self.cost_scale
+        return obs, reward, terminated, truncated, info
 
 
 def _read_history(run_dir: Path, parse: Callable[[dict[str, Any]], _T]) -> _T | None:

@@ -139,6 +139,11 @@ def test_a_near_miss_costs_once_per_approach_and_only_when_asked():
         ("lagrangian: {pid_ema: 1.0}\n", "pid_ema must be in"),
         ("lagrangian: {pid_delay: 0}\n", "pid_delay in"),
         ("lagrangian: {pid_delay: 2.5}\n", "pid_delay"),
+        ("lagrangian: {min_success: 1.0}\n", "min_success must be in"),
+        ("lagrangian: {min_success: -0.1}\n", "min_success must be in"),
+        ("lagrangian: {success_lr: 0}\n", "success_lr in"),
+        ("lagrangian: {max_success_multiplier: 0}\n", "max_success_multiplier in"),
+        ("lagrangian: {min_success: yes}\n", "min_success"),
     ],
 )
 def test_bad_lagrangian_sections_are_one_line_errors(tmp_path, content, match):
@@ -223,3 +228,66 @@ def test_the_pid_state_resumes_the_same_update(tmp_path):
     (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": 2.5, "pid": [1, 2], "history": []}))
     with pytest.raises(ConfigError, match="not a multiplier history written by train"):
         resumed_multiplier(tmp_path, config)
+
+
+class _Arrive(gym.Env):
+    """One-step episodes that end at the exit (``arrive``) or short of it."""
+
+    observation_space = gym.spaces.Box(-1, 1, (1,))
+    action_space = gym.spaces.Box(-1, 1, (2,))
+
+    def __init__(self, arrive=True):
+        self.arrive = arrive
+
+    def reset(self, *, seed=None, options=None):
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action):
+        return np.zeros(1, np.float32), 1.0, True, False, {"collided": False, "is_success": self.arrive}
+
+
+def test_the_success_floor_pays_an_arrival_its_multiplier_and_nothing_else():
+    env = LagrangianCost(_Arrive(), LagrangianConfig(min_success=0.9, cost_scale=100.0, multiplier_init=0.0))
+    env.reset()
+    assert env.step(np.zeros(2, np.float32))[1] == 1.0  # the arrival multiplier starts at 0
+    env.success_multiplier = 0.5  # what the update sets in every env
+    assert env.step(np.zeros(2, np.float32))[1] == pytest.approx(1.0 + 50.0)
+    short = LagrangianCost(_Arrive(arrive=False), LagrangianConfig(min_success=0.9, multiplier_init=0.0))
+    short.success_multiplier = 0.5
+    short.reset()
+    assert short.step(np.zeros(2, np.float32))[1] == 1.0  # an episode short of the exit earns no bonus
+
+
+def test_the_arrival_multiplier_rises_below_the_floor_falls_above_it_and_resumes(tmp_path):
+    config = LagrangianConfig(min_success=0.9, success_lr=1.0, max_success_multiplier=0.5, multiplier_init=0.5)
+    rule = Multiplier(config)
+    assert rule.success == 0.0
+    rule.update(0.0, 0.6)
+    assert rule.success == pytest.approx(0.3)  # 0.3 under the floor, step 1.0
+    rule.update(0.0, 0.0)
+    assert rule.success == 0.5  # its bound
+    (tmp_path / HISTORY_FILE).write_text(json.dumps({"multiplier": rule.value, "pid": rule.state(), "history": []}))
+    resumed = resumed_multiplier(tmp_path, config)
+    assert resumed.success == 0.5
+    for _ in range(10):  # arriving well above the floor brings it back to 0, never below
+        resumed.update(0.0, 1.0)
+    assert resumed.success == 0.0
+    assert resumed.value == pytest.approx(rule.value - 10 * config.multiplier_lr * config.cost_limit)  # the cost's own step
+    plain = Multiplier(LagrangianConfig())
+    plain.update(0.0, 0.0)
+    assert plain.success == 0.0  # no floor: no arrival multiplier, whatever the share
+
+
+def test_training_with_a_success_floor_records_the_arrival_multiplier(tmp_path):
+    config = tmp_path / "floor.yml"
+    # each rollout's share of arrivals steps the arrival multiplier, from 0, by success_lr per unit under the floor
+    config.write_text("hyperparams: {n_steps: 128}\nlagrangian: {min_success: 0.99, success_lr: 2.0}\n")
+    run = train_run(tmp_path, "ppo", "--config", str(config), steps=512)
+    data = json.loads((run / HISTORY_FILE).read_text())
+    rows = data["history"]
+    assert rows and all(0.0 <= r["success_rate"] <= 1.0 for r in rows)
+    expected = 0.0
+    for r in rows:
+        expected = min(3.0, max(0.0, expected + 2.0 * (0.99 - r["success_rate"])))
+        assert r["success_multiplier"] == pytest.approx(expected)
+    assert data["pid"]["success_multiplier"] == rows[-1]["success_multiplier"]
