@@ -262,9 +262,14 @@ def _read_history(run_dir: Path, parse: Callable[[dict[str, Any]], _T]) -> _T | 
 
 def history(run_dir: Path) -> list[dict[str, float]] | None:
     """A run's multiplier history (``lagrangian.json``: per multiplier step, the env steps, the episodes it
-    averaged, their mean cost and the multiplier after it), None for a run without one."""
-    keys = ("steps", "episodes", "episode_cost", "multiplier")
-    return _read_history(run_dir, lambda data: [{k: float(row[k]) for k in keys} for row in data["history"]])
+    averaged, their mean cost and the multiplier after it; with a success floor also the share of them that arrived
+    and the arrival multiplier), None for a run without one."""
+    keys, floor = ("steps", "episodes", "episode_cost", "multiplier"), ("success_rate", "success_multiplier")
+
+    def rows(data: dict[str, Any]) -> list[dict[str, float]]:
+        return [{k: float(row[k]) for k in keys + tuple(f for f in floor if f in row)} for row in data["history"]]
+
+    return _read_history(run_dir, rows)
 
 
 def resumed_multiplier(run_dir: Path, config: LagrangianConfig) -> Multiplier:

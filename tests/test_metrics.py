@@ -249,6 +249,13 @@ def test_learning_curves_draw_the_constraint_of_lagrangian_runs(tmp_path):
     from PIL import Image
 
     assert Image.open(both).size[1] > 1.5 * Image.open(plain).size[1]  # two rows of panels, not one
+    from agents.lagrangian import history
+
+    assert "success_multiplier" not in history(run)[0]
+    floor = [{**r, "success_rate": 0.8, "success_multiplier": 0.1 * k} for k, r in enumerate(rows)]
+    (run / "lagrangian.json").write_text(json.dumps({"multiplier": 3.5, "history": floor}))
+    assert [r["success_multiplier"] for r in history(run)] == pytest.approx([0.0, 0.1, 0.2, 0.3])
+    assert learning_curves.main([f"L={run}", "--out", str(tmp_path / "floor.png")]) == 0
     (run / "lagrangian.json").write_text('{"history": [{"steps": 1}]}')
     assert learning_curves.main([f"L={run}", "--out", str(tmp_path / "broken.png")]) == 2
     assert not (tmp_path / "broken.png").exists()

@@ -3,7 +3,7 @@
 Runs given as ``LABEL=RUN_DIR`` (several runs under one label are seeds: drawn in one colour). Where a run
 has a Lagrange multiplier (``lagrangian.json``), two more panels show the constraint: the training cost per
 episode (safety events, the mean over the last ``COST_WINDOW`` multiplier steps, weighted by their episodes)
-against the budget, and the multiplier.
+against the budget, and the multiplier (with a success floor, its arrival multiplier dashed beside it).
 
 Usage::
 
@@ -59,6 +59,7 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
 
     histories = {run: history(run) for runs in groups.values() for run in runs}
     constrained = any(h for h in histories.values())
+    floors = False
     if constrained:
         fig, ((ax_s, ax_l), (ax_c, ax_m)) = plt.subplots(2, 2, figsize=(11, 8))
     else:
@@ -79,6 +80,9 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
                 at = [r["steps"] for r in rows]
                 ax_c.plot(at, windowed_cost(rows), colour, lw=1.2)
                 ax_m.plot(at, [r["multiplier"] for r in rows], colour, lw=1.2)
+                if "success_multiplier" in rows[0]:  # a success floor: its arrival multiplier, dashed
+                    ax_m.plot(at, [r["success_multiplier"] for r in rows], colour, lw=1.0, ls="--")
+                    floors = True
     axes = [ax_s, ax_l]
     if constrained:
         for budget in sorted({b for b in (cost_limit(run) for run in histories) if b is not None}):
@@ -89,7 +93,7 @@ def plot(groups: dict[str, list[Path]], out: Path, window: int = 200) -> None:
         ax_c.set(xlabel="env steps", ylabel=f"training cost per episode (mean of {COST_WINDOW} rollouts)")
         ax_c.set_yscale("symlog", linthresh=0.01)
         ax_c.set_ylim(bottom=0.0)  # a cost is never negative
-        ax_m.set(xlabel="env steps", ylabel="Lagrange multiplier")
+        ax_m.set(xlabel="env steps", ylabel="Lagrange multiplier" + (" (dashed: the arrival floor's)" if floors else ""))
     ax_s.set(xlabel="env steps", ylabel=f"success rate (rolling mean, {window} episodes)", ylim=(0, 1.02))
     ax_l.set(xlabel="env steps", ylabel=f"episode length, steps (rolling mean, {window})")
     from matplotlib.ticker import EngFormatter
