@@ -4,6 +4,10 @@
 # equilibrium at a standstill (no entry, no event, and a multiplier that falls by 0.002 a rollout from near its
 # bound): seed 4 of the annealed recipe stopped driving by 100k steps and never drove again (docs/lab-notes.md,
 # section 31).
+# Tried 2026-12-24 (PPO, 800k, seeds 0, 1, 4): seed 4 drives (families 0-4: 0.8873, 3 at-fault collisions and 3
+# violations in 500 episodes); seeds 0 and 1 score below their runs without the floor (0.8763 against 0.8914, 0.8754
+# against 0.8815), which it paid early on (its multiplier up to 1.1); pooled 0.8797 [0.8703, 0.8887], 12.0 safety
+# events per 1,000 crossings; fresh family 16: 0.8806 against map-limit's 0.8595.
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
