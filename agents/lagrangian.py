@@ -38,7 +38,9 @@ the ring causes no event, so the cost stays under the budget and its multiplier 
 ``multiplier_lr * cost_limit`` a rollout, while every entry still costs ``lambda * cost_scale`` -- from a multiplier
 near its bound that takes thousands of rollouts, and a seed that stops early never drives again. The floor prices
 exactly that corner: the arrival bonus grows while too few episodes arrive, and falls back to 0 once enough do, so a
-driving policy's objective is the cost-constrained one again.
+driving policy's objective is the cost-constrained one again. The floor belongs near the share a driving policy
+reaches (0.9 on the roundabout): the constraint is met at the floor, so a low one (0.3) holds a falling policy there
+instead of bringing it back to driving (docs/lab-notes.md, section 31).
 
 With ``cost_scale`` the multiplier is in units of the shaped reward's collision cost
 (``lambda = 1``: an event costs ``cost_scale``); the multiplier rises while the policy
