@@ -3,6 +3,9 @@
 # first 50k steps, and at step 1.0 the floor paid its arrivals up to 1.1 x 100 on seeds that drive without it, which
 # scored lower for it; a standstill is 0.9 short, and still raises the multiplier by 0.22 a rollout
 # (docs/lab-notes.md, section 31).
+# Tried 2026-12-24 (PPO, 800k, seeds 0 and 4): both drive; families 0-4: 0.8817 and 0.8923 (pooled 0.8870 [0.8751,
+# 0.8983], 11.0 safety events per 1,000 crossings, seed 4 the one that stands without a floor); fresh family 16:
+# 0.8706 and 0.8588 (map-limit 0.8595). Two seeds: a candidate to run on more, not yet a recipe's figure.
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
