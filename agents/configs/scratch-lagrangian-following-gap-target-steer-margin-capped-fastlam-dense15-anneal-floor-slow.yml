@@ -1,0 +1,31 @@
+# scratch-lagrangian-following-gap-target-steer-margin-capped-fastlam-dense15-anneal.yml (trained at 1.5 times the
+# scenario's demand, the learning rate annealed; its seed 0 stood from 50k steps) with the floor on success of
+# -anneal-floor-slow.yml (`min_success` 0.9, `success_lr` 0.25): the recipe for drivers that must leave their
+# roundabout, with the standstill priced (docs/lab-notes.md, sections 29-32).
+hyperparams:
+  learning_rate: 3.0e-4
+  learning_rate_final: 3.0e-5
+  n_steps: 2048
+  batch_size: 128
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: [-1.0, -3.0]
+    action_mean_init: [0.15, 0.0]
+env:
+  demand_scale: 1.5
+  observation: following-gap
+  steering_mode: offset
+  throttle_mode: acceleration-capped
+  reward:
+    collision: -100.0
+    progress: 20.0
+lagrangian:
+  cost_limit: 0.01
+  multiplier_init: 0.5
+  multiplier_lr: 0.2
+  cost_scale: 100.0
+  max_multiplier: 3.0
+  yield_gap: 3.0
+  min_success: 0.9
+  success_lr: 0.25
+  max_success_multiplier: 3.0
