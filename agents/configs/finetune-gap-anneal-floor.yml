@@ -4,6 +4,11 @@
 # reward and constraints: the 3 s margin, the learning rate annealed from 3e-4 to 3e-5 over the run, and the floor on
 # success that prices the wait which made the margin's fine-tune from the clone collapse (finetune-capped.yml).
 # The critic learns alone for the first 5 rollouts (PIRLNav), the cloning anchor decays by 0.95 a rollout (DAPG).
+# Tried 2026-12-24 (PPO, seed 0, 8 tiled slots, 600k steps, 3,576 s with four other processes on the two cores): no
+# collapse (training success 0.92-1.00 a rollout throughout; the floor never paid); families 0-4: 0.8794 [0.8637,
+# 0.8930], 100% success, no collision, 14 violations, against its clone's 0.8689 [0.8530, 0.8815] with 10:
+# P(improvement) over the clone 0.613 [0.574, 0.650], less safe by `compare`'s rule; fresh family 18: 0.8997
+# (docs/lab-notes.md, section 32).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5

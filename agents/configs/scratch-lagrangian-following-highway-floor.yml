@@ -1,7 +1,11 @@
 # scratch-lagrangian-following-highway-timeout.yml (TRPO's three seeds there: 89%, 94%, 74% success) with the floor
 # on success of the SUMO recipe (`lagrangian.min_success` 0.9, `success_lr` 0.25): a multiplier that pays each
-# arrival while fewer than 90% of a rollout's episodes arrive. Its runs there stood or crawled at times (the
-# capped variant stood by 40k steps); the floor prices exactly that (docs/lab-notes.md, sections 21, 27, 31).
+# arrival while fewer than 90% of a rollout's episodes arrive. Runs on this backend stood at times (section 21's
+# before the time-out was priced, the capped variant by 40k steps); the floor prices that (docs/lab-notes.md, sections 21, 27, 31).
+# Tried 2026-12-24 (TRPO, seed 0, stopped at 43k steps): here the failure is collisions, not a standstill (0.3-0.9
+# events an episode), and the floor paid arrivals up to 1.78 x 100; training success 0.50-0.62 where the recipe
+# without it had 0.60-0.86; highway family 0: 78% success, 18 at-fault collisions (docs/lab-notes.md, section 32).
+# Not kept.
 hyperparams:
   n_steps: 2048
   batch_size: 128
