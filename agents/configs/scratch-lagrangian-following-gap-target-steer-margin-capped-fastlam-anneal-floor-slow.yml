@@ -5,7 +5,8 @@
 # (docs/lab-notes.md, section 31).
 # Tried 2026-12-24 (PPO, 800k, seeds 0 and 4): both drive; families 0-4: 0.8817 and 0.8923 (pooled 0.8870 [0.8751,
 # 0.8983], 11.0 safety events per 1,000 crossings, seed 4 the one that stands without a floor); fresh family 16:
-# 0.8706 and 0.8588 (map-limit 0.8595). Two seeds: a candidate to run on more, not yet a recipe's figure.
+# 0.8706 and 0.8588 (map-limit 0.8595). Seeds 1-3 (a later session): all drive; five seeds 0.8860 [0.8782, 0.8934],
+# 10.4 safety events per 1,000 crossings; fresh family 18: 0.8753 (map-limit 0.8617) (docs/lab-notes.md, section 32).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5

@@ -2,6 +2,10 @@
 # scenario's demand, the learning rate annealed; its seed 0 stood from 50k steps) with the floor on success of
 # -anneal-floor-slow.yml (`min_success` 0.9, `success_lr` 0.25): the recipe for drivers that must leave their
 # roundabout, with the standstill priced (docs/lab-notes.md, sections 29-32).
+# Tried 2026-12-24 (PPO, 800k, seed 0, 3,103 s): the floor paid up to 2.8 x 100 an arrival over the first 100k steps
+# and fell to 0 by 471k; the seed drove (training success >= 0.92 from 176k). Families 0-4: 0.8843 [0.8756, 0.8921],
+# 8.0 safety events per 1,000 crossings (map-limit 8.0); fresh family 18: 0.8800; fivearm 96% and 98%, roundabout2
+# 97% and 100%, netedit 98% and 100% (families 0 and 14). One seed.
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5

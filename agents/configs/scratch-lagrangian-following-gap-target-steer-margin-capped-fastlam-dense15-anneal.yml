@@ -3,7 +3,8 @@
 # linearly from 3e-4 to 3e-5 over the run (`learning_rate_final`), as in the -anneal config.
 # Tried 2026-12-24 (PPO, 800k): seed 0 stopped driving by 50k steps and stood to the end (0% success, 3,058 s),
 # the standstill of docs/lab-notes.md, section 31; seed 1 drove (98% training success), its evaluation lost with
-# the session that ran it. Not a recipe without the success floor (-anneal-floor.yml's `min_success`).
+# the session that ran it. Not a recipe without the success floor: with it (-dense15-anneal-floor-slow.yml) seed 0
+# drives (docs/lab-notes.md, section 32).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
