@@ -8,7 +8,7 @@
 # collapse (training success 0.92-1.00 a rollout throughout; the floor never paid); families 0-4: 0.8794 [0.8637,
 # 0.8930], 100% success, no collision, 14 violations, against its clone's 0.8689 [0.8530, 0.8815] with 10:
 # P(improvement) over the clone 0.613 [0.574, 0.650], less safe by `compare`'s rule; fresh family 18: 0.8997
-# (docs/lab-notes.md, section 32).
+# against its clone's 0.8651 (docs/lab-notes.md, section 32).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
