@@ -56,6 +56,9 @@ lagrangian:
   multiplier_kd: 0.0
   pid_ema: 0.95
   pid_delay: 10
+  min_success: 0.9
+  success_lr: 0.25
+  max_success_multiplier: 3.0
 privileged: false
 init_from: null
 versions:
