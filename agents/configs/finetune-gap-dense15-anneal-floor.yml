@@ -3,7 +3,11 @@
 # driver on the leader's-gap observation (steering as a target offset, acceleration capped at the look-ahead speed),
 # cloned in the denser traffic, then PPO-Lagrangian with the 3 s margin, the learning rate annealed from 3e-4 to 3e-5
 # and the floor on success. The critic learns alone for the first 5 rollouts (PIRLNav), the cloning anchor decays by
-# 0.95 a rollout (DAPG) (docs/lab-notes.md, section 33).
+# 0.95 a rollout (DAPG).
+# Tried 2026-12-25 (PPO, seed 0, 8 tiled slots, 600k steps, 5,766 s with three other runs on the cores): families
+# 0-4 0.8711 [0.8537, 0.8843], 3 at-fault collisions and 8 violations, against its clone's 0.8600 with 5:
+# P(improvement) over the clone 0.608 [0.564, 0.651], less safe; below finetune-gap-anneal-floor.yml's 0.8794. Not
+# kept (docs/lab-notes.md, section 33).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5

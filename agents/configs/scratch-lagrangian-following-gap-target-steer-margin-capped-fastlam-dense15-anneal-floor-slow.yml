@@ -6,7 +6,9 @@
 # and fell to 0 by 471k; the seed drove (training success >= 0.92 from 176k). Families 0-4: 0.8843 [0.8756, 0.8921],
 # 8.0 safety events per 1,000 crossings (map-limit 8.0); fresh family 18: 0.8800; fivearm 96% and 98%, roundabout2
 # 97% and 100%, netedit 98% and 100% (families 0 and 14). Seed 1 (2,564 s): fivearm 98% and 97%, roundabout2 and
-# netedit 100% on both families; its roundabout families not evaluated.
+# netedit 100% on both families; families 0-4 0.8758 a family on average, 3 at-fault collisions and 6 violations.
+# Seed 2 (2026-12-25, 6,435 s): fivearm 100% and 96%, roundabout2 99% and 100%, netedit 100% and 96%; families 0-4
+# 0.8588 with 10 at-fault collisions (docs/lab-notes.md, section 33).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
