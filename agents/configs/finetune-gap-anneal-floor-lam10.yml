@@ -1,0 +1,44 @@
+# finetune-gap-anneal-floor.yml (CA) with the cost multiplier's bound at 10 in place of 3: CA's multiplier sat at
+# its bound of 3 from 300k steps with its training cost over the limit (0.03-0.15 events an episode against 0.01),
+# so the constraint asked for more than the bound let it pay. Asked whether a higher bound makes the fine-tune give
+# way where its clone does not; the floor on success is there to price the standstill a heavier cost could buy.
+# Only that line differs from CA.
+# Tried 2026-12-25 (PPO, seed 0, 8 tiled slots, 600k steps, 3,305 s with three other runs on the two cores): the
+# multiplier passed 3 at about 200k steps and ended at 5.9, the training cost 0.08-0.11 events an episode (over the
+# limit throughout); families 0-4: 0.8867 [0.8711, 0.8995], 100% success, no collision, 10 violations (CA: 0.8794,
+# 0 / 14) (docs/lab-notes.md, section 34).
+hyperparams:
+  learning_rate: 3.0e-4
+  learning_rate_final: 3.0e-5
+  n_steps: 2048
+  batch_size: 128
+  policy_kwargs:
+    net_arch: [64, 64]
+env:
+  observation: following-gap
+  steering_mode: offset
+  throttle_mode: acceleration-capped
+  reward:
+    collision: -100.0
+    progress: 20.0
+pretrain:
+  controller: map-limit
+  steps: 20000
+  epochs: 40
+  dagger_rounds: 3
+  log_std: -2.0
+  steering_log_std: -3.0
+  anchor_steps: 20
+  anchor_weight: 1.0
+  anchor_decay: 0.95
+  actor_frozen_rollouts: 5
+lagrangian:
+  cost_limit: 0.01
+  multiplier_init: 0.5
+  multiplier_lr: 0.2
+  cost_scale: 100.0
+  max_multiplier: 10.0
+  yield_gap: 3.0
+  min_success: 0.9
+  success_lr: 0.25
+  max_success_multiplier: 3.0
