@@ -6,7 +6,8 @@
 # Tried 2026-12-25 (PPO, seed 0, 8 tiled slots, 600k steps, 3,305 s with three other runs on the two cores): the
 # multiplier passed 3 at about 200k steps and ended at 5.9, the training cost 0.08-0.11 events an episode (over the
 # limit throughout); families 0-4: 0.8867 [0.8711, 0.8995], 100% success, no collision, 10 violations (CA: 0.8794,
-# 0 / 14) (docs/lab-notes.md, section 34).
+# 0 / 14); fresh families 23-26: 0.8841 [0.8591, 0.9070], 1 / 8, its clone 0.8529 with 2 / 14 (docs/lab-notes.md,
+# section 34).
 hyperparams:
   learning_rate: 3.0e-4
   learning_rate_final: 3.0e-5
