@@ -14,6 +14,10 @@ optional ``--config`` file (YAML)::
     objective: driving-score   # train on the driving score itself (agents.objective) instead of the env's reward
     lagrangian: {cost_limit: 0.01}   # constrained RL: a learned multiplier on the safety events (agents.lagrangian)
 
+A config file may start from another one (``base: finetune-gap-anneal-floor``: a shipped config's name, or a path,
+looked up beside the file first): its keys are merged over the base's, nested mappings key by key, and a key set to
+``null`` removes the base's value (the default applies again); see :func:`read_config_file`.
+
 Everything is checked for type and range before anything starts (unknown keys,
 hyperparameters and env options, a string where a number goes, a negative step count):
 a one-line :class:`~sumo_env.errors.ConfigError`. The run folder's ``config.yaml`` is the
@@ -45,6 +49,7 @@ from sumo_env.scenarios import Scenario, load_scenario
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 VEC_ENVS = ("hybrid", "subproc")
 CONFIG_FILE_KEYS = (
+    "base",
     "algo",
     "hyperparams",
     "env",
@@ -583,6 +588,67 @@ def config_path(config_file: str | Path) -> Path:
     )
 
 
+#: How many ``base:`` files one config may stand on (a deeper chain is refused, as a loop is).
+MAX_BASE_DEPTH = 16
+
+
+def merge_config(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """A config file's mapping over its base's: nested mappings merged key by key, lists and scalars replaced, and a
+    key set to ``None`` (YAML ``null``) removed, so that the base's value gives way to the default."""
+    out = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if value is None:
+            out.pop(key, None)
+        elif isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge_config(out[key], value)
+        elif isinstance(value, Mapping):
+            out[key] = merge_config({}, value)  # a new section: its own nulls dropped as well
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _base_path(base: Any, where: str, folder: Path | None) -> Path:
+    if not isinstance(base, str) or not base.strip():
+        raise ConfigError(f"config file {where}: 'base' must be a config's name or path, got {base!r}")
+    if folder is not None:  # beside the file first: a recipe names its sibling, a user's file its neighbour
+        for candidate in (folder / base, folder / f"{base}.yml"):
+            if candidate.is_file():
+                return candidate
+    try:
+        return config_path(base)
+    except ConfigError as exc:
+        raise ConfigError(f"config file {where}: base {base!r}: {exc}") from exc
+
+
+def read_config_file(config_file: str | Path | Mapping[str, Any], _chain: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """A ``--config`` file (or its content as a mapping) with its ``base:`` chain resolved into one mapping.
+
+    Each file's keys are checked against :data:`CONFIG_FILE_KEYS` where it is read (the error names that file); a
+    chain that comes back to a file it has read, or runs deeper than :data:`MAX_BASE_DEPTH`, is a one-line
+    :class:`ConfigError`."""
+    if isinstance(config_file, Mapping):
+        data, where, folder = dict(config_file), "(given)", None
+    else:
+        path = Path(config_file)
+        data, where, folder = read_yaml(path, "config file"), str(path), path.parent
+        _chain = (*_chain, path.resolve())
+    unknown = sorted(str(k) for k in set(data) - set(CONFIG_FILE_KEYS))
+    if unknown:
+        raise ConfigError(f"config file {where}: unknown key(s) {', '.join(unknown)}; known: {', '.join(CONFIG_FILE_KEYS)}")
+    if "base" not in data:
+        return data
+    base_path = _base_path(data.pop("base"), where, folder)
+    if base_path.resolve() in _chain:
+        raise ConfigError(f"config file {where}: base {base_path} is already in its own chain of bases (a loop)")
+    if len(_chain) > MAX_BASE_DEPTH:
+        raise ConfigError(f"config file {where}: more than {MAX_BASE_DEPTH} bases deep")
+    for key in ("hyperparams", "env", "pretrain", "lagrangian"):
+        if data.get(key) is not None and not isinstance(data[key], Mapping):
+            raise ConfigError(f"config file {where}: '{key}' must be a mapping, got {data[key]!r}")
+    return merge_config(read_config_file(base_path, _chain), data)
+
+
 def build(
     algo: str,
     backend: str,
@@ -602,14 +668,9 @@ def build(
     if config_file is not None and not isinstance(config_file, Mapping):
         config_file = config_path(config_file)
     if config_file is not None:
-        data = dict(config_file) if isinstance(config_file, Mapping) else read_yaml(config_file, "config file")
+        data = read_config_file(config_file)
         if isinstance(config_file, Mapping):
             config_file = "(given)"
-        unknown = sorted(str(k) for k in set(data) - set(CONFIG_FILE_KEYS))
-        if unknown:
-            raise ConfigError(
-                f"config file {config_file}: unknown key(s) {', '.join(unknown)}; known: {', '.join(CONFIG_FILE_KEYS)}"
-            )
         if "algo" in data and data["algo"] != algo:
             raise ConfigError(f"config file {config_file} is for algo {data['algo']!r} but --algo is {algo!r}")
         for key in ("hyperparams", "env", "pretrain", "lagrangian"):

@@ -51,12 +51,10 @@ _CONFIGS = sorted((Path(__file__).resolve().parent.parent / "agents" / "configs"
 
 @pytest.mark.parametrize("path", _CONFIGS, ids=[p.stem for p in _CONFIGS])
 def test_every_shipped_config_resolves_for_its_algorithm(path):
-    import yaml
-
     from agents import runconfig
     from sumo_env.scenarios import load_scenario
 
-    content = yaml.safe_load(path.read_text())
+    content = runconfig.read_config_file(path)  # its base: chain resolved
     named = content.get("algo")  # a config that names its algorithm, else by its file name
     algo = named or ("ddpg" if "ddpg" in path.stem else "trpo" if "trpo" in path.stem else "ppo")
     backend = "highway" if "highway" in path.stem else "sumo"

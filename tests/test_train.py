@@ -509,3 +509,65 @@ def test_init_from_starts_the_policy_from_a_trained_model_and_refuses_what_does_
 def _write(path: Path, text: str) -> str:
     path.write_text(text + "\n")
     return str(path)
+
+
+def test_a_config_file_starts_from_its_base(tmp_path, monkeypatch):
+    """`base:` merges a file over another one: nested sections key by key, null removes the base's value."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "parent.yml").write_text(
+        "hyperparams: {n_steps: 64, batch_size: 32, learning_rate: 1.0e-4}\n"
+        "env: {reward: {collision: -50.0, progress: 5.0}}\n"
+        "lagrangian: {cost_limit: 0.02, max_multiplier: 4.0}\n"
+    )
+    sub = tmp_path / "recipes"
+    sub.mkdir()
+    (sub / "child.yml").write_text(
+        "base: ../parent.yml\nhyperparams: {n_steps: 128, learning_rate: null}\nenv: {reward: {collision: -100.0}}\n"
+    )
+    data = runconfig.read_config_file(sub / "child.yml")
+    assert data == {
+        "hyperparams": {"n_steps": 128, "batch_size": 32},
+        "env": {"reward": {"collision": -100.0, "progress": 5.0}},
+        "lagrangian": {"cost_limit": 0.02, "max_multiplier": 4.0},
+    }
+    config = runconfig.build("ppo", "sumo", load_scenario("tiny"), sub / "child.yml")
+    default_lr = runconfig.default_hyperparams("ppo", "tiny").get("learning_rate")
+    assert config.hyperparams["n_steps"] == 128 and config.hyperparams.get("learning_rate") == default_lr
+    assert config.env["reward"]["collision"] == -100.0 and config.env["reward"]["progress"] == 5.0
+    assert config.lagrangian.cost_limit == 0.02 and config.lagrangian.max_multiplier == 4.0
+    (sub / "grandchild.yml").write_text("base: child\nlagrangian: null\n")  # a sibling named without .yml
+    assert runconfig.read_config_file(sub / "grandchild.yml")["hyperparams"] == {"n_steps": 128, "batch_size": 32}
+    assert runconfig.build("ppo", "sumo", load_scenario("tiny"), sub / "grandchild.yml").lagrangian is None
+    shipped = runconfig.build("ppo", "sumo", load_scenario("tiny"), {"base": "scratch-lagrangian", "env": {"neighbours": 4}})
+    assert shipped.lagrangian is not None and shipped.env["neighbours"] == 4  # a shipped base by name, from a mapping
+
+
+@pytest.mark.parametrize(
+    "files, match",
+    [
+        ({"c.yml": "base: 5\n"}, "c.yml: 'base' must be a config's name or path, got 5"),
+        ({"c.yml": "base: nowhere\n"}, "c.yml: base 'nowhere': config file nowhere: no such file"),
+        ({"c.yml": "base: c.yml\n"}, "c.yml: base .*c.yml is already in its own chain of bases"),
+        ({"c.yml": "base: d\n", "d.yml": "base: c\n"}, "d.yml: base .*c.yml is already in its own chain"),
+        ({"c.yml": "base: d\n", "d.yml": "optimiser: adam\n"}, r"d.yml: unknown key\(s\) optimiser"),
+        ({"c.yml": "base: d\nenv: 5\n", "d.yml": "env: {neighbours: 4}\n"}, "c.yml: 'env' must be a mapping, got 5"),
+        ({"c.yml": "base: d\n", "d.yml": "[unclosed\n"}, "config file .*d.yml: not valid YAML"),
+        ({"c.yml": "base: d\nhyperparams: {n_steps: -5}\n", "d.yml": ""}, "hyperparams.n_steps must be an integer >= 1"),
+    ],
+)
+def test_bad_bases_are_one_line_errors(tmp_path, monkeypatch, files, match):
+    monkeypatch.chdir(tmp_path)
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    with pytest.raises(ConfigError, match=match) as info:
+        runconfig.build("ppo", "sumo", load_scenario("tiny"), tmp_path / "c.yml")
+    assert "\n" not in str(info.value)
+
+
+def test_a_chain_of_bases_deeper_than_the_bound_is_refused(tmp_path):
+    for i in range(runconfig.MAX_BASE_DEPTH + 2):
+        (tmp_path / f"c{i}.yml").write_text(f"base: c{i + 1}\n" if i <= runconfig.MAX_BASE_DEPTH else "")
+    with pytest.raises(ConfigError, match=f"more than {runconfig.MAX_BASE_DEPTH} bases deep"):
+        runconfig.read_config_file(tmp_path / "c0.yml")
+    (tmp_path / f"c{runconfig.MAX_BASE_DEPTH}.yml").write_text("")  # one fewer: accepted
+    assert runconfig.read_config_file(tmp_path / "c0.yml") == {}

@@ -8,38 +8,6 @@
 # limit throughout); families 0-4: 0.8867 [0.8711, 0.8995], 100% success, no collision, 10 violations (CA: 0.8794,
 # 0 / 14); fresh families 23-26: 0.8841 [0.8591, 0.9070], 1 / 8, its clone 0.8529 with 2 / 14 (docs/lab-notes.md,
 # section 34).
-hyperparams:
-  learning_rate: 3.0e-4
-  learning_rate_final: 3.0e-5
-  n_steps: 2048
-  batch_size: 128
-  policy_kwargs:
-    net_arch: [64, 64]
-env:
-  observation: following-gap
-  steering_mode: offset
-  throttle_mode: acceleration-capped
-  reward:
-    collision: -100.0
-    progress: 20.0
-pretrain:
-  controller: map-limit
-  steps: 20000
-  epochs: 40
-  dagger_rounds: 3
-  log_std: -2.0
-  steering_log_std: -3.0
-  anchor_steps: 20
-  anchor_weight: 1.0
-  anchor_decay: 0.95
-  actor_frozen_rollouts: 5
+base: finetune-gap-anneal-floor
 lagrangian:
-  cost_limit: 0.01
-  multiplier_init: 0.5
-  multiplier_lr: 0.2
-  cost_scale: 100.0
   max_multiplier: 10.0
-  yield_gap: 3.0
-  min_success: 0.9
-  success_lr: 0.25
-  max_success_multiplier: 3.0
