@@ -3,6 +3,8 @@
 # highway family 0 and lost the driving score to the tuned lane follower on lane-centering (0.819 against 0.962:
 # a fifth of its time off the lane's centre) and pace; on SUMO the narrow steering was what held a target-offset
 # steering at the centre (docs/lab-notes.md, sections 21 and 35). Only that line differs.
+# Tried 2026-12-25 (TRPO, seed 0, stopped at 72k steps): training success 0.54-0.72 over its last 400 episodes, under
+# CD seed 0's at the same steps; not tested. Not kept (docs/lab-notes.md, section 35).
 base: scratch-lagrangian-following-gap-highway-margin
 hyperparams:
   policy_kwargs:
