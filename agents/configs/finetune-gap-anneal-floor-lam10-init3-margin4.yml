@@ -7,7 +7,8 @@
 # the cores): families 0-4, three seeds: 0.8765 [0.8711, 0.8812], 2 at-fault collisions and 7 violations in 1,500
 # episodes (6.0 safety events per 1,000 crossings), against its three clones' 0.8646 and 1 / 28 (19.3): the first
 # fine-tune shown safer than its warm start (difference -13.3 [-26.7, -1.3]); P(improvement) 0.517 [0.469, 0.568],
-# under 0.90. Safe and as slow as its clone (docs/lab-notes.md, section 35).
+# under 0.90. Seed 0 on fresh families 23-26: 0.8796, 2 safety events in 400 episodes against its clone's 0.8529
+# and 16. Safe and as slow as its clone (docs/lab-notes.md, section 35).
 base: finetune-gap-anneal-floor-lam10-init3
 lagrangian:
   yield_gap: 4.0
