@@ -276,12 +276,17 @@ def default_env_options(scenario: str) -> dict[str, Any]:
     return merge(table.get("default", {}), table.get(scenario, {}))
 
 
-def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
-    """``base`` updated by ``override``; nested mappings (such as ``reward``) are merged key by key."""
+def merge(base: Mapping[str, Any], override: Mapping[str, Any], *, null_drops: bool = False) -> dict[str, Any]:
+    """``base`` updated by ``override``; nested mappings (such as ``reward``) are merged key by key. With
+    ``null_drops`` (a config file over its ``base:``), a key set to ``None`` removes the base's value instead, so
+    that the default applies again, at any depth."""
     out = copy.deepcopy(dict(base))
     for key, value in override.items():
-        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = merge(out[key], value)
+        if value is None and null_drops:
+            out.pop(key, None)
+        elif isinstance(value, Mapping) and (null_drops or isinstance(out.get(key), Mapping)):
+            below = out.get(key)
+            out[key] = merge(below if isinstance(below, Mapping) else {}, value, null_drops=null_drops)
         else:
             out[key] = copy.deepcopy(value)
     return out
@@ -592,22 +597,6 @@ def config_path(config_file: str | Path) -> Path:
 MAX_BASE_DEPTH = 16
 
 
-def merge_config(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
-    """A config file's mapping over its base's: nested mappings merged key by key, lists and scalars replaced, and a
-    key set to ``None`` (YAML ``null``) removed, so that the base's value gives way to the default."""
-    out = copy.deepcopy(dict(base))
-    for key, value in override.items():
-        if value is None:
-            out.pop(key, None)
-        elif isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = merge_config(out[key], value)
-        elif isinstance(value, Mapping):
-            out[key] = merge_config({}, value)  # a new section: its own nulls dropped as well
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
 def _base_path(base: Any, where: str, folder: Path | None) -> Path:
     if not isinstance(base, str) or not base.strip():
         raise ConfigError(f"config file {where}: 'base' must be a config's name or path, got {base!r}")
@@ -636,6 +625,9 @@ def read_config_file(config_file: str | Path | Mapping[str, Any], _chain: tuple[
     unknown = sorted(str(k) for k in set(data) - set(CONFIG_FILE_KEYS))
     if unknown:
         raise ConfigError(f"config file {where}: unknown key(s) {', '.join(unknown)}; known: {', '.join(CONFIG_FILE_KEYS)}")
+    for key in ("hyperparams", "env", "pretrain", "lagrangian"):
+        if data.get(key) is not None and not isinstance(data[key], Mapping):
+            raise ConfigError(f"config file {where}: '{key}' must be a mapping, got {data[key]!r}")
     if "base" not in data:
         return data
     base_path = _base_path(data.pop("base"), where, folder)
@@ -643,10 +635,7 @@ def read_config_file(config_file: str | Path | Mapping[str, Any], _chain: tuple[
         raise ConfigError(f"config file {where}: base {base_path} is already in its own chain of bases (a loop)")
     if len(_chain) > MAX_BASE_DEPTH:
         raise ConfigError(f"config file {where}: more than {MAX_BASE_DEPTH} bases deep")
-    for key in ("hyperparams", "env", "pretrain", "lagrangian"):
-        if data.get(key) is not None and not isinstance(data[key], Mapping):
-            raise ConfigError(f"config file {where}: '{key}' must be a mapping, got {data[key]!r}")
-    return merge_config(read_config_file(base_path, _chain), data)
+    return merge(read_config_file(base_path, _chain), data, null_drops=True)
 
 
 def build(
@@ -673,9 +662,6 @@ def build(
             config_file = "(given)"
         if "algo" in data and data["algo"] != algo:
             raise ConfigError(f"config file {config_file} is for algo {data['algo']!r} but --algo is {algo!r}")
-        for key in ("hyperparams", "env", "pretrain", "lagrangian"):
-            if data.get(key) is not None and not isinstance(data[key], Mapping):
-                raise ConfigError(f"config file {config_file}: '{key}' must be a mapping, got {data[key]!r}")
         overrides = dict(data.get("hyperparams") or {})
         env_options = dict(data.get("env") or {})
         if data.get("pretrain") is not None:
