@@ -81,7 +81,9 @@ class Anchor(BaseCallback):
     """After every rollout, ``cfg.anchor_steps`` minibatches of behaviour cloning on the demonstrations at
     ``cfg.anchor_weight`` times the RL learning rate, that weight multiplied by ``cfg.anchor_decay`` after each rollout
     (counted from the run's start, so a resumed run goes on where it stopped): the actor's mean is pulled towards the
-    demonstrator's actions where RL does not push it elsewhere."""
+    demonstrator's actions where RL does not push it elsewhere. With ``cfg.steering_anchor_decay`` set apart from it,
+    the throttle (action 0) and the steering (action 1) are cloned in two steps per minibatch, each by its own
+    optimizer at its own decayed rate."""
 
     def __init__(self, demos: dict[str, np.ndarray], cfg: PretrainConfig, seed: int):
         super().__init__()
@@ -89,35 +91,51 @@ class Anchor(BaseCallback):
         self.act = torch.as_tensor(demos["actions"])
         self.cfg = cfg
         self.gen = torch.Generator().manual_seed(seed)
+        split = cfg.steering_anchor_decay is not None and cfg.steering_anchor_decay != cfg.anchor_decay
+        #: Per optimizer: the action dimensions it clones (None: all) and its decay per rollout.
+        self.groups: list[tuple[slice | None, float]] = (
+            [(slice(0, 1), cfg.anchor_decay), (slice(1, 2), float(cfg.steering_anchor_decay))]
+            if split
+            else [(None, cfg.anchor_decay)]
+        )
 
     def _init_callback(self) -> None:
         self.base_lr = self.cfg.anchor_weight * self.model.lr_schedule(1.0)
-        self.optimizer = torch.optim.Adam(self.model.policy.parameters(), lr=self.base_lr)
+        self.optimizers = [torch.optim.Adam(self.model.policy.parameters(), lr=self.base_lr) for _ in self.groups]
         self.done = self.model.num_timesteps // rollout_size(self.model)
 
     def _on_step(self) -> bool:
         return True
 
     def _on_rollout_end(self) -> None:
-        lr = self.base_lr * self.cfg.anchor_decay**self.done
+        rates = [self.base_lr * decay**self.done for _, decay in self.groups]
         self.done += 1
-        self.logger.record("pretrain/anchor_lr", lr)
-        if lr < 1e-3 * self.base_lr:  # decayed to nothing: spare the gradient steps
+        self.logger.record("pretrain/anchor_lr", rates[0])
+        if len(rates) > 1:
+            self.logger.record("pretrain/steering_anchor_lr", rates[1])
+        live = [i for i, lr in enumerate(rates) if lr >= 1e-3 * self.base_lr]  # decayed to nothing: spare the steps
+        if not live:
             return
-        for group in self.optimizer.param_groups:
-            group["lr"] = lr
+        for i in live:
+            for group in self.optimizers[i].param_groups:
+                group["lr"] = rates[i]
         policy = self.model.policy
         policy.set_training_mode(True)
         for _ in range(self.cfg.anchor_steps):
             idx = torch.randint(len(self.obs), (self.cfg.batch_size,), generator=self.gen)
-            if isinstance(policy, ActorCriticPolicy):
-                mean = policy.get_distribution(self.obs[idx]).distribution.mean
-            else:
-                mean = policy.actor(self.obs[idx])
-            loss = torch.nn.functional.mse_loss(mean, self.act[idx])
-            self.optimizer.zero_grad()
-            loss.backward()
-            self.optimizer.step()
+            for i in live:
+                dims = self.groups[i][0]
+                if isinstance(policy, ActorCriticPolicy):
+                    mean = policy.get_distribution(self.obs[idx]).distribution.mean
+                else:
+                    mean = policy.actor(self.obs[idx])
+                target = self.act[idx]
+                if dims is not None:
+                    mean, target = mean[:, dims], target[:, dims]
+                loss = torch.nn.functional.mse_loss(mean, target)
+                self.optimizers[i].zero_grad()
+                loss.backward()
+                self.optimizers[i].step()
         policy.set_training_mode(False)
 
 

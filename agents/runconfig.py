@@ -320,6 +320,9 @@ class PretrainConfig:
     anchor_decay: float = 1.0
     """The anchor's weight is multiplied by this after every rollout (DAPG's decaying cloning term: 0.95, after
     Rajeswaran et al., 2018); 1 keeps it fixed."""
+    steering_anchor_decay: float | None = None
+    """The steering's anchor decay, where it differs from the throttle's ``anchor_decay`` (None: the same); e.g. 1
+    keeps the steering anchored to a demonstrator that holds the lane's centre while the throttle's anchor fades."""
     actor_frozen_rollouts: int = 0
     """PPO/TRPO: RL rollouts after the warm start in which only the critic learns (the actor's parameters are put
     back after each update; PIRLNav's critic warm-up, Ramrakhya et al., 2023), so that the first policy updates are
@@ -331,8 +334,10 @@ class PretrainConfig:
             raise ConfigError(
                 f"pretrain.anchor_steps and anchor_weight must be >= 0, got {self.anchor_steps}, {self.anchor_weight}"
             )
-        if not 0 < self.anchor_decay <= 1:
-            raise ConfigError(f"pretrain.anchor_decay must be in (0, 1], got {self.anchor_decay}")
+        for name in ("anchor_decay", "steering_anchor_decay"):
+            value = getattr(self, name)
+            if value is not None and not 0 < value <= 1:
+                raise ConfigError(f"pretrain.{name} must be in (0, 1], got {value}")
         if self.actor_frozen_rollouts < 0:
             raise ConfigError(f"pretrain.actor_frozen_rollouts must be >= 0, got {self.actor_frozen_rollouts}")
         if min(self.steps, self.epochs, self.batch_size) < 1 or self.dagger_rounds < 0:

@@ -202,11 +202,47 @@ def test_the_anchor_decays_by_rollout_from_the_runs_start():
     assert recorded == pytest.approx([2e-3, 1e-3, 2.5e-4, 1.25e-4])
 
 
+def test_the_steering_keeps_its_own_anchor_while_the_throttles_fades():
+    """steering_anchor_decay 1 beside anchor_decay 0.5: the throttle's rate halves per rollout, the steering's stays;
+    once the throttle's has decayed to nothing, only the steering is cloned (its output row moves, the throttle's
+    does not)."""
+    from agents.callbacks import Anchor
+
+    recorded: dict[str, list[float]] = {}
+
+    class Model:
+        n_steps, n_envs, num_timesteps = 64, 2, 0
+
+        def lr_schedule(self, _):
+            return 1e-3
+
+    model = Model()
+    model.logger = type("Logger", (), {"record": lambda _self, key, value: recorded.setdefault(key, []).append(value)})()
+    model.policy = small = torch.nn.Linear(1, 2)
+    small.set_training_mode = lambda _mode: None
+    small.actor = small
+    demos = {"obs": np.ones((8, 1), np.float32), "actions": np.ones((8, 2), np.float32)}
+    cfg = PretrainConfig(anchor_steps=3, anchor_decay=0.5, steering_anchor_decay=1.0)
+    model.num_timesteps = 20 * 128  # resumed after 20 rollouts: the throttle's anchor is below 1e-3 of its start
+    callback = Anchor(demos, cfg, seed=0)
+    callback.init_callback(model)
+    before = small.weight.detach().clone()
+    callback.on_rollout_end()
+    assert recorded["pretrain/anchor_lr"] == pytest.approx([1e-3 * 0.5**20])
+    assert recorded["pretrain/steering_anchor_lr"] == pytest.approx([1e-3])
+    assert torch.equal(small.weight[0], before[0]) and not torch.equal(small.weight[1], before[1])
+    assert len(callback.optimizers) == 2
+    # the same decay for both is the one-optimizer anchor of before
+    assert len(Anchor(demos, PretrainConfig(anchor_steps=1, anchor_decay=0.5, steering_anchor_decay=0.5), 0).groups) == 1
+
+
 @pytest.mark.parametrize(
     "section, message",
     [
         ("{anchor_decay: 0}", "anchor_decay must be in"),
         ("{anchor_decay: 1.5}", "anchor_decay must be in"),
+        ("{steering_anchor_decay: 0}", "steering_anchor_decay must be in (0, 1]"),
+        ("{steering_anchor_decay: slow}", "steering_anchor_decay"),
         ("{actor_frozen_rollouts: -1}", "actor_frozen_rollouts must be >= 0"),
         ("{steering_log_std: 5}", "steering_log_std must be in [-20, 2]"),
         ("{steering_log_std: wide}", "steering_log_std"),
