@@ -338,6 +338,8 @@ class PretrainConfig:
             value = getattr(self, name)
             if value is not None and not 0 < value <= 1:
                 raise ConfigError(f"pretrain.{name} must be in (0, 1], got {value}")
+        if self.steering_anchor_decay is not None and self.anchor_steps == 0:
+            raise ConfigError("pretrain.steering_anchor_decay needs the anchor: set pretrain.anchor_steps > 0")
         if self.actor_frozen_rollouts < 0:
             raise ConfigError(f"pretrain.actor_frozen_rollouts must be >= 0, got {self.actor_frozen_rollouts}")
         if min(self.steps, self.epochs, self.batch_size) < 1 or self.dagger_rounds < 0:

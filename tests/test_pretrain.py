@@ -243,6 +243,7 @@ def test_the_steering_keeps_its_own_anchor_while_the_throttles_fades():
         ("{anchor_decay: 1.5}", "anchor_decay must be in"),
         ("{steering_anchor_decay: 0}", "steering_anchor_decay must be in (0, 1]"),
         ("{steering_anchor_decay: slow}", "steering_anchor_decay"),
+        ("{steering_anchor_decay: 1.0}", "steering_anchor_decay needs the anchor"),
         ("{actor_frozen_rollouts: -1}", "actor_frozen_rollouts must be >= 0"),
         ("{steering_log_std: 5}", "steering_log_std must be in [-20, 2]"),
         ("{steering_log_std: wide}", "steering_log_std"),
