@@ -170,7 +170,7 @@ ADDED_OPTIONS: dict[str, dict[str, Any]] = {
         "success_lr": 1.0,
         "max_success_multiplier": 3.0,
     },
-    "pretrain": {"steering_log_std": None},
+    "pretrain": {"steering_log_std": None, "steering_anchor_decay": None},
 }
 
 

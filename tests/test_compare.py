@@ -197,6 +197,13 @@ def test_evaluate_records_the_recipe_and_refuses_a_model_of_another_algorithm(tm
     assert evaluate.recipe_id(before) == evaluate.recipe_id(after)
     pid = {**after, "lagrangian": {**after["lagrangian"], "multiplier_kp": 30.0}}
     assert evaluate.recipe_id(before) != evaluate.recipe_id(pid)
+    warm = {**config, "pretrain": {"anchor_steps": 20, "anchor_decay": 0.95}}
+    assert evaluate.recipe_id(warm) == evaluate.recipe_id(
+        {**warm, "pretrain": {**warm["pretrain"], "steering_anchor_decay": None}}
+    )
+    assert evaluate.recipe_id(warm) != evaluate.recipe_id(
+        {**warm, "pretrain": {**warm["pretrain"], "steering_anchor_decay": 1.0}}
+    )
     loose = tmp_path / "loose.zip"
     loose.write_bytes((run / "model.zip").read_bytes())  # a zip without its run config: --algo says what it is
     assert evaluate.main([str(loose), "--algo", "trpo", "--episodes", "1", "--no-progress"]) == 2
