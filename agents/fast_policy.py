@@ -41,18 +41,22 @@ class FastPolicy:
     def __init__(self, policy: Any, seed: int):
         import torch as th
 
+        def weight(m: Any) -> Any:  # a block-diagonal layer (agents.split_actor.BlockLinear) acts through its mask
+            w = m.weight.detach()
+            return w * m.mask if getattr(m, "mask", None) is not None else w
+
         def layers(module: Any) -> list[tuple[np.ndarray, np.ndarray] | str]:
             out: list[tuple[np.ndarray, np.ndarray] | str] = []
             for m in module:
                 if isinstance(m, th.nn.Linear):
-                    out.append((m.weight.detach().cpu().numpy().T.copy(), m.bias.detach().cpu().numpy().copy()))
+                    out.append((weight(m).cpu().numpy().T.copy(), m.bias.detach().cpu().numpy().copy()))
                 else:
                     out.append(type(m).__name__)
             return out
 
         self.pi = layers(policy.mlp_extractor.policy_net)
         self.vf = layers(policy.mlp_extractor.value_net)
-        self.action = (policy.action_net.weight.detach().numpy().T.copy(), policy.action_net.bias.detach().numpy().copy())
+        self.action = (weight(policy.action_net).numpy().T.copy(), policy.action_net.bias.detach().numpy().copy())
         self.value = (policy.value_net.weight.detach().numpy().T.copy(), policy.value_net.bias.detach().numpy().copy())
         self.log_std = policy.log_std.detach().numpy().astype(np.float32).copy()
         self.std = np.exp(self.log_std)

@@ -190,6 +190,8 @@ def _check_policy_kwargs(value: Any) -> None:
     if value.get("init_from_log_std") is not None:
         where = "hyperparams.policy_kwargs.init_from_log_std"
         _check_per_action(where, value["init_from_log_std"], -20.0, 2.0, "[-20, 2] (a log std)")
+    if not isinstance(value.get("split_actions", False), bool):
+        raise ConfigError(f"hyperparams.policy_kwargs.split_actions must be true or false, got {value['split_actions']!r}")
     extractor = value.get("features_extractor", "flatten")
     if extractor not in EXTRACTORS:
         raise ConfigError(f"hyperparams.policy_kwargs.features_extractor must be one of {EXTRACTORS}, got {extractor!r}")
