@@ -451,11 +451,7 @@ class RunConfig:
         if self.safety_penalty and not self.safety_layer:
             raise ConfigError("safety_penalty charges the safety layer's interventions: it needs safety_layer: true")
         check_hyperparams(self.algo, self.hyperparams)
-        if (self.hyperparams.get("policy_kwargs") or {}).get("init_from_log_std") is not None and self.init_from is None:
-            raise ConfigError(
-                "hyperparams.policy_kwargs.init_from_log_std is the exploration a policy copied by --init-from goes on "
-                "with: it needs --init-from"
-            )
+        self._check_policy_options(algorithm)
         if self.pretrain is not None:
             self._check_pretrain(algorithm)
         fixed = sorted(set(self.env) & set(RUN_ENV_KEYS))
@@ -467,6 +463,19 @@ class RunConfig:
             raise ConfigError(
                 f"env option(s) {', '.join(privileged)} let SUMO drive or protect the ego: a privileged run; train it with "
                 "--privileged (its results are then marked privileged)"
+            )
+
+    def _check_policy_options(self, algorithm: algorithms.Algorithm) -> None:
+        """The project's ``policy_kwargs`` keys that need something of the run (their values: check_hyperparams)."""
+        kwargs = self.hyperparams.get("policy_kwargs") or {}
+        if kwargs.get("init_from_log_std") is not None and self.init_from is None:
+            raise ConfigError(
+                "hyperparams.policy_kwargs.init_from_log_std is the exploration a policy copied by --init-from goes on "
+                "with: it needs --init-from"
+            )
+        if kwargs.get("split_actions") and not algorithm.on_policy:
+            raise ConfigError(
+                f"hyperparams.policy_kwargs.split_actions needs a Gaussian actor-critic (PPO, TRPO), not {self.algo.upper()}"
             )
 
     def _check_pretrain(self, algorithm: algorithms.Algorithm) -> None:

@@ -64,13 +64,8 @@ class SplitActorPolicy(ActorCriticPolicy):
         super().__init__(
             observation_space, action_space, lr_schedule, net_arch=dict(pi=[n * actions for n in pi], vf=vf), **kwargs
         )
-        # SB3 saves and loads the policy with the kwargs it was given: keep the per-dimension sizes there
+        # SB3 saves the policy with its constructor parameters (net_arch among them): keep the per-dimension sizes there
         self.net_arch = arch
-
-    def _get_constructor_parameters(self) -> dict[str, Any]:
-        data = super()._get_constructor_parameters()
-        data["net_arch"] = self.net_arch
-        return data
 
     def _build(self, lr_schedule: Any) -> None:
         super()._build(lr_schedule)

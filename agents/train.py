@@ -230,12 +230,7 @@ def _new_model(config: RunConfig, venv: Any, run_dir: Path) -> Any:
         kwargs.pop("init_from_log_std", None)  # the project's key, applied by start_from
         if "action_mean_init" in kwargs:  # the project's key, not SB3's: where the Gaussian's mean starts
             mean_init = [float(v) for v in kwargs.pop("action_mean_init")]
-        if kwargs.pop("split_actions", False):  # the project's key: one actor network per action dimension
-            if not algorithm.on_policy:
-                algo = config.algo.upper()
-                raise ConfigError(
-                    f"hyperparams.policy_kwargs.split_actions needs a Gaussian actor-critic (PPO, TRPO), not {algo}"
-                )
+        if kwargs.pop("split_actions", False):  # the project's key: one actor network per action dimension (PPO/TRPO)
             from agents.split_actor import SplitActorPolicy
 
             policy = SplitActorPolicy
